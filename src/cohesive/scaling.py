@@ -1,0 +1,77 @@
+"""Non-dimensionalisation of one collision by its Hertz scales.
+
+Lengths (overlap) are measured in delta_H, contact radii in a_H =
+sqrt(R* delta_H), forces in F_H, time in delta_H/v0, velocities in v0 and
+impulses in m* v0 (see :mod:`cohesive.hertz`).  Then m* delta'' = -F becomes
+
+    w' = -(5/4) F/F_H,         (because F_H delta_H = (5/4) m* v0^2)
+
+and the whole collision depends on two numbers only:
+
+* adhesion  g    = sqrt(4 pi gamma a_H/E*)/delta_H
+                 = sqrt(4 pi gamma/E*) R*^(1/4) delta_H^(-3/4)   [-]
+* damping   beta = A v0/delta_H                                   [-]
+
+With x = sqrt(a/a_H) the JKR relations become polynomials in x
+(:mod:`cohesive.jkr`, "scaled" functions).  This is why nanoparticles and
+boulders are equally well conditioned, and it is the reason for
+Pi-invariance: the three Pi groups of the paper enter only through (g, beta)
+and the normalisation of the outputs.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from . import hertz
+
+#: F_H delta_H / (m* v0^2)
+ENERGY_RATIO = 1.25
+
+
+@dataclass(frozen=True)
+class Scales:
+    """Hertz scales of one collision.
+
+    Attributes
+    ----------
+    delta : float
+        delta_H [m].
+    radius : float
+        a_H [m].
+    time : float
+        delta_H/v0 [s].
+    force : float
+        F_H [N].
+    impulse : float
+        m* v0 [kg m/s].
+    """
+
+    delta: float
+    radius: float
+    time: float
+    force: float
+    impulse: float
+
+
+def scales(R_eff: float, m_eff: float, E_eff: float, v0: float) -> Scales:
+    """Hertz scales for R* [m], m* [kg], E* [Pa], v0 [m/s]."""
+    d = hertz.max_overlap(R_eff, m_eff, E_eff, v0)
+    return Scales(
+        delta=d,
+        radius=math.sqrt(R_eff * d),
+        time=d / v0,
+        force=4.0 / 3.0 * E_eff * math.sqrt(R_eff) * d**1.5,
+        impulse=m_eff * v0,
+    )
+
+
+def adhesion_parameter(R_eff: float, m_eff: float, E_eff: float, gamma: float, v0: float) -> float:
+    """g = sqrt(4 pi gamma/E*) R*^(1/4) delta_H^(-3/4) [-]; gamma [J/m^2] per surface."""
+    d = hertz.max_overlap(R_eff, m_eff, E_eff, v0)
+    return math.sqrt(4.0 * math.pi * gamma / E_eff) * R_eff**0.25 * d**-0.75
+
+
+def damping_parameter(R_eff: float, m_eff: float, E_eff: float, A: float, v0: float) -> float:
+    """beta = A v0/delta_H [-]; A [s]."""
+    return A * v0 / hertz.max_overlap(R_eff, m_eff, E_eff, v0)
