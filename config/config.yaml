@@ -1,0 +1,131 @@
+# Full reproduction.  Units: R_eff [m], v0 [m/s], gamma [J/m^2], m_eff [kg], A [s].
+# Pi1 = R*/(v0 A), Pi2 = m*/(gamma A^2), Pi3 = E* v0 A/gamma (Eq. 33); X = R* E* A^2/m*, Y = v0 A/R* (Eq. 36).
+simulation:
+  chunk_size: 4096
+  threads: 1
+integrator:
+  dissipation: consistent
+  break_point: pull-off
+studies:
+  paper_printed:
+    description: "Eq. 34 and Eq. 37 ranges exactly as printed"
+    sampler: sobol
+    seed: 11
+    impulse:
+      size: 4096
+      ranges: {Pi1: [1.67e+5, 1.167e+6], Pi2: [5.4e+12, 2.76e+13], Pi3: [162, 1620]}
+    restitution:
+      size: 1024
+      ranges: {X: [0.005, 0.05], Y: [1.0e-6, 1.9e-5]}
+    mapping: {R_eff: 0.01, v0: 0.01, gamma: 0.1, m_eff: 0.01, A: 1.0e-5}
+  paper_cases:
+    description: >
+      Box spanned by the Section 6 grid (rho = 1000, E = 7 GPa, nu = 0.25, R* in {0.01, 0.02} m,
+      v0 in {0.002, 0.05} m/s, A in {1e-4, 1e-5} s, gamma in [0.05, 1] J/m^2): exactly
+      Pi1 2.0e+3..1.0e+6, Pi2 1.676e+6..2.681e+10, Pi3 74.67..3.733e+5, X 0.05570..22.28, Y 1.0e-6..5.0e-4
+      (cohesive.designs.section6_ranges(0.05)), rounded outward.
+    sampler: sobol
+    seed: 12
+    impulse:
+      size: 4096
+      ranges: {Pi1: [2.0e+3, 1.0e+6], Pi2: [1.6e+6, 2.7e+10], Pi3: [74, 3.8e+5]}
+    restitution:
+      size: 1024
+      ranges: {X: [0.055, 22.5], Y: [9.9e-7, 5.0e-4]}
+    mapping: {R_eff: 0.01, v0: 0.01, gamma: 0.1, m_eff: 0.01, A: 1.0e-5}
+  wide:
+    description: "several decades around both the printed and the Section 6 boxes"
+    sampler: sobol
+    seed: 13
+    impulse:
+      size: 8192
+      ranges: {Pi1: [1.0e+3, 1.0e+8], Pi2: [1.0e+5, 1.0e+15], Pi3: [10, 1.0e+6]}
+    restitution:
+      size: 1024
+      ranges: {X: [1.0e-4, 30], Y: [1.0e-8, 1.0e-3]}
+    mapping: {R_eff: 0.01, v0: 0.01, gamma: 0.1, m_eff: 0.01, A: 1.0e-5}
+thresholds:
+  size: 512
+  iterations: 30
+closures:
+  jc_power:
+    description: "Eq. 34 form refitted"
+    target: J_c
+    form: power
+    inputs: [Pi1, Pi2, Pi3]
+    bootstrap: 200
+  jc_poly_pi:
+    description: "flexible: polynomial in ln Pi1, ln Pi2, ln Pi3, degree by 5-fold CV"
+    target: J_c
+    form: poly
+    inputs: [Pi1, Pi2, Pi3]
+    degrees: [1, 2, 3, 4, 5]
+  jc_power_gbeta:
+    description: "power law in the integrator's own parameters: J_c/(m* v0) = C g^p beta^q"
+    target: J_c
+    form: power
+    scale: momentum
+    inputs: [g, beta]
+    bootstrap: 200
+  jc_gbeta:
+    description: "physics closure: J_c/(m* v0) = F(g, beta), polynomial in ln g, ln beta"
+    target: J_c
+    form: poly
+    scale: momentum
+    inputs: [g, beta]
+    degrees: [1, 2, 3, 4, 5, 6]
+  jeff_gbeta:
+    description: "soft-sphere-consistent impulse J_eff = m*(e_m - e) v0"
+    target: J_eff
+    form: poly
+    scale: momentum
+    inputs: [g, beta]
+    degrees: [1, 2, 3, 4, 5, 6]
+  e_gbeta:
+    target: e
+    form: poly
+    inputs: [g, beta]
+    degrees: [1, 2, 3, 4, 5, 6]
+  tcol_gbeta:
+    target: t_col
+    form: poly
+    inputs: [g, beta]
+    degrees: [1, 2, 3, 4, 5, 6]
+  amax_gbeta:
+    target: a_max
+    form: poly
+    inputs: [g, beta]
+    degrees: [1, 2, 3, 4, 5, 6]
+  em_exp:
+    description: "Eq. 37 form refitted"
+    target: e_m
+    form: exp
+    inputs: [X, Y]
+    bootstrap: 200
+  em_series:
+    description: "viscoelastic series 1 - C1 kappa + C2 kappa^2 at small kappa"
+    target: e_m
+    form: series
+    inputs: [kappa]
+    order: 2
+    where: {kappa: [0.0, 0.05]}
+    bootstrap: 200
+  em_poly_kappa:
+    description: "e_m depends on kappa only (gamma = 0: one parameter); polynomial in ln kappa"
+    target: e_m
+    form: poly
+    inputs: [kappa]
+    degrees: [1, 2, 3, 4, 5, 6]
+  vstick_power:
+    description: "sticking threshold v_stick A/R* = C (R*E*/gamma)^a (m*/(gamma A^2))^b; elastic limit a = -1/3, b = -1/2"
+    target: v_stick
+    form: power
+    inputs: [Pi1Pi3, Pi2]
+    bootstrap: 200
+  vstick_poly:
+    target: v_stick
+    form: poly
+    inputs: [Pi1Pi3, Pi2]
+    degrees: [1, 2, 3, 4]
+figures:
+  gamma: {min: 0.0, max: 1.0, n: 101}

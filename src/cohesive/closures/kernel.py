@@ -1,0 +1,131 @@
+"""Numba evaluation of a closure from its flat arrays (:meth:`Closure.kernel_arrays`).
+
+Scene kernels call :func:`evaluate` and :func:`in_range` inside ``@njit`` code.
+The inputs are recomputed here from (R*, m*, E*, gamma, A, v0) because numba
+cannot call the numpy functions of :mod:`cohesive.groups`;
+``tests/test_closures.py`` checks that both give the same values.
+
+Layout (version 1)
+------------------
+iarr = [1, form, scale, n_in, code_1..code_n_in, n_par, n_terms, q_11..q_(n_terms)(n_in)]
+farr = [param_1..param_n_par, lo_1..lo_n_in, hi_1..hi_n_in, mu_1..mu_n_in, s_1..s_n_in]
+
+Codes are those of :mod:`cohesive.closures.forms` (form),
+:mod:`cohesive.closures.quantities` (inputs, scale).  Units: R [m], m [kg],
+E [Pa], gamma [J/m^2], A [s], v0 [m/s]; the result is in SI units.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .model import LAYOUT_VERSION  # noqa: F401  (re-exported: the layout this kernel reads)
+
+
+@njit(cache=True)
+def _hertz_overlap(R, m, E, v0):
+    return (15.0 * m * v0 * v0 / (16.0 * E * math.sqrt(R))) ** 0.4
+
+
+@njit(cache=True)
+def input_value(code, R, m, E, gamma, A, v0):
+    """Input number ``code`` (order of ``quantities.INPUTS``)."""
+    if code == 0:
+        return R / (v0 * A)
+    if code == 1:
+        return m / (gamma * A * A)
+    if code == 2:
+        return E * v0 * A / gamma
+    if code == 3:
+        return R * E * A * A / m
+    if code == 4:
+        return v0 * A / R
+    if code == 5:
+        return math.sqrt(4.0 * math.pi * gamma / E) * R**0.25 * _hertz_overlap(R, m, E, v0) ** -0.75
+    if code == 6:
+        return A * v0 / _hertz_overlap(R, m, E, v0)
+    if code == 7:
+        return 1.5 * A * (4.0 / 3.0 * E * math.sqrt(R) / m) ** 0.4 * v0**0.2
+    if code == 8:
+        return R * E / gamma
+    return math.nan
+
+
+@njit(cache=True)
+def scale_value(code, R, m, E, gamma, A, v0):
+    """Scale number ``code`` (order of ``quantities.SCALES``)."""
+    if code == 0:
+        return 1.0
+    if code == 1:
+        return v0 * gamma * A * A
+    if code == 2:
+        return m * v0
+    if code == 3:
+        return A
+    if code == 4:
+        return _hertz_overlap(R, m, E, v0) / v0
+    if code == 5:
+        return R
+    if code == 6:
+        return math.sqrt(R * _hertz_overlap(R, m, E, v0))
+    if code == 7:
+        return R / A
+    return math.nan
+
+
+@njit(cache=True)
+def evaluate(iarr, farr, R, m, E, gamma, A, v0):
+    """Closure value in SI units at one point; no range check (see :func:`in_range`)."""
+    form = iarr[1]
+    n_in = iarr[3]
+    n_par = iarr[4 + n_in]
+    n_terms = iarr[5 + n_in]
+    q0 = 6 + n_in
+    x = np.empty(n_in)
+    for i in range(n_in):
+        x[i] = input_value(iarr[4 + i], R, m, E, gamma, A, v0)
+    if form == 0:  # power
+        y = farr[0]
+        for i in range(n_in):
+            y *= x[i] ** farr[1 + i]
+    elif form == 1:  # exp
+        y = farr[0] * math.exp(farr[1] * x[0]) * x[1] ** farr[2]
+    elif form == 2:  # series
+        y = 1.0
+        sign = -1.0
+        for j in range(n_par):
+            y += sign * farr[j] * x[0] ** (j + 1)
+            sign = -sign
+    elif form == 3:  # poly in log inputs
+        mu0 = n_par + 2 * n_in
+        s0 = n_par + 3 * n_in
+        for i in range(n_in):
+            x[i] = (math.log(x[i]) - farr[mu0 + i]) / farr[s0 + i]
+        acc = 0.0
+        for t in range(n_terms):
+            term = farr[t]
+            for i in range(n_in):
+                q = iarr[q0 + t * n_in + i]
+                for _ in range(q):
+                    term *= x[i]
+            acc += term
+        y = math.exp(acc)
+    else:
+        return math.nan
+    return y * scale_value(iarr[2], R, m, E, gamma, A, v0)
+
+
+@njit(cache=True)
+def in_range(iarr, farr, R, m, E, gamma, A, v0):
+    """True if every input lies inside the closure's fitted validity range."""
+    n_in = iarr[3]
+    n_par = iarr[4 + n_in]
+    for i in range(n_in):
+        x = input_value(iarr[4 + i], R, m, E, gamma, A, v0)
+        lo = farr[n_par + i]
+        hi = farr[n_par + n_in + i]
+        if not (x >= lo * (1.0 - 1e-12) and x <= hi * (1.0 + 1e-12)):
+            return False
+    return True

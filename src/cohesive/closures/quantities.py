@@ -1,0 +1,101 @@
+"""Inputs and targets a closure may use, with their codes for the numba kernel.
+
+Inputs are dimensionless groups of (R* [m], m* [kg], E* [Pa], gamma [J/m^2],
+A [s], v0 [m/s]):
+
+=========  ==============================  ==========================
+name       definition                      source
+=========  ==============================  ==========================
+Pi1        R*/(v0 A)                       Eq. 33
+Pi2        m*/(gamma A^2)                  Eq. 33
+Pi3        E* v0 A/gamma                   Eq. 33
+X          R* E* A^2/m*                    Eq. 36
+Y          v0 A/R*                         Eq. 36
+g          sqrt(4 pi gamma/E*) R*^(1/4) delta_H^(-3/4)   integrator adhesion
+beta       A v0/delta_H                    integrator damping
+kappa      (3/2) A ((4/3)E* sqrt(R*)/m*)^(2/5) v0^(1/5)  viscoelastic series
+Pi1Pi3     R* E*/gamma                     v0-free, for v_stick
+=========  ==============================  ==========================
+
+A target is stored dimensionless, ``target / scale``; the closure returns
+SI units by multiplying back.  Scales:
+
+=========  ==========================  =====================
+scale      value                        used by
+=========  ==========================  =====================
+none       1                            e, e_m
+paper      v0 gamma A^2 [kg m/s]        J_c, J_eff (Eq. 33)
+momentum   m* v0 [kg m/s]               J_c, J_eff ((g, beta) form)
+A          A [s]                        t_col
+hertz_time delta_H/v0 [s]               t_col
+R          R* [m]                       a_max
+hertz_radius sqrt(R* delta_H) [m]       a_max
+R_over_A   R*/A [m/s]                   v_stick
+=========  ==========================  =====================
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import groups
+from ..designs import hertz_overlap, viscoelastic_kappa
+
+INPUTS = ("Pi1", "Pi2", "Pi3", "X", "Y", "g", "beta", "kappa", "Pi1Pi3")
+INPUT_CODES = {n: i for i, n in enumerate(INPUTS)}
+#: inputs that do not depend on v0 (the only ones allowed for v_stick)
+V0_FREE_INPUTS = ("Pi2", "X", "Pi1Pi3")
+
+SCALES = ("none", "paper", "momentum", "A", "hertz_time", "R", "hertz_radius", "R_over_A")
+SCALE_CODES = {n: i for i, n in enumerate(SCALES)}
+
+#: target -> (allowed scales, default scale, SI unit)
+TARGETS = {
+    "J_c": (("paper", "momentum"), "paper", "kg m/s"),
+    "J_eff": (("paper", "momentum"), "paper", "kg m/s"),
+    "e": (("none",), "none", "-"),
+    "e_m": (("none",), "none", "-"),
+    "t_col": (("hertz_time", "A"), "hertz_time", "s"),
+    "a_max": (("hertz_radius", "R"), "hertz_radius", "m"),
+    "v_stick": (("R_over_A",), "R_over_A", "m/s"),
+}
+
+
+def input_values(name: str, R, m, E, gamma, A, v0) -> np.ndarray:
+    """Value of input ``name`` (see module table), broadcast over arrays."""
+    R, m, E, gamma, A, v0 = (np.asarray(q, dtype=float) for q in (R, m, E, gamma, A, v0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if name in ("Pi1", "Pi2", "Pi3"):
+            return groups.impulse_groups(R, m, E, gamma, A, v0)[int(name[-1]) - 1]
+        if name in ("X", "Y"):
+            return groups.restitution_groups(R, m, E, A, v0)["XY".index(name)]
+        if name == "g":
+            return np.sqrt(4.0 * np.pi * gamma / E) * R**0.25 * hertz_overlap(R, m, E, v0) ** -0.75
+        if name == "beta":
+            return A * v0 / hertz_overlap(R, m, E, v0)
+        if name == "kappa":
+            return viscoelastic_kappa(R, m, E, A, v0)
+        if name == "Pi1Pi3":
+            return R * E / gamma
+    raise ValueError(f"input {name!r} is unknown; allowed: {INPUTS}")
+
+
+def scale_values(scale: str, R, m, E, gamma, A, v0) -> np.ndarray:
+    """The SI value of ``scale`` (module table)."""
+    R, m, E, gamma, A, v0 = (np.asarray(q, dtype=float) for q in (R, m, E, gamma, A, v0))
+    if scale == "none":
+        return np.ones(np.broadcast(R, m, E, gamma, A, v0).shape)
+    if scale == "paper":
+        return groups.impulse_scale(gamma, A, v0)
+    if scale == "momentum":
+        return m * v0
+    if scale == "A":
+        return A * np.ones_like(R)
+    if scale == "hertz_time":
+        return hertz_overlap(R, m, E, v0) / v0
+    if scale == "R":
+        return R * np.ones_like(A)
+    if scale == "hertz_radius":
+        return np.sqrt(R * hertz_overlap(R, m, E, v0))
+    if scale == "R_over_A":
+        return R / A
+    raise ValueError(f"scale {scale!r} is unknown; allowed: {SCALES}")

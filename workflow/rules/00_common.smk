@@ -1,0 +1,25 @@
+# Shared definitions for every rule file (included first: the glob is sorted).
+from cohesive import pipeline as P
+
+STUDIES = sorted(config["studies"])
+CLOSURES = sorted(config.get("closures", {}))
+# content hashes of the library code each stage runs: editing it reruns that stage
+# (declared as params, because Snakemake does not track imported modules)
+SIM_HASH = P.code_hash(SRC / "cohesive")
+FIT_HASH = P.code_hash(SRC / "cohesive", ("closures/*.py", "designs.py", "groups.py"))
+FIG_HASH = P.code_hash(SRC / "cohesive", ("figures.py", "closures/*.py"))
+INTEGRATOR = P.integrator_options(config)
+SIM_THREADS = int(config["simulation"].get("threads", 1))
+
+
+wildcard_constraints:
+    study="|".join(STUDIES) or "NO_STUDY",
+    closure="|".join(CLOSURES) or "NO_CLOSURE",
+    chunk=r"\d+",
+
+
+def closure_points(wildcards):
+    """The table a closure is fitted on: v_stick uses the threshold table."""
+    if config["closures"][wildcards.closure]["target"] == "v_stick":
+        return f"results/{wildcards.study}/thresholds.parquet"
+    return f"results/{wildcards.study}/points.parquet"

@@ -1,0 +1,102 @@
+# Designs and soft-sphere simulations, in chunks of config["simulation"]["chunk_size"] points.
+
+
+rule warm_numba:
+    """Compile the integrator once into numba's cache before the parallel jobs load it."""
+    output:
+        "results/.numba/warm.json",
+    params:
+        code=SIM_HASH,
+        integrator=INTEGRATOR,
+    log:
+        "results/logs/warm_numba.log",
+    benchmark:
+        "results/benchmarks/warm_numba.tsv"
+    threads: 1
+    script:
+        "../scripts/warm_numba.py"
+
+
+rule design:
+    """Design points of one study (Pi groups, dimensional inputs, g, beta)."""
+    output:
+        "results/{study}/design.parquet",
+    params:
+        study=lambda wc: config["studies"][wc.study],
+        code=SIM_HASH,
+    log:
+        "results/logs/design/{study}.log",
+    benchmark:
+        "results/benchmarks/design/{study}.tsv"
+    threads: 1
+    script:
+        "../scripts/design.py"
+
+
+rule simulate_chunk:
+    """One chunk of design points through collide_batch (with the gamma = 0 partner)."""
+    input:
+        design="results/{study}/design.parquet",
+        warm=rules.warm_numba.output,
+    output:
+        "results/{study}/chunks/{chunk}.parquet",
+    params:
+        chunk_size=config["simulation"]["chunk_size"],
+        integrator=INTEGRATOR,
+        code=SIM_HASH,
+    log:
+        "results/logs/simulate/{study}/{chunk}.log",
+    benchmark:
+        "results/benchmarks/simulate/{study}/{chunk}.tsv"
+    threads: SIM_THREADS
+    script:
+        "../scripts/simulate_chunk.py"
+
+
+rule combine_chunks:
+    """All chunks of a study in point order: points.parquet and points.csv."""
+    input:
+        lambda wc: expand(
+            "results/{study}/chunks/{chunk}.parquet",
+            study=wc.study,
+            chunk=range(P.n_chunks(config, wc.study)),
+        ),
+    output:
+        parquet="results/{study}/points.parquet",
+        csv=report(
+            "results/{study}/points.csv",
+            category="Simulations",
+            subcategory="{study}",
+            caption="../report/points.rst",
+        ),
+    log:
+        "results/logs/combine/{study}.log",
+    benchmark:
+        "results/benchmarks/combine/{study}.tsv"
+    threads: 1
+    script:
+        "../scripts/combine_chunks.py"
+
+
+rule thresholds:
+    """Sticking threshold v_stick of the first impulse points of a study (bisection in v0)."""
+    input:
+        design="results/{study}/design.parquet",
+        warm=rules.warm_numba.output,
+    output:
+        parquet="results/{study}/thresholds.parquet",
+        csv="results/{study}/thresholds.csv",
+    params:
+        settings=config.get("thresholds", {}),
+        integrator=INTEGRATOR,
+        code=SIM_HASH,
+    log:
+        "results/logs/thresholds/{study}.log",
+    benchmark:
+        "results/benchmarks/thresholds/{study}.tsv"
+    threads: 2
+    script:
+        "../scripts/thresholds.py"
+
+
+ALL_TARGETS.extend(expand("results/{study}/points.parquet", study=STUDIES))

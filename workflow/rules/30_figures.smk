@@ -1,0 +1,48 @@
+# The paper's Section 6 grid and its Figs. 3-5 (J_c, t_col, a_max vs gamma).
+
+FIGS = ["fig3", "fig4", "fig5"]
+
+
+rule section6_grid:
+    input:
+        warm=rules.warm_numba.output,
+    output:
+        parquet="results/section6/grid.parquet",
+        csv="results/section6/grid.csv",
+    params:
+        gamma=config.get("figures", {}).get("gamma", {"min": 0.0, "max": 1.0, "n": 101}),
+        integrator=INTEGRATOR,
+        code=SIM_HASH,
+    log:
+        "results/logs/section6_grid.log",
+    benchmark:
+        "results/benchmarks/section6_grid.tsv"
+    threads: 2
+    script:
+        "../scripts/section6_grid.py"
+
+
+rule section6_figures:
+    """Figs. 3-5, each as PNG with its data as CSV."""
+    input:
+        "results/section6/grid.parquet",
+    output:
+        png=report(
+            expand("results/figures/{fig}.png", fig=FIGS),
+            category="Figures 3-5",
+            caption="../report/section6.rst",
+        ),
+        csv=expand("results/figures/{fig}.csv", fig=FIGS),
+    params:
+        figs=FIGS,
+        code=FIG_HASH,
+    log:
+        "results/logs/section6_figures.log",
+    benchmark:
+        "results/benchmarks/section6_figures.tsv"
+    threads: 1
+    script:
+        "../scripts/section6_figures.py"
+
+
+ALL_TARGETS.extend(expand("results/figures/{fig}.{ext}", fig=FIGS, ext=["png", "csv"]))

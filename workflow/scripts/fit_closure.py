@@ -1,0 +1,15 @@
+"""Fit one closure to one study."""
+import pandas as pd
+
+from cohesive import pipeline
+from cohesive.closures import ClosureSpec
+from cohesive.closures.fit import fit
+
+pipeline.setup_logging(snakemake.log[0])
+spec = ClosureSpec.from_config(snakemake.wildcards.closure, snakemake.params.spec)
+points = pd.read_parquet(snakemake.input[0])
+closure, table = fit(spec, points, snakemake.wildcards.study,
+                     metadata={"code": snakemake.params.code, "source_table": str(snakemake.input[0]),
+                               "description": snakemake.params.spec.get("description", "")})
+closure.save(snakemake.output.json)
+pipeline.write_table(table, snakemake.output.predictions)

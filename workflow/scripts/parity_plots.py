@@ -1,0 +1,9 @@
+"""Parity plots of every closure of one study."""
+import pandas as pd
+
+from cohesive import figures, pipeline
+from cohesive.closures import Closure
+
+pipeline.setup_logging(snakemake.log[0])
+for js, pred, png in zip(snakemake.input.json, snakemake.input.predictions, snakemake.output):
+    figures.parity_plot(pd.read_parquet(pred), Closure.load(js), png)

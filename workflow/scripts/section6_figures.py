@@ -1,0 +1,9 @@
+"""The paper's Figs. 3-5, PNG and CSV each."""
+import pandas as pd
+
+from cohesive import figures, pipeline
+
+pipeline.setup_logging(snakemake.log[0])
+grid = pd.read_parquet(snakemake.input[0])
+for fig, png, csv in zip(snakemake.params.figs, snakemake.output.png, snakemake.output.csv):
+    figures.section6_figure(grid, fig, png, csv)

@@ -1,0 +1,15 @@
+"""Compile the integrator kernels once (numba cache) and record the compile time."""
+import json
+import logging
+import time
+
+from cohesive import pipeline
+
+pipeline.setup_logging(snakemake.log[0])
+pipeline.set_threads(snakemake.threads)
+t0 = time.perf_counter()
+info = pipeline.warm_up(snakemake.params.integrator)
+info["seconds"] = time.perf_counter() - t0
+info["code"] = snakemake.params.code
+logging.info("warm-up: %s", info)
+pipeline.atomic_write(snakemake.output[0], lambda p: open(p, "w").write(json.dumps(info, indent=1)))
