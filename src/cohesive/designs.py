@@ -207,9 +207,10 @@ def sample(box: Box, sampler: str, seed: int) -> np.ndarray:
         u = qmc.LatinHypercube(d, rng=seed).random(box.size)
     else:
         raise DesignError(f"sampler = {sampler!r} is unknown; allowed: {SAMPLERS}")
-    lo = np.log(np.array([r[1] for r in box.ranges]))
-    hi = np.log(np.array([r[2] for r in box.ranges]))
-    return np.exp(lo + u * (hi - lo))
+    lo = np.array([r[1] for r in box.ranges])
+    hi = np.array([r[2] for r in box.ranges])
+    # clip: exp(log(hi)) may round one ulp past hi, and a grid's corners are the range ends
+    return np.clip(np.exp(np.log(lo) + u * np.log(hi / lo)), lo, hi)
 
 
 def _frame(design: str, dim: dict) -> pd.DataFrame:

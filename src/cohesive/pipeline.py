@@ -34,6 +34,18 @@ class ConfigError(ValueError):
 
 
 # --------------------------------------------------------------------- config
+#: the workflow's config schema (in a source checkout)
+SCHEMA = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+
+
+def validate_config(config: dict, schema=SCHEMA) -> None:
+    """What the Snakefile does: JSON-schema validation, then :func:`check_config`."""
+    from snakemake.utils import validate
+
+    validate(config, str(schema))
+    check_config(config)
+
+
 def check_config(config: dict) -> None:
     """Checks the JSON schema cannot express (ordered ranges, form/input consistency)."""
     try:
@@ -58,6 +70,19 @@ def check_config(config: dict) -> None:
             raise ConfigError(f"figures.gamma: need 0 <= min < max, got min = {lo}, max = {hi}")
         if n < 2:
             raise ConfigError(f"figures.gamma.n = {n}; allowed: >= 2")
+
+
+def canonical(obj):
+    """``obj`` with every dict's keys sorted, recursively.
+
+    Snakemake compares params by their repr, so the key order of a config
+    block would otherwise count as an edit (e.g. after a YAML round trip).
+    """
+    if isinstance(obj, dict):
+        return {k: canonical(obj[k]) for k in sorted(obj)}
+    if isinstance(obj, (list, tuple)):
+        return [canonical(v) for v in obj]
+    return obj
 
 
 def study(config: dict, name: str) -> Study:
@@ -128,8 +153,8 @@ def set_threads(threads: int) -> None:
 # ----------------------------------------------------------------- simulate
 def integrator_options(config: dict) -> dict:
     """Integrator keyword options from ``config['integrator']`` (unset = integrator default)."""
-    return {k: config.get("integrator", {}).get(k) for k in INTEGRATOR_OPTIONS
-            if config.get("integrator", {}).get(k) is not None}
+    opts = config.get("integrator", {})
+    return {k: opts[k] for k in INTEGRATOR_OPTIONS if opts.get(k) is not None}
 
 
 def chunk_of(design: pd.DataFrame, chunk: int, chunk_size: int) -> pd.DataFrame:

@@ -8,7 +8,7 @@ CLOSURES = sorted(config.get("closures", {}))
 SIM_HASH = P.code_hash(SRC / "cohesive")
 FIT_HASH = P.code_hash(SRC / "cohesive", ("closures/*.py", "designs.py", "groups.py"))
 FIG_HASH = P.code_hash(SRC / "cohesive", ("figures.py", "closures/*.py"))
-INTEGRATOR = P.integrator_options(config)
+INTEGRATOR = P.canonical(P.integrator_options(config))
 SIM_THREADS = int(config["simulation"].get("threads", 1))
 
 

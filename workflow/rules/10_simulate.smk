@@ -22,7 +22,7 @@ rule design:
     output:
         "results/{study}/design.parquet",
     params:
-        study=lambda wc: config["studies"][wc.study],
+        study=lambda wc: P.canonical(config["studies"][wc.study]),
         code=SIM_HASH,
     log:
         "results/logs/design/{study}.log",
@@ -87,7 +87,7 @@ rule thresholds:
         parquet="results/{study}/thresholds.parquet",
         csv="results/{study}/thresholds.csv",
     params:
-        settings=config.get("thresholds", {}),
+        settings=P.canonical(config.get("thresholds", {})),
         integrator=INTEGRATOR,
         code=SIM_HASH,
     log:

@@ -9,7 +9,7 @@ rule fit_closure:
         json="results/closures/{study}/{closure}.json",
         predictions="results/closures/{study}/{closure}.predictions.parquet",
     params:
-        spec=lambda wc: config["closures"][wc.closure],
+        spec=lambda wc: P.canonical(config["closures"][wc.closure]),
         code=FIT_HASH,
     log:
         "results/logs/fit/{study}/{closure}.log",

@@ -10,7 +10,7 @@ rule section6_grid:
         parquet="results/section6/grid.parquet",
         csv="results/section6/grid.csv",
     params:
-        gamma=config.get("figures", {}).get("gamma", {"min": 0.0, "max": 1.0, "n": 101}),
+        gamma=P.canonical(config.get("figures", {}).get("gamma", {"min": 0.0, "max": 1.0, "n": 101})),
         integrator=INTEGRATOR,
         code=SIM_HASH,
     log:

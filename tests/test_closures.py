@@ -1,0 +1,211 @@
+"""Closures: recovery of known coefficients, the kernel contract, range handling, JSON round trip."""
+import math
+import warnings
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from cohesive import scaling
+from cohesive.closures import Closure, ClosureRangeError, ClosureRangeWarning, ClosureSpec
+from cohesive.closures import kernel, quantities
+from cohesive.closures.fit import fit
+from cohesive.designs import Study
+
+C1_EXACT = math.sqrt(math.pi) * math.gamma(0.6) / (2**0.2 * 5**0.4 * math.gamma(2.1))
+DIMS = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
+
+
+def design(n=256, seed=0, ranges=None):
+    ranges = ranges or {"Pi1": [1e4, 1e7], "Pi2": [1e7, 1e13], "Pi3": [10, 1e4]}
+    st = Study.from_config("syn", {"seed": seed, "impulse": {"size": n, "ranges": ranges},
+                                   "restitution": {"size": n, "ranges": {"X": [0.005, 0.5], "Y": [1e-7, 1e-4]}}})
+    df = st.table()
+    df["status"] = 0
+    return df
+
+
+def test_c1_value():
+    assert abs(C1_EXACT - 1.15345) < 1e-5
+
+
+def test_power_recovers_exponents_exactly():
+    df = design()
+    df["J_c"] = 3.7 * df.Pi1**0.4 * df.Pi2**0.7 * df.Pi3**-0.2 * df.v0 * df.gamma * df.A**2
+    c, _ = fit(ClosureSpec.from_config("p", {"target": "J_c", "form": "power", "inputs": ["Pi1", "Pi2", "Pi3"],
+                                             "bootstrap": 10}), df)
+    p = dict(c.parameters)
+    np.testing.assert_allclose([p["C"], p["p_Pi1"], p["p_Pi2"], p["p_Pi3"]], [3.7, 0.4, 0.7, -0.2], rtol=1e-8)
+    assert c.metrics["max_rel"] < 1e-8 and c.metrics["n"] == 256
+
+
+def test_power_with_noise_within_stderr():
+    df = design(n=512, seed=4)
+    rng = np.random.default_rng(1)
+    df["J_c"] = (2.0 * df.Pi1**0.5 * df.Pi2**0.6 * df.Pi3**-0.3 * np.exp(0.02 * rng.standard_normal(len(df)))
+                 * df.v0 * df.gamma * df.A**2)
+    c, _ = fit(ClosureSpec.from_config("p", {"target": "J_c", "form": "power", "inputs": ["Pi1", "Pi2", "Pi3"],
+                                             "bootstrap": 50}), df)
+    p, se = dict(c.parameters), c.stderr
+    for k, true in (("p_Pi1", 0.5), ("p_Pi2", 0.6), ("p_Pi3", -0.3)):
+        assert abs(p[k] - true) < 4 * se[k], (k, p[k], se[k])
+        lo, hi = c.ci95[k]
+        assert lo < p[k] < hi and hi - lo < 10 * se[k]
+    assert 0.015 < c.metrics["rms_rel"] < 0.025 and 0.015 < c.metrics["cv_rms_rel"] < 0.03
+
+
+def test_exp_recovers_eq37_form():
+    df = design()
+    df["e_m"] = 0.9 * np.exp(-0.7 * df.X) * df.Y**-0.01
+    c, _ = fit(ClosureSpec.from_config("e", {"target": "e_m", "form": "exp", "inputs": ["X", "Y"],
+                                             "bootstrap": 5}), df)
+    np.testing.assert_allclose([v for _, v in c.parameters], [0.9, -0.7, -0.01], rtol=1e-7)
+    assert c.metadata["points"] == "restitution" and c.metrics["n"] == 256
+
+
+def test_poly_picks_true_degree_and_recovers_function():
+    df = design(n=400)
+    with np.errstate(divide="ignore"):  # g = 0 on the gamma = 0 rows, which the fit does not use
+        lg, lb = np.log(df.g), np.log(df.beta)
+    df["J_c"] = np.exp(0.3 + 0.9 * lg - 0.1 * lb + 0.05 * lg * lb - 0.02 * lb**2) * df.m_eff * df.v0
+    c, tab = fit(ClosureSpec.from_config("q", {"target": "J_c", "form": "poly", "scale": "momentum",
+                                               "inputs": ["g", "beta"], "degrees": [1, 2, 3],
+                                               "bootstrap": 5}), df)
+    assert c.metadata["degree"] >= 2 and c.metrics["max_rel"] < 1e-8
+    assert tab["used"].sum() == 400
+
+
+def test_series_recovers_c1_synthetic():
+    df = design()
+    k = df.kappa
+    df["e_m"] = 1 - C1_EXACT * k + 0.6 * C1_EXACT**2 * k**2
+    c, _ = fit(ClosureSpec.from_config("s", {"target": "e_m", "form": "series", "inputs": ["kappa"],
+                                             "bootstrap": 5}), df)
+    np.testing.assert_allclose(dict(c.parameters)["C1"], C1_EXACT, rtol=1e-9)
+
+
+def test_series_recovers_c1_from_integrator():
+    """C1 from the integrator's e_m at small kappa, within the stated uncertainty."""
+    integ = pytest.importorskip("cohesive.integrator")
+    st = Study.from_config("k", {"seed": 5, "restitution": {"size": 64, "ranges": {"X": [1e-4, 1e-2],
+                                                                                 "Y": [1e-7, 1e-5]}}})
+    df = st.table()
+    out = integ.collide_batch(*(df[k].to_numpy() for k in DIMS), partner=True)
+    for key in ("e_m", "status"):
+        df[key] = out[key]
+    assert df.kappa.max() < 0.05
+    c, _ = fit(ClosureSpec.from_config("s", {"target": "e_m", "form": "series", "inputs": ["kappa"],
+                                             "order": 3, "bootstrap": 50}), df)
+    c1, se = dict(c.parameters)["C1"], c.stderr["C1"]
+    lo, hi = c.ci95["C1"]
+    unc = max(3 * se, hi - lo)
+    assert abs(c1 - C1_EXACT) < unc, (c1, se, lo, hi)
+    assert unc < 0.02
+
+
+# ---------------------------------------------------------------- contract
+def closures_of_every_form():
+    df = design(n=128)
+    df["J_c"] = 3.0 * df.Pi1**0.4 * df.Pi2**0.7 * df.Pi3**-0.2 * df.v0 * df.gamma * df.A**2 * (1 + 0.1 * np.sin(df.Pi1))
+    df["e_m"] = 1 - C1_EXACT * df.kappa + 0.7 * df.kappa**2
+    df["v_stick"] = df.R_eff / df.A * (df.R_eff * df.E_eff / df.gamma) ** (-1 / 3) * (df.Pi2 ** -0.5)
+    specs = {"power": {"target": "J_c", "form": "power", "inputs": ["Pi1", "Pi2", "Pi3"]},
+             "poly": {"target": "J_c", "form": "poly", "scale": "momentum", "inputs": ["g", "beta"],
+                      "degrees": [2, 3]},
+             "exp": {"target": "e_m", "form": "exp", "inputs": ["X", "Y"]},
+             "series": {"target": "e_m", "form": "series", "inputs": ["kappa"], "order": 3},
+             "vstick": {"target": "v_stick", "form": "power", "inputs": ["Pi1Pi3", "Pi2"]}}
+    out = []
+    for name, s in specs.items():
+        c, _ = fit(ClosureSpec.from_config(name, {**s, "bootstrap": 3}), df, "syn")
+        out.append((c, df[df.design == c.metadata["points"]] if c.target != "v_stick" else df[df.design == "impulse"]))
+    return out
+
+
+@pytest.fixture(scope="module")
+def fitted():
+    return closures_of_every_form()
+
+
+def test_kernel_equals_predict(fitted):
+    for c, pts in fitted:
+        ia, fa = c.kernel_arrays()
+        assert ia.dtype == np.int64 and fa.dtype == np.float64
+        args = [pts[k].to_numpy() for k in DIMS]
+        pred = c.predict(*args, on_out_of_range="error")
+        ker = np.array([kernel.evaluate(ia, fa, *row) for row in zip(*args)])
+        np.testing.assert_allclose(ker, pred, rtol=1e-12, err_msg=c.name)
+        assert all(kernel.in_range(ia, fa, *row) for row in zip(*args))
+
+
+def test_predict_scalar_si_units(fitted):
+    c, pts = fitted[0]
+    r = pts.iloc[3]
+    v = c.predict(*(r[k] for k in DIMS))
+    assert isinstance(v, float)
+    # target/scale times the scale: J_c in kg m/s
+    x = c.input_matrix(*(r[k] for k in DIMS))
+    assert v == pytest.approx(c.dimensionless(x)[0] * r.v0 * r.gamma * r.A**2, rel=1e-12)
+
+
+def test_kernel_inputs_match_groups_and_scaling():
+    df = design(n=16)
+    for _, r in df[df.design == "impulse"].iterrows():
+        args = [r[k] for k in DIMS]
+        for name, code in quantities.INPUT_CODES.items():
+            assert kernel.input_value(code, *args) == pytest.approx(float(quantities.input_values(name, *args)),
+                                                                    rel=1e-13), name
+        assert kernel.input_value(5, *args) == pytest.approx(
+            scaling.adhesion_parameter(r.R_eff, r.m_eff, r.E_eff, r.gamma, r.v0), rel=1e-12)
+        assert kernel.input_value(6, *args) == pytest.approx(
+            scaling.damping_parameter(r.R_eff, r.m_eff, r.E_eff, r.A, r.v0), rel=1e-12)
+        for name, code in quantities.SCALE_CODES.items():
+            assert kernel.scale_value(code, *args) == pytest.approx(float(quantities.scale_values(name, *args)),
+                                                                    rel=1e-13), name
+
+
+def test_out_of_range_warn_error_ignore(fitted):
+    c, pts = fitted[0]
+    r = pts.iloc[0]
+    args = [r[k] for k in DIMS]
+    args[5] = r.v0 * 1e-3  # Pi1 x 1000: far outside the fitted range
+    with pytest.warns(ClosureRangeWarning, match="Pi1"):
+        c.predict(*args)
+    with pytest.raises(ClosureRangeError, match="outside its fitted range"):
+        c.predict(*args, on_out_of_range="error")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        v = c.predict(*args, on_out_of_range="ignore")
+    ia, fa = c.kernel_arrays()
+    assert not kernel.in_range(ia, fa, *args)
+    assert kernel.evaluate(ia, fa, *args) == pytest.approx(v, rel=1e-12)
+    with pytest.raises(ValueError, match="on_out_of_range"):
+        c.predict(*args, on_out_of_range="loud")
+
+
+def test_json_round_trip(fitted, tmp_path):
+    for c, _ in fitted:
+        p = tmp_path / f"{c.name}.json"
+        c.save(p)
+        d = Closure.load(p)
+        assert d == c and d.metrics == c.metrics and d.stderr == c.stderr
+        assert [n for n, _, _ in d.validity] == list(d.inputs)
+        assert not list(tmp_path.glob(".tmp-*"))
+
+
+def test_load_rejects_foreign_json(tmp_path):
+    p = tmp_path / "x.json"
+    p.write_text('{"schema": "other"}')
+    with pytest.raises(ValueError, match="schema"):
+        Closure.load(p)
+
+
+def test_stuck_points_excluded_from_j_fits():
+    df = design(n=64)
+    df["J_c"] = 2.0 * df.Pi1**0.5 * df.v0 * df.gamma * df.A**2
+    df.loc[:9, "status"] = 1
+    df.loc[:9, "J_c"] = np.inf
+    c, tab = fit(ClosureSpec.from_config("p", {"target": "J_c", "form": "power", "inputs": ["Pi1"],
+                                               "bootstrap": 0}), df)
+    assert c.metrics["n"] == 54 and not tab.loc[:9, "used"].any()
+    assert "not separated (status != 0)" in c.metadata["dropped"]

@@ -1,0 +1,135 @@
+"""End to end: config/test.yaml through Snakemake in temporary directories.
+
+Runs the workflow with --cores 2 and --cores 1 (identical tables), then
+deletes one chunk and checks that only that chunk (and what depends on it)
+is scheduled again; edits one closure and checks that only it is refitted.
+"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = ROOT / "config" / "test.yaml"
+OUTPUT_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max", "stuck", "status",
+               "n_steps", "n_eval")
+
+pytestmark = pytest.mark.slow
+
+
+def snakemake(workdir, *args, configfile=CONFIG):
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir),
+           "--configfile", str(configfile), *args]
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    return r.stdout + r.stderr
+
+
+def scheduled(dry_run_output):
+    """{rule: count} from the job-stats table of a dry run."""
+    jobs = {}
+    block = dry_run_output.split("Job stats:")[-1] if "Job stats:" in dry_run_output else ""
+    for line in block.splitlines():
+        m = re.match(r"^(\w+)\s+(\d+)\s*$", line.strip())
+        if m and m.group(1) != "total":
+            jobs[m.group(1)] = int(m.group(2))
+    return jobs
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    a = tmp_path_factory.mktemp("j2")
+    b = tmp_path_factory.mktemp("j1")
+    snakemake(a, "--cores", "2")
+    snakemake(b, "--cores", "1")
+    return a, b
+
+
+def test_tables(runs):
+    wd, _ = runs
+    cfg = yaml.safe_load(open(CONFIG))
+    pts = pd.read_parquet(wd / "results/tiny/points.parquet")
+    csv = pd.read_csv(wd / "results/tiny/points.csv")
+    n = cfg["studies"]["tiny"]["impulse"]["size"] + cfg["studies"]["tiny"]["restitution"]["size"]
+    assert len(pts) == len(csv) == n and list(pts["point"]) == list(range(n))
+    for col in OUTPUT_KEYS + ("Pi1", "Pi2", "Pi3", "X", "Y", "g", "beta", "R_eff", "m_eff", "E_eff", "gamma", "A",
+                              "v0", "design", "chunk", "ok", "J_eff"):
+        assert col in pts.columns, col
+    assert pts["ok"].all()
+    assert (pts.loc[pts.design == "restitution", "J_c"] == 0).all()
+    imp = pts[(pts.design == "impulse") & (pts.status == 0)]
+    assert (imp["J_c"] > 0).all() and ((imp["e"] > 0) & (imp["e"] <= imp["e_m"] + 1e-9)).all()
+
+    params = pd.read_csv(wd / "results/closures.csv")
+    assert list(params.columns[:7]) == ["study", "closure", "target", "form", "parameter", "value", "stderr"]
+    assert set(params["closure"]) == set(cfg["closures"])
+    c1 = params[(params.closure == "em_series") & (params.parameter == "C1")]["value"].item()
+    assert abs(c1 - 1.15345) < 0.05
+    met = pd.read_csv(wd / "results/closure_metrics.csv")
+    for col in ("study", "closure", "n", "r2", "rms_rel", "max_rel", "cv_rms_rel", "Pi1_min", "Pi1_max"):
+        assert col in met.columns, col
+    assert (met["n"] >= 3).all() and (met["rms_rel"] < 0.5).all() and (met["rms_rel"] <= met["max_rel"]).all()
+    paper = pd.read_csv(wd / "results/paper_comparison.csv")
+    assert {"eq34_reading_A", "eq34_reading_B", "eq37_printed", "jc_power"} <= set(paper["closure"])
+    assert paper["supported_eq34_reading"].isin(["A", "B"]).all()
+    for fig in ("fig3", "fig4", "fig5"):
+        assert (wd / f"results/figures/{fig}.png").stat().st_size > 10000
+        f = pd.read_csv(wd / f"results/figures/{fig}.csv")
+        assert set(f["A"]) == {1e-4, 1e-5} and f["gamma"].min() == 0.0 and f["gamma"].max() == 1.0
+    for c in cfg["closures"]:
+        assert (wd / f"results/figures/parity/tiny/{c}.png").exists()
+        assert (wd / f"results/closures/tiny/{c}.json").exists()
+    for d in ("logs", "benchmarks"):
+        assert any((wd / "results" / d).rglob("*"))
+    assert not list((wd / "results").rglob(".tmp-*"))
+
+
+def test_j1_equals_j2(runs):
+    a, b = runs
+    for t in ("tiny/points.parquet", "tiny/thresholds.parquet", "section6/grid.parquet"):
+        pd.testing.assert_frame_equal(pd.read_parquet(a / "results" / t), pd.read_parquet(b / "results" / t))
+    for t in ("closures.csv", "closure_metrics.csv", "paper_comparison.csv"):
+        pd.testing.assert_frame_equal(pd.read_csv(a / "results" / t), pd.read_csv(b / "results" / t))
+
+
+def test_resume_recomputes_only_the_missing_chunk(runs):
+    """As after an interruption before the combine step: one chunk and the combined table missing."""
+    wd, _ = runs
+    assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n")
+    chunks = sorted((wd / "results/tiny/chunks").glob("*.parquet"))
+    assert len(chunks) >= 3
+    before = {p.name: p.stat().st_mtime_ns for p in chunks}
+    chunks[1].unlink()
+    (wd / "results/tiny/points.parquet").unlink()
+    jobs = scheduled(snakemake(wd, "--cores", "2", "-n"))
+    assert jobs.get("simulate_chunk") == 1 and "design" not in jobs and "warm_numba" not in jobs, jobs
+    snakemake(wd, "--cores", "2")
+    after = {p.name: p.stat().st_mtime_ns for p in (wd / "results/tiny/chunks").glob("*.parquet")}
+    changed = [k for k in after if after[k] != before.get(k)]
+    assert changed == [chunks[1].name]
+
+
+def test_yaml_round_trip_is_not_an_edit(runs, tmp_path):
+    wd, _ = runs
+    p = tmp_path / "same.yaml"
+    p.write_text(yaml.safe_dump(yaml.safe_load(open(CONFIG))))  # sorts the keys
+    assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n", configfile=p)
+
+
+def test_editing_one_closure_refits_only_it(runs, tmp_path):
+    wd, _ = runs
+    cfg = yaml.safe_load(open(CONFIG))
+    cfg["closures"]["jc_power"]["bootstrap"] = 7
+    p = tmp_path / "edited.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    out = snakemake(wd, "--cores", "2", "-n", configfile=p)
+    jobs = scheduled(out)
+    assert jobs.get("fit_closure") == 1 and "simulate_chunk" not in jobs and "design" not in jobs, jobs
+    assert "closure=jc_power" in out
