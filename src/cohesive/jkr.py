@@ -184,25 +184,26 @@ def stable_branch_end_overlap(R_eff, E_eff, gamma):
 @njit(cache=True)
 def scaled_overlap(x, g):
     """delta/delta_H = x^4 - g x."""
-    return x**4 - g * x
+    x2 = x * x
+    return x2 * x2 - g * x
 
 
 @njit(cache=True)
 def scaled_overlap_slope(x, g):
     """d(delta/delta_H)/dx = 4 x^3 - g."""
-    return 4.0 * x**3 - g
+    return 4.0 * x * x * x - g
 
 
 @njit(cache=True)
 def scaled_adhesive_force(x, g):
     """F_adh/F_H = (3/2) g x^3."""
-    return 1.5 * g * x**3
+    return 1.5 * g * x * x * x
 
 
 @njit(cache=True)
 def scaled_elastic_force(x, g):
     """F_el/F_H = x^6 - (3/2) g x^3."""
-    x3 = x**3
+    x3 = x * x * x
     return x3 * (x3 - 1.5 * g)
 
 
@@ -210,7 +211,16 @@ def scaled_elastic_force(x, g):
 def scaled_elastic_force_slope(x, g, law):
     """d(F_el/F_H)/dx = 6 x^5 - (9/2) c g x^2, c = 1 (law 0) or 1/sqrt(2) (law 1)."""
     c = 1.0 if law == 0 else _SQRT_HALF
-    return x * x * (6.0 * x**3 - 4.5 * c * g)
+    x2 = x * x
+    return x2 * (6.0 * x2 * x - 4.5 * c * g)
+
+
+@njit(cache=True)
+def scaled_elastic_energy(x, g):
+    """Elastic potential int F_el d delta from x = 0, in F_H delta_H:
+    (2/5) x^10 - g x^7 + (3/8) g^2 x^4 (the antiderivative of F_el (4x^3 - g))."""
+    x3 = x * x * x
+    return x3 * x * (0.4 * x3 * x3 - g * x3 + 0.375 * g * g)
 
 
 @njit(cache=True)

@@ -1,0 +1,33 @@
+"""Soft-sphere collision integrator: JKR adhesion + viscoelastic damping.
+
+See :mod:`cohesive.integrator.kernels` for the formulation and
+:mod:`cohesive.integrator.api` for the Python entry points.
+"""
+from .api import (
+    DEFAULT_RTOL,
+    DEFAULT_STEPS_PER_HERTZ_TIME,
+    EXTRA_KEYS,
+    INPUT_KEYS,
+    OUTPUT_KEYS,
+    CollisionResult,
+    collide,
+    collide_batch,
+    status_message,
+)
+from .kernels import METHODS, STATUS_MESSAGES, collide_kernel, collide_scaled
+
+__all__ = [
+    "CollisionResult",
+    "collide",
+    "collide_batch",
+    "collide_kernel",
+    "collide_scaled",
+    "OUTPUT_KEYS",
+    "EXTRA_KEYS",
+    "INPUT_KEYS",
+    "METHODS",
+    "STATUS_MESSAGES",
+    "DEFAULT_RTOL",
+    "DEFAULT_STEPS_PER_HERTZ_TIME",
+    "status_message",
+]

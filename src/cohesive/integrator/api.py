@@ -1,0 +1,332 @@
+"""Python API of the soft-sphere collision integrator.
+
+:func:`collide` integrates one collision and returns a :class:`CollisionResult`
+(status, counts and message in the manner of ``scipy.integrate``);
+:func:`collide_batch` runs arrays of collisions in parallel (numba prange).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from numba import njit, prange
+
+from .. import jkr
+from ..validation import InputError, check_array, check_nonnegative, check_positive
+from . import kernels
+from .kernels import METHODS, STATUS_MESSAGES, STATUS_STUCK, collide_kernel
+
+#: default relative tolerance of the default method (see benchmarks/: gives
+#: <= 1e-8 relative error in J_c and e)
+DEFAULT_RTOL = 1e-10
+#: default RK4 steps per Hertz contact time for method "rk4"
+DEFAULT_STEPS_PER_HERTZ_TIME = 2000.0
+#: caps on step attempts per collision (reaching one returns status -1)
+DEFAULT_MAX_STEPS = {"default": 200_000, "rk4": 50_000_000, "paper": 50_000_000}
+
+#: keys of :func:`collide_batch` and of the CLI's JSON / CSV output
+OUTPUT_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max", "stuck", "status")
+#: further per-collision diagnostics returned by :func:`collide_batch`
+EXTRA_KEYS = ("n_steps", "n_eval", "J_el", "J_dis")
+INPUT_KEYS = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
+
+
+@dataclass(frozen=True)
+class CollisionResult:
+    """Outcome of one soft-sphere collision.
+
+    Attributes
+    ----------
+    J_c, J_c_comp, J_c_rec : float
+        Cohesive impulse of F_adh over the contact, and its compression and
+        recovery parts [kg m/s]; inf (total and recovery) for a stuck pair.
+    e : float
+        Restitution coefficient -delta_dot(t_end)/v0 [-]; 0 when stuck.
+    e_m : float
+        Restitution coefficient of the same collision with gamma = 0 [-]
+        (NaN when ``partner=False``).
+    t_col : float
+        Contact time [s]; inf when stuck.
+    a_max, delta_max : float
+        Maximum contact radius and overlap [m].
+    stuck : bool
+        The pair turned back inside the adhesive well.
+    status : int
+        0 separated, 1 stuck, -1 step cap reached, -2 non-finite state.
+    message : str
+        Human-readable status.
+    n_steps, n_eval : int
+        Step attempts and force evaluations (of this collision, not the
+        partner).
+    J_el, J_dis : float
+        Impulses of the elastic and dissipative forces [kg m/s];
+        m* v0 (1 + e) = J_el + J_dis.
+    """
+
+    J_c: float
+    J_c_comp: float
+    J_c_rec: float
+    e: float
+    e_m: float
+    t_col: float
+    a_max: float
+    delta_max: float
+    stuck: bool
+    status: int
+    message: str
+    n_steps: int
+    n_eval: int
+    J_el: float
+    J_dis: float
+
+    @property
+    def success(self) -> bool:
+        """True when the integration ended physically (separated or stuck)."""
+        return self.status >= 0
+
+    def as_dict(self) -> dict:
+        """The result as a plain dict (JSON-serialisable)."""
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+
+def _codes(method, dissipation, break_point):
+    try:
+        mc = METHODS[method]
+    except KeyError:
+        raise InputError(f"method = {method!r} is unknown; allowed: {sorted(METHODS)}") from None
+    try:
+        lc = jkr.dissipation_code(dissipation)
+        bc = jkr.break_code(break_point)
+    except ValueError as err:
+        raise InputError(str(err)) from None
+    return mc, lc, bc
+
+
+def _knobs(method, rtol, steps_per_hertz_time, max_steps):
+    rtol = DEFAULT_RTOL if rtol is None else check_positive("rtol", rtol)
+    if not rtol < 1e-2:
+        raise InputError(f"rtol = {rtol!r} is out of range; allowed: 0 < rtol < 1e-2")
+    n = DEFAULT_STEPS_PER_HERTZ_TIME if steps_per_hertz_time is None else check_positive(
+        "steps_per_hertz_time", steps_per_hertz_time
+    )
+    cap = DEFAULT_MAX_STEPS[method] if max_steps is None else int(check_positive("max_steps", max_steps))
+    return rtol, n, cap
+
+
+def validate_inputs(R_eff, m_eff, E_eff, gamma, A, v0):
+    """Check one set of collision inputs; raise :class:`InputError` naming the bad one."""
+    check_positive("R_eff", R_eff)
+    check_positive("m_eff", m_eff)
+    check_positive("E_eff", E_eff)
+    check_nonnegative("gamma", gamma)
+    check_nonnegative("A", A)
+    check_positive("v0", v0)
+
+
+def collide(
+    R_eff,
+    m_eff,
+    E_eff,
+    gamma,
+    A,
+    v0,
+    *,
+    method="default",
+    dissipation="consistent",
+    break_point="pull-off",
+    rtol=None,
+    steps_per_hertz_time=None,
+    max_steps=None,
+    partner=True,
+) -> CollisionResult:
+    """Integrate one normal collision of two adhesive viscoelastic spheres.
+
+    Parameters
+    ----------
+    R_eff : float
+        Effective radius R* [m].
+    m_eff : float
+        Effective mass m* [kg].
+    E_eff : float
+        Effective modulus E* [Pa].
+    gamma : float
+        Surface energy per surface [J/m^2] (work of adhesion 2 gamma).
+    A : float
+        Viscoelastic dissipation constant [s].
+    v0 : float
+        Normal approach speed [m/s], > 0.
+    method : {"default", "rk4", "paper"}
+        ``default``: adaptive DOP853 in the regularised variable (see
+        :mod:`cohesive.integrator.kernels`); ``rk4``: classical RK4 in time
+        with ``steps_per_hertz_time`` steps per t_H; ``paper``: RK4 at the
+        paper's dt = t_est/10^4 (the baseline).
+    dissipation : {"consistent", "paper"}
+        Dissipation law (SPEC section 3).
+    break_point : {"pull-off", "stable-branch-end"}
+        Where the contact breaks (SPEC section 2).
+    rtol : float, optional
+        Relative tolerance of the default method (default 1e-10).
+    steps_per_hertz_time : float, optional
+        Steps per Hertz time for ``rk4`` (default 2000).
+    max_steps : int, optional
+        Cap on step attempts; reaching it gives status -1.
+    partner : bool
+        Also integrate the gamma = 0 partner for ``e_m``.
+
+    Returns
+    -------
+    CollisionResult
+    """
+    validate_inputs(R_eff, m_eff, E_eff, gamma, A, v0)
+    mc, lc, bc = _codes(method, dissipation, break_point)
+    rtol, n, cap = _knobs(method, rtol, steps_per_hertz_time, max_steps)
+    out = collide_kernel(
+        float(R_eff), float(m_eff), float(E_eff), float(gamma), float(A), float(v0), mc, lc, bc, rtol, n, cap
+    )
+    J, Jc, Jr, e, t, am, dm, stuck, st, ns, ne, Jel, Jdis = out
+    e_m = math.nan
+    if partner:
+        e_m = collide_kernel(
+            float(R_eff), float(m_eff), float(E_eff), 0.0, float(A), float(v0), mc, lc, bc, rtol, n, cap
+        )[3]
+    return CollisionResult(
+        J_c=J,
+        J_c_comp=Jc,
+        J_c_rec=Jr,
+        e=e,
+        e_m=e_m,
+        t_col=t,
+        a_max=am,
+        delta_max=dm,
+        stuck=bool(stuck),
+        status=int(st),
+        message=STATUS_MESSAGES[int(st)],
+        n_steps=int(ns),
+        n_eval=int(ne),
+        J_el=Jel,
+        J_dis=Jdis,
+    )
+
+
+@njit(parallel=True, cache=True)
+def _batch_kernel(R, m, E, gamma, A, v0, method, law, brk, rtol, nsteps, cap, partner, out):
+    for i in prange(R.shape[0]):
+        r = collide_kernel(R[i], m[i], E[i], gamma[i], A[i], v0[i], method, law, brk, rtol, nsteps, cap)
+        out[i, 0] = r[0]
+        out[i, 1] = r[1]
+        out[i, 2] = r[2]
+        out[i, 3] = r[3]
+        out[i, 5] = r[4]
+        out[i, 6] = r[5]
+        out[i, 7] = r[6]
+        out[i, 8] = r[7]
+        out[i, 9] = r[8]
+        out[i, 10] = r[9]
+        out[i, 11] = r[10]
+        out[i, 12] = r[11]
+        out[i, 13] = r[12]
+        if partner:
+            if gamma[i] == 0.0:
+                out[i, 4] = r[3]
+            else:
+                out[i, 4] = collide_kernel(R[i], m[i], E[i], 0.0, A[i], v0[i], method, law, brk, rtol, nsteps, cap)[3]
+        else:
+            out[i, 4] = np.nan
+
+
+_BATCH_COLUMNS = (
+    "J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max",
+    "stuck", "status", "n_steps", "n_eval", "J_el", "J_dis",
+)  # fmt: skip
+
+
+def collide_batch(
+    R_eff,
+    m_eff,
+    E_eff,
+    gamma,
+    A,
+    v0,
+    *,
+    method="default",
+    dissipation="consistent",
+    break_point="pull-off",
+    rtol=None,
+    steps_per_hertz_time=None,
+    max_steps=None,
+    partner=True,
+    threads=None,
+    progress=False,
+    chunk=4096,
+) -> dict:
+    """Integrate many collisions in parallel.
+
+    Parameters
+    ----------
+    R_eff, m_eff, E_eff, gamma, A, v0 : array_like
+        Inputs as in :func:`collide` (broadcast to a common 1-D shape).
+    method, dissipation, break_point, rtol, steps_per_hertz_time, max_steps, partner
+        As in :func:`collide`.
+    threads : int, optional
+        numba thread count for this call.
+    progress : bool
+        Show a tqdm progress bar (only when stderr is a terminal).
+    chunk : int
+        Rows per parallel block (progress granularity).
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        Keys :data:`OUTPUT_KEYS` + :data:`EXTRA_KEYS`; ``stuck`` is bool,
+        ``status``, ``n_steps``, ``n_eval`` are int.
+    """
+    arrays = np.broadcast_arrays(*(np.atleast_1d(np.asarray(q, dtype=float)) for q in (R_eff, m_eff, E_eff, gamma, A, v0)))
+    R, m, E, g, Ad, v = (np.ascontiguousarray(a.ravel()) for a in arrays)
+    for name, arr, kind in zip(INPUT_KEYS, (R, m, E, g, Ad, v), ("positive", "positive", "positive", "nonnegative", "nonnegative", "positive")):
+        check_array(name, arr, kind)
+    mc, lc, bc = _codes(method, dissipation, break_point)
+    rtol, n, cap = _knobs(method, rtol, steps_per_hertz_time, max_steps)
+    out = np.empty((R.shape[0], len(_BATCH_COLUMNS)))
+    old = numba.get_num_threads()
+    if threads is not None:
+        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+    try:
+        starts = range(0, R.shape[0], max(1, int(chunk)))
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=R.shape[0], unit="collision", disable=None)
+        for s in starts:
+            sl = slice(s, s + chunk)
+            _batch_kernel(R[sl], m[sl], E[sl], g[sl], Ad[sl], v[sl], mc, lc, bc, rtol, n, cap, bool(partner), out[sl])
+            if progress:
+                bar.update(out[sl].shape[0])
+        if progress:
+            bar.close()
+    finally:
+        numba.set_num_threads(old)
+    res = {k: out[:, j].copy() for j, k in enumerate(_BATCH_COLUMNS)}
+    res["stuck"] = res["stuck"].astype(bool)
+    for k in ("status", "n_steps", "n_eval"):
+        res[k] = res[k].astype(np.int64)
+    return res
+
+
+def status_message(status: int) -> str:
+    """Text of a status code."""
+    return STATUS_MESSAGES.get(int(status), f"unknown status {status}")
+
+
+__all__ = [
+    "CollisionResult",
+    "collide",
+    "collide_batch",
+    "OUTPUT_KEYS",
+    "EXTRA_KEYS",
+    "INPUT_KEYS",
+    "STATUS_STUCK",
+    "status_message",
+    "kernels",
+]
