@@ -443,6 +443,22 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
                 status = STATUS_SEPARATED
                 break
             if ynew[1] > 0.0:
+                # w changed sign inside the step.  Near the sticking
+                # threshold the trajectory of the (smooth, polynomial) field
+                # can dip below x_b and come back within one step: find the
+                # turning point and look at x there before calling it stuck.
+                h_w, nit = _locate(method, y, f0, h, 1, 0.0, g, beta, law, K, ynew, fnew, rtol)
+                n_eval += per_step * nit
+                n_steps += nit
+                if ynew[0] <= target_end:
+                    h_ev, nit = _locate(method, y, f0, h_w, 0, target_end, g, beta, law, K, ynew, fnew, rtol)
+                    n_eval += per_step * nit
+                    n_steps += nit
+                    for i in range(n):
+                        y[i] = ynew[i]
+                    y[0] = target_end
+                    status = STATUS_SEPARATED
+                    break
                 for i in range(n):
                     y[i] = ynew[i]
                 status = STATUS_STUCK

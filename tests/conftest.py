@@ -1,0 +1,10 @@
+"""Shared fixtures: the paper's ice particles (SPEC section 8)."""
+import pytest
+
+from cohesive.properties import identical_pair
+
+
+@pytest.fixture(scope="session")
+def ice_pair():
+    """Two ice spheres r = 5 mm, rho = 1000 kg/m^3, E = 7 GPa, nu = 0.25."""
+    return identical_pair(0.005, 1000.0, 7.0e9, 0.25)
