@@ -105,3 +105,8 @@ def test_unknown_option_names():
         jkr.dissipation_code("viscous")
     with pytest.raises(ValueError, match="break"):
         jkr.break_code("never")
+
+
+def test_contact_radius_hertz_limit():
+    assert jkr.contact_radius(1e-6, R, E, 0.0) == pytest.approx(math.sqrt(R * 1e-6), rel=1e-15)
+    assert math.isnan(jkr.contact_radius(-1e-9, R, E, 0.0))

@@ -86,8 +86,8 @@ def contact_radius(delta, R_eff, E_eff, gamma):
     NaN below the end of the stable branch, where no contact exists.
     """
     c = math.sqrt(4.0 * math.pi * gamma / E_eff)
-    if c == 0.0:
-        return R_eff * delta if delta > 0.0 else (0.0 if delta == 0.0 else math.nan)
+    if c == 0.0:  # Hertz: a = sqrt(R* delta)
+        return math.sqrt(R_eff * delta) if delta > 0.0 else (0.0 if delta == 0.0 else math.nan)
     # x_c = c R*^(1/3)... largest root bound: (|delta| R*)^(1/4) + (c R*)^(1/3)
     xs = (c * R_eff) ** (1.0 / 3.0)
     x = xs + (abs(delta) * R_eff) ** 0.25 if delta > 0.0 else xs
