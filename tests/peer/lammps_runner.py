@@ -33,6 +33,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -320,34 +321,61 @@ def _analyse(data, dt, v0, gamma, A, R, m, Es, delta_c, t_start, r, rho):
     )
 
 
+#: outputs that run_pair averages and error-estimates
+PEER_OUTPUTS = ("e", "t_col", "delta_max", "J_c")
+
+
 @dataclass(frozen=True)
 class PeerEstimate:
     """LAMMPS result at dt/2 with its time-step error estimated from dt.
 
+    Every run is repeated at several contact-start phases (where in a step
+    contact begins): the force jumps at contact start and break make a
+    single run's error first order in dt and dependent on that phase.
+
     Attributes
     ----------
-    fine, coarse : LammpsCollision
-        Runs at dt/2 and dt.
+    value : dict
+        Phase mean of the dt/2 runs, per output in :data:`PEER_OUTPUTS`.
+    coarse : dict
+        Phase mean of the dt runs.
+    spread : dict
+        Half the range over phases of the dt/2 runs: the size of the
+        first-order event error of one run.
     error : dict
-        |fine - coarse| per output ('e', 't_col', 'delta_max', 'J_c'): the
-        error estimate of the fine run for a first-order quantity (and an
-        overestimate by 3x for a second-order one) [units of the output].
+        Error estimate of ``value``: max(|value - coarse|, spread).  For a
+        first-order error |value - coarse| is the error of ``value`` itself
+        (an overestimate 3x if the error is second order); the phase mean
+        is closer to the limit than one run, so ``spread`` bounds it too.
+    fine_runs, coarse_runs : tuple of LammpsCollision
+        The individual runs.
+    dt : float
+        The fine time step [s].
     """
 
-    fine: LammpsCollision
-    coarse: LammpsCollision
+    value: dict
+    coarse: dict
+    spread: dict
     error: dict
+    fine_runs: tuple
+    coarse_runs: tuple
+    dt: float
 
 
-def run_pair(r, rho, E, nu, gamma, A, v0, *, steps_per_hertz_time=2000, **kwargs):
-    """Run at dt = t_H/steps_per_hertz_time and dt/2; estimate the dt error.
+def run_pair(r, rho, E, nu, gamma, A, v0, *, steps_per_hertz_time=8000, phases=(0.0, 0.25, 0.5, 0.75),
+             workers=4, **kwargs):
+    """Run at dt = t_H/steps_per_hertz_time and dt/2, each at several phases.
 
     Parameters
     ----------
     r, rho, E, nu, gamma, A, v0 : float
         As in :func:`run_collision` ([m], [kg/m^3], [Pa], [-], [J/m^2], [s], [m/s]).
     steps_per_hertz_time : float
-        Coarse resolution; the fine run uses twice as many steps.
+        Coarse resolution; the fine runs use twice as many steps.
+    phases : sequence of float
+        Contact-start phases in [0, 1) (see :func:`run_collision`).
+    workers : int
+        LAMMPS processes run at once (their start-up is mostly idle time).
     **kwargs
         Passed to :func:`run_collision`.
 
@@ -355,7 +383,22 @@ def run_pair(r, rho, E, nu, gamma, A, v0, *, steps_per_hertz_time=2000, **kwargs
     -------
     PeerEstimate
     """
-    coarse = run_collision(r, rho, E, nu, gamma, A, v0, steps_per_hertz_time=steps_per_hertz_time, **kwargs)
-    fine = run_collision(r, rho, E, nu, gamma, A, v0, steps_per_hertz_time=2 * steps_per_hertz_time, **kwargs)
-    err = {k: abs(getattr(fine, k) - getattr(coarse, k)) for k in ("e", "t_col", "delta_max", "J_c")}
-    return PeerEstimate(fine=fine, coarse=coarse, error=err)
+    jobs = [(n, ph) for n in (steps_per_hertz_time, 2 * steps_per_hertz_time) for ph in phases]
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        runs = list(pool.map(
+            lambda job: run_collision(r, rho, E, nu, gamma, A, v0, steps_per_hertz_time=job[0],
+                                      phase=job[1], **kwargs), jobs))
+    k = len(phases)
+    coarse_runs, fine_runs = tuple(runs[:k]), tuple(runs[k:])
+    if not all(x.separated for x in runs):
+        raise RuntimeError("a LAMMPS run did not separate (stuck or step cap): no peer value")
+    value, coarse, spread, error = {}, {}, {}, {}
+    for key in PEER_OUTPUTS:
+        f = np.array([getattr(x, key) for x in fine_runs])
+        c = np.array([getattr(x, key) for x in coarse_runs])
+        value[key] = float(f.mean())
+        coarse[key] = float(c.mean())
+        spread[key] = float(0.5 * np.ptp(f))
+        error[key] = max(abs(value[key] - coarse[key]), spread[key])
+    return PeerEstimate(value=value, coarse=coarse, spread=spread, error=error,
+                        fine_runs=fine_runs, coarse_runs=coarse_runs, dt=fine_runs[0].dt)
