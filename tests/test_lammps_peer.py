@@ -95,6 +95,7 @@ def assert_close(name, key, got, want, err, floor):
 # --------------------------------------------------------------------------
 # the harness itself
 # --------------------------------------------------------------------------
+@pytest.mark.lammps
 def test_build_has_the_styles_used():
     """pair_style granular and fix nve/sphere are in this LAMMPS build."""
     needs_lammps()
@@ -104,6 +105,7 @@ def test_build_has_the_styles_used():
     assert "nve/sphere" in styles
 
 
+@pytest.mark.lammps
 @pytest.mark.parametrize("name", list(CASES))
 def test_lammps_forces_follow_our_laws(name):
     """Every force LAMMPS applied is F_el + 2 A E* a d(delta)/dt of our parameters.
@@ -122,6 +124,7 @@ def test_lammps_forces_follow_our_laws(name):
         assert run.mass == pytest.approx(4.0 / 3.0 * math.pi * ICE["rho"] * ICE["r"] ** 3, rel=1e-14)
 
 
+@pytest.mark.lammps
 def test_hertz_limit():
     """gamma = 0, A = 0: e = 1, t_col = t_H, delta_max = delta_H (second-order LAMMPS error)."""
     pe = peer("hertz")
@@ -159,6 +162,7 @@ def test_exact_reference_limits():
     assert stuck.e == 0.0 and math.isinf(stuck.t_col)
 
 
+@pytest.mark.lammps
 @pytest.mark.parametrize("name", ADHESIVE)
 def test_adhesive_undamped_vs_exact(name):
     """gamma > 0, A = 0: LAMMPS jkr vs the exact collision (e = sqrt(1 - v_c^2/v0^2) etc.)."""
@@ -187,6 +191,7 @@ def collide(name):
     return res
 
 
+@pytest.mark.lammps
 @pytest.mark.parametrize("name", DAMPED)
 def test_damped_hertz_vs_integrator(name):
     """(a) gamma = 0, viscoelastic damping: e, t_col, delta_max agree within LAMMPS's dt error."""
@@ -200,6 +205,7 @@ def test_damped_hertz_vs_integrator(name):
     assert K_TOL * pe.error["e"] < 1e-3 * (1.0 - ours.e)
 
 
+@pytest.mark.lammps
 @pytest.mark.parametrize("name", ADHESIVE)
 def test_adhesive_undamped_vs_integrator(name):
     """(b) gamma = 0.37 J/m^2, no damping: e, t_col, delta_max, J_c within LAMMPS's dt error."""

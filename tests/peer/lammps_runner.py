@@ -232,15 +232,17 @@ def run_collision(r, rho, E, nu, gamma, A, v0, *, steps_per_hertz_time=2000, pha
     }
 
     def _run(workdir: Path):
-        cmd = [exe, "-in", str(TEMPLATE), "-log", "none", "-screen", "none", "-nocite"]
+        cmd = [exe, "-in", str(TEMPLATE), "-log", "none", "-screen", "screen.txt", "-nocite"]
         for k, v in variables.items():
             cmd += ["-var", k, str(v) if isinstance(v, int) else _fmt(v)]
         cmd += ["-var", "normal", normal, "-var", "out", "record.txt"]
-        # -screen none: errors still go to stderr; log.lammps not written
-        proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout)
         (workdir / "cmd.txt").write_text(" ".join(cmd) + "\n")
-        if proc.returncode != 0 or not (workdir / "record.txt").exists():
-            raise RuntimeError(f"LAMMPS failed (rc {proc.returncode}):\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}")
+        proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout)
+        screen = workdir / "screen.txt"
+        screen = screen.read_text(errors="replace") if screen.exists() else ""
+        if proc.returncode != 0 or "DONE" not in screen or not (workdir / "record.txt").exists():
+            raise RuntimeError(f"LAMMPS failed (rc {proc.returncode}): {' '.join(cmd)}\n"
+                               f"{screen[-3000:]}\n{proc.stdout[-1000:]}\n{proc.stderr[-1000:]}")
         return np.loadtxt(workdir / "record.txt", comments="#", ndmin=2)
 
     if keep_dir is not None:
