@@ -43,7 +43,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent / "peer"))
 import jkr_exact  # noqa: E402
 import lammps_runner  # noqa: E402
 
-from cohesive import hertz, jkr  # noqa: E402
+from cohesive import hertz, integrator, jkr  # noqa: E402
 
 LMP = lammps_runner.find_lammps()
 
@@ -183,7 +183,6 @@ def test_adhesive_undamped_vs_exact(name):
 # --------------------------------------------------------------------------
 def collide(name):
     """Our integrator on case ``name`` (default options)."""
-    integrator = pytest.importorskip("cohesive.integrator")
     R, m, E = pair()
     gamma, A, v0 = CASES[name]
     res = integrator.collide(R, m, E, gamma, A, v0)
@@ -201,6 +200,14 @@ def test_damped_hertz_vs_integrator(name):
         want = getattr(ours, key)
         assert_close(name, key, pe.value[key], want, pe.error[key], 1e-9 * abs(want))
     assert ours.J_c == 0.0
+    # The damped error is first order with a clean constant (the half-step
+    # velocity lag), so Richardson extrapolation 2 L(dt/2) - L(dt) removes
+    # it: what remains must be far below the raw dt error.
+    for key in ("e", "t_col", "delta_max"):
+        want = getattr(ours, key)
+        extrapolated = 2.0 * pe.value[key] - pe.coarse[key]
+        assert abs(extrapolated - want) <= 0.3 * pe.error[key] + 1e-9 * abs(want), (
+            f"{name} {key}: extrapolated LAMMPS {extrapolated!r} vs ours {want!r}, dt error {pe.error[key]:.3e}")
     # the tolerance resolves the viscoelastic loss 1 - e to better than 1e-3
     assert K_TOL * pe.error["e"] < 1e-3 * (1.0 - ours.e)
 
