@@ -24,7 +24,10 @@ pull-off overlap a^2/R* - 2 sqrt(pi gamma a/E*) at a = (9 pi gamma R*^2/
 (4 E*))^(1/3), i.e. SPEC section 2's delta_c.  The touch flag is
 evaluated at the force calls, so both events are resolved only to the
 step: the outcome has a first-order time-step error, which
-:func:`run_pair` estimates by repeating the run at dt/2.
+:func:`run_pair` estimates by repeating the run at dt/2 and at several
+contact-start phases.  With damping there is a second first-order error:
+velocity Verlet evaluates the velocity-dependent force with the half-step
+velocity (x_n - x_(n-1))/dt.
 """
 from __future__ import annotations
 
@@ -40,7 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from cohesive import hertz, jkr
-from cohesive.properties import identical_pair, sphere_mass
+from cohesive.properties import identical_pair
 
 #: the input template
 TEMPLATE = Path(__file__).resolve().parent / "lammps" / "two_sphere.in"
@@ -215,7 +218,7 @@ def run_collision(r, rho, E, nu, gamma, A, v0, *, steps_per_hertz_time=2000, pha
     dt = t_H / steps_per_hertz_time
     # start about 0.05 delta_H apart: the approach is force-free, so this
     # only costs a few steps and fixes the (exact) contact start time
-    # gap/v0, which falls `phase` of a step before a force call
+    # gap/v0 = (n_gap + phase) dt, a fraction `phase` into a step
     if not 0.0 <= phase < 1.0:
         raise ValueError(f"phase = {phase!r} must be in [0, 1)")
     n_gap = int(math.ceil(0.05 * d_H / (v0 * dt)))
@@ -243,20 +246,21 @@ def run_collision(r, rho, E, nu, gamma, A, v0, *, steps_per_hertz_time=2000, pha
         if proc.returncode != 0 or "DONE" not in screen or not (workdir / "record.txt").exists():
             raise RuntimeError(f"LAMMPS failed (rc {proc.returncode}): {' '.join(cmd)}\n"
                                f"{screen[-3000:]}\n{proc.stdout[-1000:]}\n{proc.stderr[-1000:]}")
-        return np.loadtxt(workdir / "record.txt", comments="#", ndmin=2)
+        masses = [line.split()[1] for line in screen.splitlines() if line.startswith("MASS ")]
+        return np.loadtxt(workdir / "record.txt", comments="#", ndmin=2), float(masses[-1])
 
     if keep_dir is not None:
         wd = Path(keep_dir)
         wd.mkdir(parents=True, exist_ok=True)
-        data = _run(wd)
+        data, mass = _run(wd)
     else:
         with tempfile.TemporaryDirectory(prefix="lmp_peer_") as tmp:
-            data = _run(Path(tmp))
+            data, mass = _run(Path(tmp))
 
-    return _analyse(data, dt, v0, gamma, A, R, m, Es, delta_c, t_start, r, rho)
+    return _analyse(data, dt, v0, gamma, A, R, Es, delta_c, t_start, mass)
 
 
-def _analyse(data, dt, v0, gamma, A, R, m, Es, delta_c, t_start, r, rho):
+def _analyse(data, dt, v0, gamma, A, R, Es, delta_c, t_start, mass):
     """Turn the per-step record (step, delta, d delta/dt, F_n) into a LammpsCollision."""
     step = data[:, 0]
     delta = data[:, 1]
@@ -319,7 +323,7 @@ def _analyse(data, dt, v0, gamma, A, R, m, Es, delta_c, t_start, r, rho):
     return LammpsCollision(
         e=float(e), t_col=float(t_col), delta_max=float(d_max), J_c=J_c, impulse=impulse,
         max_force_mismatch=mismatch, separated=bool(separated), dt=dt, n_steps=int(step[-1]),
-        mass=sphere_mass(r, rho),
+        mass=mass,
     )
 
 
