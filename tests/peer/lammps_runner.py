@@ -301,12 +301,7 @@ def _analyse(data, dt, v0, gamma, A, R, Es, delta_c, t_start, mass):
         if den < 0.0:
             d_max = y1 - 0.125 * (y2 - y0) ** 2 / den
     # reconstructed forces over the contact steps
-    if gamma > 0.0:
-        a = np.array([jkr.contact_radius(d, R, Es, gamma) for d in delta[idx]])
-    else:
-        # Hertz: a = sqrt(R* delta).  (jkr.contact_radius returns R* delta
-        # here, i.e. a^2 -- a bug in its gamma = 0 branch.)
-        a = np.sqrt(R * np.maximum(delta[idx], 0.0))
+    a = np.array([jkr.contact_radius(d, R, Es, gamma) if (gamma > 0.0 or d > 0.0) else 0.0 for d in delta[idx]])
     f_adh = np.sqrt(16.0 * math.pi * gamma * Es * a**3)
     f_el = 4.0 * Es * a**3 / (3.0 * R) - f_adh
     # LAMMPS's velocity Verlet evaluates the force at step n with the

@@ -1,0 +1,127 @@
+"""``cohesive collide``: single collisions, JSON, batches, and errors."""
+import json
+import math
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+
+from cohesive.cli import main
+from cohesive.integrator import collide
+from cohesive.properties import identical_pair
+
+KEYS = {"J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max", "stuck", "status"}
+
+
+def run(capsys, *args):
+    rc = main(list(args))
+    out = capsys.readouterr()
+    return rc, out.out, out.err
+
+
+def test_json_from_effective_properties(capsys):
+    rc, out, _ = run(capsys, "collide", "--R-eff", "0.0025", "--m-eff", "2.6e-4", "--E-eff", "3.7e9",
+                     "--gamma", "0.37", "--A", "1e-6", "--v0", "0.1", "--json")
+    assert rc == 0
+    obj = json.loads(out)
+    assert KEYS <= set(obj)
+    r = collide(0.0025, 2.6e-4, 3.7e9, 0.37, 1e-6, 0.1)
+    assert obj["J_c"] == r.J_c and obj["e"] == r.e and obj["stuck"] is False and obj["status"] == 0
+
+
+def test_particle_flags_equal_effective(capsys):
+    p = identical_pair(0.005, 1000, 7e9, 0.25)
+    _, out, _ = run(capsys, "collide", "--r1", "0.005", "--rho", "1000", "--E", "7e9", "--nu", "0.25",
+                    "--gamma", "0.37", "--A", "1e-6", "--v0", "0.1", "--json")
+    assert json.loads(out)["e"] == collide(p.R_eff, p.m_eff, p.E_eff, 0.37, 1e-6, 0.1).e
+
+
+def test_wall_flag(capsys):
+    rc, out, _ = run(capsys, "collide", "--r1", "0.005", "--wall", "--rho", "1000", "--E", "7e9", "--nu", "0.25",
+                     "--gamma", "0.37", "--A", "1e-6", "--v0", "0.1", "--json")
+    assert rc == 0 and json.loads(out)["status"] == 0
+
+
+def test_stuck_json_is_strict(capsys):
+    rc, out, _ = run(capsys, "collide", "--R-eff", "0.0025", "--m-eff", "2.6e-4", "--E-eff", "3.7e9",
+                     "--gamma", "0.37", "--A", "0", "--v0", "1e-4", "--json")
+    obj = json.loads(out)  # strict JSON: no bare Infinity
+    assert obj["stuck"] is True and obj["J_c"] == "inf" and obj["status"] == 1
+
+
+def test_text_output(capsys):
+    rc, out, _ = run(capsys, "collide", "--R-eff", "0.0025", "--m-eff", "2.6e-4", "--E-eff", "3.7e9",
+                     "--gamma", "0.37", "--A", "1e-6", "--v0", "0.1")
+    assert rc == 0 and "J_c" in out and "[kg m/s]" in out and "status" in out
+
+
+@pytest.mark.parametrize(
+    "args, msg",
+    [
+        (["--R-eff", "0", "--m-eff", "1", "--E-eff", "1", "--gamma", "0", "--A", "0", "--v0", "1"], "R_eff"),
+        (["--R-eff", "1", "--m-eff", "1", "--E-eff", "1", "--gamma", "-1", "--A", "0", "--v0", "1"], "gamma"),
+        (["--R-eff", "1", "--m-eff", "1", "--gamma", "0", "--A", "0", "--v0", "1"], "--E-eff"),
+        (["--r1", "0.01", "--rho", "1", "--E", "1e9", "--nu", "0.5", "--gamma", "0", "--A", "0", "--v0", "1"], "poisson"),
+        (["--r1", "0.01", "--rho", "1", "--E", "1e9", "--nu", "0.2", "--gamma", "0", "--A", "0"], "--v0"),
+        (["--R-eff", "1", "--m-eff", "1", "--E-eff", "1", "--r1", "1", "--gamma", "0", "--A", "0", "--v0", "1"], "not both"),
+    ],
+)
+def test_bad_arguments(capsys, args, msg):
+    rc, _, err = run(capsys, "collide", *args)
+    assert rc == 2 and msg in err
+
+
+def _write(tmp_path, text):
+    p = tmp_path / "in.csv"
+    p.write_text(text)
+    return p
+
+
+def test_batch_roundtrip_carries_columns(tmp_path, capsys):
+    inp = _write(tmp_path, "label,R_eff,m_eff,E_eff,gamma,A,v0\n"
+                           "a,0.0025,2.6e-4,3.7e9,0.37,1e-6,0.1\n"
+                           "b,0.0025,2.6e-4,3.7e9,0.37,0,1e-4\n"
+                           "c,0.0025,2.6e-4,3.7e9,0,1e-6,0.1\n")
+    out = tmp_path / "out.csv"
+    rc, _, err = run(capsys, "collide", "--from", str(inp), "--out", str(out))
+    assert rc == 0 and "3 collisions" in err
+    df = pd.read_csv(out, keep_default_na=False, dtype=str)
+    assert list(df["label"]) == ["a", "b", "c"]
+    assert KEYS <= set(df.columns)
+    assert list(df["stuck"]) == ["false", "true", "false"]
+    assert df["J_c"][1] == "inf"
+    assert float(df["e"][0]) == collide(0.0025, 2.6e-4, 3.7e9, 0.37, 1e-6, 0.1).e
+    assert not list(tmp_path.glob(".tmp-*"))
+
+
+@pytest.mark.parametrize(
+    "text, msg",
+    [
+        ("R_eff,m_eff,E_eff,gamma,A\n1,1,1,1,1\n", "missing column(s) v0"),
+        ("R_eff,m_eff,E_eff,gamma,A,v0\n1,1,1,1,1,1\n1,1,x,1,1,1\n", "row 3, column E_eff"),
+        ("R_eff,m_eff,E_eff,gamma,A,v0\n1,1,1,-1,1,1\n", "row 2, column gamma"),
+        ("R_eff,m_eff,E_eff,gamma,A,v0\n1,1,1,1,1,\n", "row 2, column v0"),
+        ("R_eff,m_eff,E_eff,gamma,A,v0\n1,1,1,1,1,nan\n", "row 2, column v0"),
+        ("R_eff,m_eff,E_eff,gamma,A,v0\n1,1,1,1,1,1,7\n", "cannot be read as CSV"),
+    ],
+)
+def test_batch_bad_csv(tmp_path, capsys, text, msg):
+    inp = _write(tmp_path, text)
+    out = tmp_path / "out.csv"
+    rc, _, err = run(capsys, "collide", "--from", str(inp), "--out", str(out))
+    assert rc == 2 and msg in err
+    assert not out.exists()
+
+
+def test_batch_needs_out(tmp_path, capsys):
+    inp = _write(tmp_path, "R_eff,m_eff,E_eff,gamma,A,v0\n1,1,1,1,1,1\n")
+    rc, _, err = run(capsys, "collide", "--from", str(inp))
+    assert rc == 2 and "--out" in err
+
+
+def test_console_script_installed():
+    r = subprocess.run([sys.executable, "-m", "cohesive.cli", "collide", "--R-eff", "0.0025", "--m-eff", "2.6e-4",
+                        "--E-eff", "3.7e9", "--gamma", "0", "--A", "0", "--v0", "0.1", "--json"],
+                       capture_output=True, text=True, check=True)
+    assert math.isclose(json.loads(r.stdout)["e"], 1.0, abs_tol=1e-9)
