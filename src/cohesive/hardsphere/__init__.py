@@ -1,0 +1,32 @@
+"""Extended hard-sphere collision model (Kosinski & Hoffmann 2011, SPEC 7).
+
+Operators (each a numba kernel plus a validating Python wrapper):
+
+pair         :func:`collide_pair` / ``collide_pair_kernel`` - two spheres
+wall         :func:`collide_wall` / ``collide_wall_kernel`` - sphere and flat wall
+agglomerate  :func:`agglomerate`, :func:`merge` / ``agglomerate_kernel``,
+             ``merge_kernel`` - the rigid pair and the merged sphere
+contact      Coulomb tangential impulse, friction-load and regime codes
+
+The derivation is in docs/hardsphere.md.
+"""
+from .agglomerate import agglomerate, agglomerate_kernel, merge, merge_kernel
+from .contact import AGGLOMERATED, FRICTION_LOADS, REBOUND_SLIDE, REBOUND_STICK, friction_load_code
+from .pair import collide_pair, collide_pair_kernel
+from .wall import collide_wall, collide_wall_kernel
+
+__all__ = [
+    "AGGLOMERATED",
+    "FRICTION_LOADS",
+    "REBOUND_SLIDE",
+    "REBOUND_STICK",
+    "agglomerate",
+    "agglomerate_kernel",
+    "collide_pair",
+    "collide_pair_kernel",
+    "collide_wall",
+    "collide_wall_kernel",
+    "friction_load_code",
+    "merge",
+    "merge_kernel",
+]
