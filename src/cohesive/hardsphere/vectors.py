@@ -30,5 +30,10 @@ def cross(a, b):
 
 @njit(cache=True)
 def norm(a):
-    """|a| of a 3-vector."""
-    return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+    """|a| of a 3-vector, scaled so that squaring neither under- nor overflows
+    (a slip of 1e-200 m/s still has a direction)."""
+    s = max(abs(a[0]), abs(a[1]), abs(a[2]))
+    if s == 0.0 or not math.isfinite(s):
+        return s
+    x, y, z = a[0] / s, a[1] / s, a[2] / s
+    return s * math.sqrt(x * x + y * y + z * z)
