@@ -1,0 +1,316 @@
+"""Cohesion providers: e_m and J_c for the extended hard-sphere model.
+
+A provider turns a pair's properties (R* [m], m* [kg], E* [Pa], gamma
+[J/m^2], A [s]) and its normal approach speed v0 [m/s] into the inputs of
+:mod:`cohesive.hardsphere`:
+
+    e_m [-], J_c [kg m/s] (pair operator), J_c_comp, J_c_rec [kg m/s] (wall)
+
+Kinds
+-----
+``none``
+    Standard hard spheres: J_c = J_c_comp = J_c_rec = 0; e_m either a fixed
+    restitution coefficient or the soft-sphere integrator's e at gamma = 0.
+``direct``
+    The soft-sphere integrator (:mod:`cohesive.integrator`) run for the
+    collision's own conditions: e_m from gamma = 0, and with
+    ``impulse="paper"`` J_c = int F_adh dt and its compression/recovery
+    parts (the paper's model), or with ``impulse="consistent"``
+    J_c = J_eff = m* (e_m - e) v0, J_c_comp = 0, J_c_rec = J_eff, for which
+    the hard-sphere normal rebound e_m v0 - J_c/m* equals the soft-sphere
+    one, e v0 (SPEC 7).
+``paper`` / ``consistent`` with fitted closures
+    Not available yet: they need the closures module (issue 3), whose
+    ``kernel_arrays()`` objects and njit evaluator are not on main.
+    :func:`make_provider` refuses them with a message saying so.
+
+Two forms of each provider:
+
+* a frozen dataclass with ``outcome(R_eff, m_eff, E_eff, gamma, A, v0)``
+  (arrays in, arrays out, validated input);
+* a numba form for scene kernels: ``provider.kernel_arrays()`` returns
+  (kind, iparams, fparams) for :func:`provider_outcome`, an ``@njit``
+  function returning the tuple (e_m, J_c, J_c_comp, J_c_rec).  It assumes
+  valid input and returns NaN in all four when the integrator fails
+  (status < 0): a scene kernel must check ``e_m != e_m``.
+
+A stuck soft-sphere contact gives J_c = J_c_rec = +inf, which the
+hard-sphere operators treat as certain agglomeration / deposition.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from . import jkr
+from .integrator import collide_kernel
+from .integrator.api import DEFAULT_MAX_STEPS, DEFAULT_RTOL, DEFAULT_STEPS_PER_HERTZ_TIME
+from .integrator.kernels import METHODS, STATUS_MESSAGES, STATUS_STUCK
+from .validation import InputError, check_array, check_interval, check_positive
+
+#: provider kind codes of :func:`provider_outcome`
+KIND_NONE = 0
+KIND_DIRECT = 1
+PROVIDER_KINDS = {"none": KIND_NONE, "direct": KIND_DIRECT}
+#: kinds that need the fitted closures (issue 3) and are not wired yet
+CLOSURE_KINDS = ("paper", "consistent")
+
+#: which impulse a ``direct`` provider returns
+IMPULSE_PAPER = 0
+IMPULSE_CONSISTENT = 1
+IMPULSES = {"paper": IMPULSE_PAPER, "consistent": IMPULSE_CONSISTENT}
+
+# layout of the parameter arrays (indices into iparams / fparams)
+_I_METHOD, _I_LAW, _I_BREAK, _I_MAX_STEPS, _I_IMPULSE, _I_FIXED = range(6)
+_F_RTOL, _F_STEPS, _F_RESTITUTION = range(3)
+
+
+@njit(cache=True)
+def provider_outcome(kind, iparams, fparams, R, m, E, gamma, A, v0):
+    """e_m and cohesive impulses of one collision (numba form of a provider).
+
+    Parameters
+    ----------
+    kind : int
+        ``PROVIDER_KINDS`` code.
+    iparams : ndarray of int64
+        [method, dissipation law, break point, max steps, impulse, fixed-e flag].
+    fparams : ndarray of float64
+        [rtol, steps per Hertz time, fixed restitution].
+    R, m, E, gamma, A, v0 : float
+        R* [m], m* [kg], E* [Pa], gamma [J/m^2], A [s], v0 [m/s] (valid).
+
+    Returns
+    -------
+    tuple of float
+        (e_m [-], J_c [kg m/s], J_c_comp [kg m/s], J_c_rec [kg m/s]); all NaN
+        if the integrator failed.
+    """
+    nan = math.nan
+    method, law, brk, cap = iparams[_I_METHOD], iparams[_I_LAW], iparams[_I_BREAK], iparams[_I_MAX_STEPS]
+    rtol, nsteps = fparams[_F_RTOL], fparams[_F_STEPS]
+    if kind == KIND_NONE:
+        if iparams[_I_FIXED] != 0:
+            return fparams[_F_RESTITUTION], 0.0, 0.0, 0.0
+        r0 = collide_kernel(R, m, E, 0.0, A, v0, method, law, brk, rtol, nsteps, cap)
+        if r0[8] < 0:
+            return nan, nan, nan, nan
+        return r0[3], 0.0, 0.0, 0.0
+    if kind == KIND_DIRECT:
+        r = collide_kernel(R, m, E, gamma, A, v0, method, law, brk, rtol, nsteps, cap)
+        if r[8] < 0:
+            return nan, nan, nan, nan
+        if gamma == 0.0:
+            e_m = r[3]
+        else:
+            r0 = collide_kernel(R, m, E, 0.0, A, v0, method, law, brk, rtol, nsteps, cap)
+            if r0[8] < 0:
+                return nan, nan, nan, nan
+            e_m = r0[3]
+        if iparams[_I_IMPULSE] == IMPULSE_PAPER:
+            return e_m, r[0], r[1], r[2]
+        if r[8] == STATUS_STUCK:
+            # certain sticking; m*(e_m - 0) v0 would sit exactly on the
+            # agglomeration threshold, where round-off decides
+            return e_m, math.inf, 0.0, math.inf
+        J_eff = m * (e_m - r[3]) * v0
+        return e_m, J_eff, 0.0, J_eff
+    return nan, nan, nan, nan
+
+
+@njit(parallel=True, cache=True)
+def _outcome_batch(kind, iparams, fparams, R, m, E, gamma, A, v0, out):
+    for i in prange(R.shape[0]):
+        res = provider_outcome(kind, iparams, fparams, R[i], m[i], E[i], gamma[i], A[i], v0[i])
+        for j in range(4):
+            out[i, j] = res[j]
+
+
+@dataclass(frozen=True)
+class _IntegratorSettings:
+    """Soft-sphere integrator options shared by the providers (see
+    :func:`cohesive.integrator.collide`)."""
+
+    method: str = "default"
+    dissipation: str = "consistent"
+    break_point: str = "pull-off"
+    rtol: float | None = None
+    steps_per_hertz_time: float | None = None
+    max_steps: int | None = None
+
+    def _validate_integrator(self):
+        if self.method not in METHODS:
+            raise InputError(f"method = {self.method!r} is unknown; allowed: {sorted(METHODS)}")
+        try:
+            jkr.dissipation_code(self.dissipation)
+            jkr.break_code(self.break_point)
+        except ValueError as err:
+            raise InputError(str(err)) from None
+        if self.rtol is not None:
+            check_positive("rtol", self.rtol)
+        if self.steps_per_hertz_time is not None:
+            check_positive("steps_per_hertz_time", self.steps_per_hertz_time)
+        if self.max_steps is not None:
+            check_positive("max_steps", self.max_steps)
+
+    def _int_params(self, impulse: int, fixed: int) -> np.ndarray:
+        cap = DEFAULT_MAX_STEPS[self.method] if self.max_steps is None else int(self.max_steps)
+        return np.array(
+            [METHODS[self.method], jkr.dissipation_code(self.dissipation), jkr.break_code(self.break_point),
+             cap, impulse, fixed],
+            dtype=np.int64,
+        )
+
+    def _float_params(self, restitution: float) -> np.ndarray:
+        rtol = DEFAULT_RTOL if self.rtol is None else float(self.rtol)
+        n = DEFAULT_STEPS_PER_HERTZ_TIME if self.steps_per_hertz_time is None else float(self.steps_per_hertz_time)
+        return np.array([rtol, n, restitution], dtype=np.float64)
+
+    def kernel_arrays(self):
+        """(kind, iparams, fparams) for :func:`provider_outcome`."""
+        raise NotImplementedError  # pragma: no cover - defined by subclasses
+
+    def outcome(self, R_eff, m_eff, E_eff, gamma, A, v0):
+        """e_m, J_c, J_c_comp, J_c_rec for arrays of collisions.
+
+        Parameters
+        ----------
+        R_eff, m_eff, E_eff : array_like
+            R* [m], m* [kg], E* [Pa], > 0.
+        gamma : array_like
+            Surface energy per surface [J/m^2], >= 0.
+        A : array_like
+            Dissipation constant [s], >= 0.
+        v0 : array_like
+            Normal approach speed [m/s], > 0.
+
+        Returns
+        -------
+        e_m, J_c, J_c_comp, J_c_rec : ndarray
+            [-], [kg m/s] x 3, broadcast shape of the inputs.
+
+        Raises
+        ------
+        cohesive.validation.InputError
+            On invalid input (naming the array and the first bad index).
+        RuntimeError
+            If the integrator failed for some collision (status < 0).
+        """
+        arrays = np.broadcast_arrays(*(np.asarray(q, dtype=float) for q in (R_eff, m_eff, E_eff, gamma, A, v0)))
+        shape = arrays[0].shape
+        flat = [np.ascontiguousarray(a.ravel()) for a in arrays]
+        for name, arr, kind in zip(("R_eff", "m_eff", "E_eff", "gamma", "A", "v0"), flat,
+                                   ("positive", "positive", "positive", "nonnegative", "nonnegative", "positive")):
+            check_array(name, arr, kind)
+        kind, ip, fp = self.kernel_arrays()
+        out = np.empty((flat[0].shape[0], 4))
+        _outcome_batch(kind, ip, fp, *flat, out)
+        bad = np.isnan(out[:, 0])
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            r = collide_kernel(*(float(a[i]) for a in flat), int(ip[_I_METHOD]), int(ip[_I_LAW]), int(ip[_I_BREAK]),
+                               float(fp[_F_RTOL]), float(fp[_F_STEPS]), int(ip[_I_MAX_STEPS]))
+            st = int(r[8]) if r[8] < 0 else -1
+            raise RuntimeError(
+                f"soft-sphere integrator failed for {int(bad.sum())} collision(s), first at index {i} "
+                f"(R_eff={flat[0][i]!r}, m_eff={flat[1][i]!r}, E_eff={flat[2][i]!r}, gamma={flat[3][i]!r}, "
+                f"A={flat[4][i]!r}, v0={flat[5][i]!r}): {STATUS_MESSAGES.get(st, st)}"
+            )
+        return tuple(out[:, j].reshape(shape) for j in range(4))
+
+
+@dataclass(frozen=True)
+class NoCohesion(_IntegratorSettings):
+    """Standard hard spheres: no cohesive impulse.
+
+    Attributes
+    ----------
+    restitution : float or None
+        A fixed restitution coefficient e_m in [0, 1] (e.g. 1 for the
+        channel's walls); None takes e_m from the soft-sphere integrator at
+        gamma = 0 for each collision's conditions.
+    method, dissipation, break_point, rtol, steps_per_hertz_time, max_steps
+        Integrator options (used only when ``restitution`` is None).
+    """
+
+    restitution: float | None = None
+
+    def __post_init__(self):
+        if self.restitution is not None:
+            check_interval("restitution", self.restitution, 0.0, 1.0)
+        self._validate_integrator()
+
+    def kernel_arrays(self):
+        fixed = self.restitution is not None
+        return (
+            KIND_NONE,
+            self._int_params(IMPULSE_PAPER, int(fixed)),
+            self._float_params(float(self.restitution) if fixed else math.nan),
+        )
+
+
+@dataclass(frozen=True)
+class DirectIntegrator(_IntegratorSettings):
+    """The soft-sphere integrator run for each collision (the accuracy reference).
+
+    Attributes
+    ----------
+    impulse : {"paper", "consistent"}
+        ``paper``: J_c = int F_adh dt with its compression and recovery
+        parts; ``consistent``: J_c = m* (e_m - e) v0 (as recovery impulse),
+        whose hard-sphere rebound is the soft-sphere one.
+    method, dissipation, break_point, rtol, steps_per_hertz_time, max_steps
+        Integrator options.
+    """
+
+    impulse: str = "paper"
+
+    def __post_init__(self):
+        if self.impulse not in IMPULSES:
+            raise InputError(f"impulse = {self.impulse!r} is unknown; allowed: {sorted(IMPULSES)}")
+        self._validate_integrator()
+
+    def kernel_arrays(self):
+        return KIND_DIRECT, self._int_params(IMPULSES[self.impulse], 0), self._float_params(math.nan)
+
+
+def make_provider(config: dict):
+    """A provider from a scene's config mapping.
+
+    Parameters
+    ----------
+    config : dict
+        ``{"kind": "none", "restitution": 1.0}``,
+        ``{"kind": "none"}`` (e_m from the integrator),
+        ``{"kind": "direct", "impulse": "consistent", "method": "default", ...}``;
+        the remaining keys are the dataclass fields.
+
+    Returns
+    -------
+    NoCohesion or DirectIntegrator
+
+    Raises
+    ------
+    cohesive.validation.InputError
+        On an unknown kind or key, or a closure-based kind ("paper",
+        "consistent"), which needs the closures module that is not wired yet.
+    """
+    cfg = dict(config)
+    kind = cfg.pop("kind", None)
+    classes = {"none": NoCohesion, "direct": DirectIntegrator}
+    if kind in CLOSURE_KINDS:
+        raise InputError(
+            f"provider kind = {kind!r} needs the fitted closures (cohesive.closures, issue 3), "
+            "which are not available in this version; allowed now: 'none', 'direct'"
+        )
+    if kind not in classes:
+        raise InputError(f"provider kind = {kind!r} is unknown; allowed: {sorted(classes) + list(CLOSURE_KINDS)}")
+    cls = classes[kind]
+    fields = set(cls.__dataclass_fields__)
+    unknown = sorted(set(cfg) - fields)
+    if unknown:
+        raise InputError(f"provider {kind!r}: unknown key(s) {unknown}; allowed: {sorted(fields)}")
+    return cls(**cfg)
