@@ -27,7 +27,6 @@ Merged sphere.  One sphere at x_c with M = m1 + m2, volume r1^3 + r2^3
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 from numba import njit
