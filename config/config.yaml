@@ -12,10 +12,10 @@ studies:
     sampler: sobol
     seed: 11
     impulse:
-      size: 4096
+      size: 8192
       ranges: {Pi1: [1.67e+5, 1.167e+6], Pi2: [5.4e+12, 2.76e+13], Pi3: [162, 1620]}
     restitution:
-      size: 1024
+      size: 2048
       ranges: {X: [0.005, 0.05], Y: [1.0e-6, 1.9e-5]}
     mapping: {R_eff: 0.01, v0: 0.01, gamma: 0.1, m_eff: 0.01, A: 1.0e-5}
   paper_cases:
@@ -27,10 +27,10 @@ studies:
     sampler: sobol
     seed: 12
     impulse:
-      size: 4096
+      size: 8192
       ranges: {Pi1: [2.0e+3, 1.0e+6], Pi2: [1.6e+6, 2.7e+10], Pi3: [74, 3.8e+5]}
     restitution:
-      size: 1024
+      size: 2048
       ranges: {X: [0.055, 22.5], Y: [9.9e-7, 5.0e-4]}
     mapping: {R_eff: 0.01, v0: 0.01, gamma: 0.1, m_eff: 0.01, A: 1.0e-5}
   wide:
@@ -38,10 +38,10 @@ studies:
     sampler: sobol
     seed: 13
     impulse:
-      size: 8192
+      size: 16384
       ranges: {Pi1: [1.0e+3, 1.0e+8], Pi2: [1.0e+5, 1.0e+15], Pi3: [10, 1.0e+6]}
     restitution:
-      size: 1024
+      size: 2048
       ranges: {X: [1.0e-4, 30], Y: [1.0e-8, 1.0e-3]}
     mapping: {R_eff: 0.01, v0: 0.01, gamma: 0.1, m_eff: 0.01, A: 1.0e-5}
 thresholds:

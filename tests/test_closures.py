@@ -84,23 +84,23 @@ def test_series_recovers_c1_synthetic():
     np.testing.assert_allclose(dict(c.parameters)["C1"], C1_EXACT, rtol=1e-9)
 
 
-def test_series_recovers_c1_from_integrator():
+@pytest.mark.parametrize("order,xrange", [(2, [0.005, 0.05]), (3, [0.005, 0.05]), (2, [1e-4, 1e-2])])
+def test_series_recovers_c1_from_integrator(order, xrange):
     """C1 from the integrator's e_m at small kappa, within the stated uncertainty."""
     integ = pytest.importorskip("cohesive.integrator")
-    st = Study.from_config("k", {"seed": 5, "restitution": {"size": 64, "ranges": {"X": [1e-4, 1e-2],
-                                                                                 "Y": [1e-7, 1e-5]}}})
+    st = Study.from_config("k", {"seed": 5, "restitution": {"size": 128, "ranges": {"X": xrange,
+                                                                                  "Y": [1e-6, 1.9e-5]}}})
     df = st.table()
     out = integ.collide_batch(*(df[k].to_numpy() for k in DIMS), partner=True)
     for key in ("e_m", "status"):
         df[key] = out[key]
-    assert df.kappa.max() < 0.05
     c, _ = fit(ClosureSpec.from_config("s", {"target": "e_m", "form": "series", "inputs": ["kappa"],
-                                             "order": 3, "bootstrap": 50}), df)
-    c1, se = dict(c.parameters)["C1"], c.stderr["C1"]
-    lo, hi = c.ci95["C1"]
-    unc = max(3 * se, hi - lo)
-    assert abs(c1 - C1_EXACT) < unc, (c1, se, lo, hi)
-    assert unc < 0.02
+                                             "order": order, "where": {"kappa": [0, 0.05]},
+                                             "bootstrap": 20}), df)
+    c1, unc = dict(c.parameters)["C1"], c.metadata["uncertainty"]["C1"]
+    assert unc >= c.stderr["C1"]
+    assert abs(c1 - C1_EXACT) < unc, (c1, unc, c.metadata["truncation"])
+    assert unc < 2e-3  # and the stated uncertainty is informative
 
 
 # ---------------------------------------------------------------- contract

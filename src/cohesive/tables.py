@@ -77,7 +77,9 @@ def closure_tables(closures: list) -> tuple:
         for k, v in c.parameters:
             ci = c.ci95.get(k, [np.nan, np.nan])
             prow.append({"study": study, "closure": c.name, "target": c.target, "form": c.form, "parameter": k,
-                         "value": v, "stderr": c.stderr.get(k, np.nan), "ci95_low": ci[0], "ci95_high": ci[1]})
+                         "value": v, "stderr": c.stderr.get(k, np.nan),
+                         "uncertainty": c.metadata.get("uncertainty", {}).get(k, np.nan),
+                         "ci95_low": ci[0], "ci95_high": ci[1]})
         m = {k: c.metrics[k] for k in ("n", "r2", "rms_rel", "max_rel", "cv_rms_rel")}
         r = {"study": study, "closure": c.name, "target": c.target, "form": c.form, "inputs": " ".join(c.inputs), **m}
         if "degree" in c.metadata:

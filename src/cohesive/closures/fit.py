@@ -2,6 +2,10 @@
 
 Reported for every fit: parameters, standard errors from the Jacobian
 (cov = s^2 (J^T J)^-1, s^2 = sum r^2/(n - p)), 95 % bootstrap intervals,
+a stated uncertainty (``metadata["uncertainty"]``: the standard error; for
+``series`` the expanded uncertainty 2 sqrt(stderr^2 + trunc^2) with the truncation estimate
+max_k |C_j(order + k) - C_j(order)|, k = 1, 2, because on noise-free data the bias of the
+truncated series dominates the scatter),
 R^2 in the fit space (of ln y for ``log``, of y for ``relative``), RMS and
 maximum relative error, k-fold cross-validated RMS relative error, the number
 of points and the fitted range of every input (the closure's validity range).
@@ -220,6 +224,19 @@ def fit(spec: ClosureSpec, df: pd.DataFrame, study: str = "", metadata: dict | N
         extra = {}
     p_hat = res.x
     se = _stderr(res, n)
+    unc = se.copy()
+    if spec.form == "series":
+        # Noise-free integrator data: the Jacobian error only measures scatter, the bias is the
+        # truncated terms.  Estimate it by refitting with one and two terms more (the larger shift:
+        # one term more alone still carries its own, same-sign bias).
+        from dataclasses import replace
+
+        trunc = np.zeros_like(p_hat)
+        for extra_terms in (1, 2):
+            nxt = _fit_nonlinear(replace(spec, order=spec.order + extra_terms, initial=(), bounds=()), xs, ys)[1].x
+            trunc = np.maximum(trunc, np.abs(nxt[: p_hat.size] - p_hat))
+        unc = 2.0 * np.sqrt(se**2 + trunc**2)  # expanded uncertainty, coverage factor 2
+        info["truncation"] = dict(zip(names, map(float, trunc)))
     pred = forms.evaluate(spec.form, p_hat, xs, **extra)
 
     rng = np.random.default_rng(spec.seed)
@@ -239,7 +256,8 @@ def fit(spec: ClosureSpec, df: pd.DataFrame, study: str = "", metadata: dict | N
 
     validity = tuple((nm, float(xs[:, j].min()), float(xs[:, j].max())) for j, nm in enumerate(spec.inputs))
     meta = {"study": study, "fit_space": spec.fit_space, "points": spec.points,
-            "where": {k: [lo, hi] for k, lo, hi in spec.where}, **info, **(metadata or {})}
+            "where": {k: [lo, hi] for k, lo, hi in spec.where},
+            "uncertainty": dict(zip(names, map(float, unc))), **info, **(metadata or {})}
     closure = Closure(
         name=spec.name, target=spec.target, form=spec.form, scale=spec.scale, inputs=spec.inputs,
         parameters=tuple(zip(names, map(float, p_hat))), validity=validity,
