@@ -1,4 +1,4 @@
-"""Library side of the Snakemake workflow: config checks, chunked simulation, tables.
+"""Library side of the Snakemake workflow: config checks, chunks, hashes, atomic io, logging.
 
 Workflow scripts (``workflow/scripts/*.py``) only map the ``snakemake``
 object onto these functions.  All files are written atomically
@@ -14,11 +14,10 @@ import os
 import tempfile
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from .closures.spec import ClosureConfigError, ClosureSpec
-from .designs import DesignError, Study, add_groups
+from .designs import DesignError, Study
 
 log = logging.getLogger(__name__)
 DIM = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
@@ -26,7 +25,7 @@ DIM = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 INTEGRATOR_OPTIONS = ("method", "dissipation", "break_point", "rtol", "steps_per_hertz_time")
 #: the sources whose edits must rerun the simulations
 SIMULATION_SOURCES = ("integrator*.py", "integrator/**/*.py", "jkr.py", "scaling.py", "hertz.py", "groups.py",
-                      "designs.py", "pipeline.py")
+                      "validation.py", "properties.py", "designs.py", "simulation.py")
 
 
 class ConfigError(ValueError):
@@ -95,6 +94,19 @@ def n_chunks(config: dict, name: str) -> int:
     return math.ceil(study(config, name).n_points() / int(config["simulation"]["chunk_size"]))
 
 
+def closure_table(config: dict, study_name: str, closure: str) -> str:
+    """The table a closure is fitted on: the threshold table for v_stick, else the points table."""
+    if config["closures"][closure]["target"] == "v_stick":
+        return f"results/{study_name}/thresholds.parquet"
+    return f"results/{study_name}/points.parquet"
+
+
+def comparable_closures(config: dict) -> list:
+    """Closure files that can stand next to the paper's Eqs. 34 and 37 (targets J_c and e_m)."""
+    return [f"results/closures/{s}/{c}.json" for s in sorted(config["studies"])
+            for c in sorted(config.get("closures", {})) if config["closures"][c]["target"] in ("J_c", "e_m")]
+
+
 def code_hash(root, patterns=SIMULATION_SOURCES) -> str:
     """SHA-256 over the contents of the source files matching ``patterns`` under ``root``.
 
@@ -136,6 +148,30 @@ def write_table(df: pd.DataFrame, path) -> None:
         raise ValueError(f"unknown table format {path.suffix!r}")
 
 
+def write_text(path, text: str) -> None:
+    """Write ``text`` to ``path`` atomically."""
+    def _w(tmp):
+        with open(tmp, "w") as fh:
+            fh.write(text)
+    atomic_write(path, _w)
+
+
+def benchmark_summary(directory) -> pd.DataFrame:
+    """Per-rule summary of Snakemake ``benchmark:`` files under ``directory`` (first path part = rule).
+
+    Columns: rule, jobs, total_s, max_s, max_rss_MB (wall seconds and peak memory of the jobs).
+    """
+    rows = []
+    for f in sorted(Path(directory).rglob("*.tsv")):
+        d = pd.read_csv(f, sep="\t")
+        rule = f.relative_to(directory).parts[0].removesuffix(".tsv")
+        rows.append({"rule": rule, "s": float(d["s"].iloc[-1]), "rss": float(pd.to_numeric(d["max_rss"], errors="coerce").iloc[-1])})
+    df = pd.DataFrame(rows, columns=["rule", "s", "rss"])
+    return (df.groupby("rule").agg(jobs=("s", "size"), total_s=("s", "sum"), max_s=("s", "max"),
+                                   max_rss_MB=("rss", "max"))
+            .sort_values("total_s", ascending=False).round(1).reset_index())
+
+
 def setup_logging(path) -> None:
     """Log INFO and above to ``path`` (the rule's ``log:`` file)."""
     logging.basicConfig(filename=str(path), level=logging.INFO, force=True,
@@ -150,38 +186,18 @@ def set_threads(threads: int) -> None:
     numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
 
 
-# ----------------------------------------------------------------- simulate
+# ------------------------------------------------------------------ chunks
 def integrator_options(config: dict) -> dict:
     """Integrator keyword options from ``config['integrator']`` (unset = integrator default)."""
     opts = config.get("integrator", {})
     return {k: opts[k] for k in INTEGRATOR_OPTIONS if opts.get(k) is not None}
 
 
+
 def chunk_of(design: pd.DataFrame, chunk: int, chunk_size: int) -> pd.DataFrame:
     """Rows of chunk number ``chunk`` (consecutive point ids)."""
     return design.iloc[chunk * chunk_size:(chunk + 1) * chunk_size].reset_index(drop=True)
 
-
-def simulate(points: pd.DataFrame, options: dict, threads: int | None = None) -> pd.DataFrame:
-    """Run every row through ``collide_batch`` (with its gamma = 0 partner for e_m).
-
-    Returns the input table with every output of ``collide_batch`` appended
-    plus ``J_eff`` = m* (e_m - e) v0 [kg m/s] and ``ok`` (status 0 or 1).
-    """
-    from .integrator import collide_batch
-
-    out = collide_batch(*(points[k].to_numpy(float) for k in DIM), partner=True, threads=threads, **options)
-    df = points.copy()
-    for k, v in out.items():
-        df[k] = np.asarray(v)
-    df["J_eff"] = df["m_eff"] * (df["e_m"] - df["e"]) * df["v0"]
-    df["ok"] = df["status"].isin([0, 1])
-    counts = df["status"].value_counts().to_dict()
-    log.info("simulated %d points; status counts %s", len(df), counts)
-    if (~df["ok"]).any():
-        log.warning("%d points failed (status < 0): %s", int((~df["ok"]).sum()),
-                    df.loc[~df["ok"], "point"].tolist()[:20])
-    return df
 
 
 def combine(paths) -> pd.DataFrame:
@@ -191,62 +207,3 @@ def combine(paths) -> pd.DataFrame:
 
 
 # --------------------------------------------------------------- thresholds
-def sticking_thresholds(points: pd.DataFrame, options: dict, threads=None, *, bracket_factor=10.0,
-                        max_expansions=12, iterations=30) -> pd.DataFrame:
-    """Sticking threshold v_stick [m/s] of every row by bisection in log v0.
-
-    For fixed (R*, m*, E*, gamma, A) a collision sticks below v_stick and
-    separates above it.  Bracketing starts at the row's own v0 and expands by
-    ``bracket_factor``; then ``iterations`` geometric bisection steps (relative
-    precision bracket_factor^(2^-iterations)).  Step-cap failures (status -1,
-    very long contacts, which occur next to the threshold) count as stuck.
-
-    Returns the rows with ``v_stick`` and ``threshold_status`` ("bracketed",
-    "never_stuck" if still separating at v0/factor^max_expansions,
-    "always_stuck" likewise above) and ``status`` = 0 where bracketed (so the
-    generic fit selection can use it).
-    """
-    from .integrator import collide_batch
-
-    dims = [points[k].to_numpy(float) for k in ("R_eff", "m_eff", "E_eff", "gamma", "A")]
-
-    def stuck(v):
-        o = collide_batch(*dims, v, partner=False, threads=threads, **options)
-        return np.asarray(o["status"]) != 0
-
-    v0 = points["v0"].to_numpy(float)
-    s0 = stuck(v0)
-    lo = np.where(s0, v0, np.nan)   # a speed that sticks
-    hi = np.where(s0, np.nan, v0)   # a speed that separates
-    for _ in range(max_expansions):
-        need_lo, need_hi = np.isnan(lo), np.isnan(hi)
-        if not (need_lo.any() or need_hi.any()):
-            break
-        trial = np.where(need_lo, hi / bracket_factor, np.where(need_hi, lo * bracket_factor, v0))
-        s = stuck(trial)
-        lo = np.where(need_lo & s, trial, lo)
-        hi = np.where(need_lo & ~s, trial, hi)
-        hi = np.where(need_hi & ~s, trial, hi)
-        lo = np.where(need_hi & s, trial, lo)
-    ok = np.isfinite(lo) & np.isfinite(hi)
-    for _ in range(iterations):
-        mid = np.sqrt(np.where(ok, lo * hi, v0 * v0))
-        s = stuck(mid)
-        lo = np.where(ok & s, mid, lo)
-        hi = np.where(ok & ~s, mid, hi)
-    df = points.loc[:, ["point", "design", *DIM]].copy()
-    df["v_stick"] = np.where(ok, np.sqrt(lo * hi), np.nan)
-    df["v_stick_rel_width"] = np.where(ok, hi / lo - 1.0, np.nan)
-    df["threshold_status"] = np.where(ok, "bracketed", np.where(np.isnan(lo), "never_stuck", "always_stuck"))
-    df["status"] = np.where(ok, 0, -1)
-    log.info("thresholds: %s", df["threshold_status"].value_counts().to_dict())
-    return add_groups(df)
-
-
-def warm_up(options: dict) -> dict:
-    """Run two tiny collisions (gamma > 0 with partner, and a stuck one) so numba compiles and caches."""
-    from .integrator import collide_batch
-
-    out = collide_batch([0.01, 0.01], [0.01, 0.01], [1e9, 1e9], [0.1, 5.0], [1e-5, 1e-5], [0.01, 1e-4],
-                        partner=True, **options)
-    return {"status": [int(s) for s in out["status"]]}

@@ -16,10 +16,3 @@ wildcard_constraints:
     study="|".join(STUDIES) or "NO_STUDY",
     closure="|".join(CLOSURES) or "NO_CLOSURE",
     chunk=r"\d+",
-
-
-def closure_points(wildcards):
-    """The table a closure is fitted on: v_stick uses the threshold table."""
-    if config["closures"][wildcards.closure]["target"] == "v_stick":
-        return f"results/{wildcards.study}/thresholds.parquet"
-    return f"results/{wildcards.study}/points.parquet"

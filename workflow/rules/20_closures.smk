@@ -4,7 +4,7 @@
 
 rule fit_closure:
     input:
-        closure_points,
+        lambda wc: P.closure_table(config, wc.study, wc.closure),
     output:
         json="results/closures/{study}/{closure}.json",
         predictions="results/closures/{study}/{closure}.predictions.parquet",
@@ -60,19 +60,10 @@ rule closure_tables:
         "../scripts/closure_tables.py"
 
 
-def _refits(wildcards):
-    return [
-        f"results/closures/{s}/{c}.json"
-        for s in STUDIES
-        for c in CLOSURES
-        if config["closures"][c]["target"] in ("J_c", "e_m")
-    ]
-
-
 rule paper_comparison:
     input:
         points=expand("results/{study}/points.parquet", study=STUDIES),
-        refits=_refits,
+        refits=P.comparable_closures(config),
     output:
         report("results/paper_comparison.csv", category="Tables", caption="../report/paper.rst"),
     params:

@@ -3,13 +3,13 @@ import json
 import logging
 import time
 
-from cohesive import pipeline
+from cohesive import pipeline, simulation
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(snakemake.threads)
 t0 = time.perf_counter()
-info = pipeline.warm_up(snakemake.params.integrator)
+info = simulation.warm_up(snakemake.params.integrator)
 info["seconds"] = time.perf_counter() - t0
 info["code"] = snakemake.params.code
 logging.info("warm-up: %s", info)
-pipeline.atomic_write(snakemake.output[0], lambda p: open(p, "w").write(json.dumps(info, indent=1)))
+pipeline.write_text(snakemake.output[0], json.dumps(info, indent=1))
