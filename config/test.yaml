@@ -1,6 +1,6 @@
 # Tiny configuration for tests and CI: a few dozen points, every rule and form exercised.
 simulation:
-  chunk_size: 16
+  chunk_size: 24
   threads: 1
 studies:
   tiny:

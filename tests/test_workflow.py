@@ -110,7 +110,7 @@ def test_resume_recomputes_only_the_missing_chunk(runs):
     (wd / "results/tiny/points.parquet").unlink()
     jobs = scheduled(snakemake(wd, "--cores", "2", "-n"))
     assert jobs.get("simulate_chunk") == 1 and "design" not in jobs and "warm_numba" not in jobs, jobs
-    snakemake(wd, "--cores", "2")
+    snakemake(wd, "--cores", "2", "results/tiny/points.parquet")  # the chunks' consumer is enough
     after = {p.name: p.stat().st_mtime_ns for p in (wd / "results/tiny/chunks").glob("*.parquet")}
     changed = [k for k in after if after[k] != before.get(k)]
     assert changed == [chunks[1].name]
