@@ -43,17 +43,22 @@ def scheduled(dry_run_output):
     return jobs
 
 
-@pytest.fixture(scope="module")
-def runs(tmp_path_factory):
-    a = tmp_path_factory.mktemp("j2")
-    b = tmp_path_factory.mktemp("j1")
+def test_workflow_end_to_end(tmp_path):
+    """One test (not several sharing a fixture): under pytest-xdist a shared module fixture
+    would run the whole workflow once per worker."""
+    a, b = tmp_path / "j2", tmp_path / "j1"
+    a.mkdir()
+    b.mkdir()
     snakemake(a, "--cores", "2")
     snakemake(b, "--cores", "1")
-    return a, b
+    check_tables(a)
+    check_j1_equals_j2(a, b)
+    check_yaml_round_trip_is_not_an_edit(a, tmp_path)
+    check_editing_one_closure_refits_only_it(a, tmp_path)
+    check_resume_recomputes_only_the_missing_chunk(a, tmp_path)
 
 
-def test_tables(runs):
-    wd, _ = runs
+def check_tables(wd):
     cfg = yaml.safe_load(open(CONFIG))
     pts = pd.read_parquet(wd / "results/tiny/points.parquet")
     csv = pd.read_csv(wd / "results/tiny/points.csv")
@@ -91,17 +96,17 @@ def test_tables(runs):
     assert not list((wd / "results").rglob(".tmp-*"))
 
 
-def test_j1_equals_j2(runs):
-    a, b = runs
+def check_j1_equals_j2(a, b):
     for t in ("tiny/points.parquet", "tiny/thresholds.parquet", "section6/grid.parquet"):
         pd.testing.assert_frame_equal(pd.read_parquet(a / "results" / t), pd.read_parquet(b / "results" / t))
     for t in ("closures.csv", "closure_metrics.csv", "paper_comparison.csv"):
         pd.testing.assert_frame_equal(pd.read_csv(a / "results" / t), pd.read_csv(b / "results" / t))
 
 
-def test_resume_recomputes_only_the_missing_chunk(runs):
+def check_resume_recomputes_only_the_missing_chunk(complete, tmp_path):
     """As after an interruption before the combine step: one chunk and the combined table missing."""
-    wd, _ = runs
+    wd = tmp_path / "copy"
+    shutil.copytree(complete, wd, symlinks=True)  # copy2 keeps mtimes
     assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n")
     chunks = sorted((wd / "results/tiny/chunks").glob("*.parquet"))
     assert len(chunks) >= 3
@@ -116,15 +121,13 @@ def test_resume_recomputes_only_the_missing_chunk(runs):
     assert changed == [chunks[1].name]
 
 
-def test_yaml_round_trip_is_not_an_edit(runs, tmp_path):
-    wd, _ = runs
+def check_yaml_round_trip_is_not_an_edit(wd, tmp_path):
     p = tmp_path / "same.yaml"
     p.write_text(yaml.safe_dump(yaml.safe_load(open(CONFIG))))  # sorts the keys
     assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n", configfile=p)
 
 
-def test_editing_one_closure_refits_only_it(runs, tmp_path):
-    wd, _ = runs
+def check_editing_one_closure_refits_only_it(wd, tmp_path):
     cfg = yaml.safe_load(open(CONFIG))
     cfg["closures"]["jc_power"]["bootstrap"] = 7
     p = tmp_path / "edited.yaml"
