@@ -180,10 +180,22 @@ def setup_logging(path) -> None:
 
 
 def set_threads(threads: int) -> None:
-    """numba's thread count from the rule's ``threads`` (Snakemake does not set it)."""
-    import numba
+    """numba's and the BLAS thread counts from the rule's ``threads`` (Snakemake sets neither).
 
-    numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+    Without the BLAS limit every parallel job starts one BLAS thread per core
+    and they oversubscribe the machine (lstsq became ~10x slower under -j2).
+    """
+    import numba
+    from threadpoolctl import threadpool_limits
+
+    n = max(1, int(threads))
+    numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
+    # kept alive for the job's lifetime: the limit holds while the returned object exists
+    global _BLAS_LIMIT
+    _BLAS_LIMIT = threadpool_limits(limits=n)
+
+
+_BLAS_LIMIT = None
 
 
 # ------------------------------------------------------------------ chunks

@@ -6,6 +6,7 @@ from cohesive.closures import ClosureSpec
 from cohesive.closures.fit import fit
 
 pipeline.setup_logging(snakemake.log[0])
+pipeline.set_threads(snakemake.threads)
 spec = ClosureSpec.from_config(snakemake.wildcards.closure, snakemake.params.spec)
 points = pd.read_parquet(snakemake.input[0])
 closure, table = fit(spec, points, snakemake.wildcards.study,

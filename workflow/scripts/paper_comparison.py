@@ -7,6 +7,7 @@ from cohesive import pipeline, tables
 from cohesive.closures import Closure
 
 pipeline.setup_logging(snakemake.log[0])
+pipeline.set_threads(snakemake.threads)
 refits = [Closure.load(p) for p in snakemake.input.refits]
 parts = []
 for study, path in zip(snakemake.params.studies, snakemake.input.points):

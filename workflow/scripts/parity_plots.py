@@ -5,5 +5,6 @@ from cohesive import figures, pipeline
 from cohesive.closures import Closure
 
 pipeline.setup_logging(snakemake.log[0])
+pipeline.set_threads(snakemake.threads)
 for js, pred, png in zip(snakemake.input.json, snakemake.input.predictions, snakemake.output):
     figures.parity_plot(pd.read_parquet(pred), Closure.load(js), png)

@@ -77,15 +77,22 @@ def kfold(n: int, k: int, seed: int):
 
 
 def _residual_fn(spec, x, y, extra):
+    """(residual, Jacobian) functions in the closure's fit space."""
     if spec.fit_space == "log":
         ly = np.log(y)
 
         def res(p):
             return np.log(np.maximum(forms.evaluate(spec.form, p, x, **extra), 1e-300)) - ly
+
+        def jac(p):
+            return forms.jacobian(spec.form, p, x) / np.maximum(forms.evaluate(spec.form, p, x), 1e-300)[:, None]
     else:
         def res(p):
             return (forms.evaluate(spec.form, p, x, **extra) - y) / y
-    return res
+
+        def jac(p):
+            return forms.jacobian(spec.form, p, x) / y[:, None]
+    return res, jac
 
 
 def _initial(spec, x, y):
@@ -110,7 +117,8 @@ def _initial(spec, x, y):
 
 def _fit_nonlinear(spec, x, y, p0=None):
     names, q0, bounds = _initial(spec, x, y)
-    res = least_squares(_residual_fn(spec, x, y, {}), q0 if p0 is None else p0, bounds=bounds,
+    fun, jac = _residual_fn(spec, x, y, {})
+    res = least_squares(fun, q0 if p0 is None else p0, jac=jac, bounds=bounds,
                         method="trf", x_scale="jac", xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=2000)
     return names, res
 
@@ -154,13 +162,16 @@ def _fit_poly(spec, x, y, degree, mu, s):
     return terms, res
 
 
-def _refit(spec, x, y, p_hat, poly):
-    """Parameters refitted on (x, y) (bootstrap, CV)."""
+def _refit(spec, x, y, p_hat, poly, rows=None):
+    """Parameters refitted on rows ``rows`` of (x, y) (bootstrap, CV).
+
+    For ``poly``, ``poly`` carries the full design matrix, so resamples only index it.
+    """
+    rows = slice(None) if rows is None else rows
     if spec.form == "poly":
-        terms, mu, s = poly
-        M = forms.poly_design(x, terms, mu, s)
-        return np.linalg.lstsq(M, np.log(y), rcond=None)[0]
-    return _fit_nonlinear(spec, x, y, p0=p_hat)[1].x
+        M = poly[3]
+        return np.linalg.lstsq(M[rows], np.log(y[rows]), rcond=None)[0]
+    return _fit_nonlinear(spec, x[rows], y[rows], p0=p_hat)[1].x
 
 
 def _stderr(res, n):
@@ -214,7 +225,7 @@ def fit(spec: ClosureSpec, df: pd.DataFrame, study: str = "", metadata: dict | N
         degree, scores = choose_degree(spec, xs, ys)
         mu, s = _poly_transform(xs)
         terms, res = _fit_poly(spec, xs, ys, degree, mu, s)
-        poly = (terms, mu, s)
+        poly = (terms, mu, s, forms.poly_design(xs, terms, mu, s))
         names = forms.parameter_names("poly", spec.inputs, terms=terms)
         info.update(degree=int(degree), cv_rms_log_by_degree={str(k): v for k, v in scores.items()})
         extra = {"terms": terms, "mu": mu, "s": s}
@@ -243,13 +254,13 @@ def fit(spec: ClosureSpec, df: pd.DataFrame, study: str = "", metadata: dict | N
     boots = []
     for _ in range(spec.bootstrap):
         idx = rng.integers(0, n, n)
-        boots.append(_refit(spec, xs[idx], ys[idx], p_hat, poly))
+        boots.append(_refit(spec, xs, ys, p_hat, poly, idx))
     ci = (np.percentile(np.array(boots), [2.5, 97.5], axis=0) if boots
           else np.full((2, p_hat.size), np.nan))
 
     cv = np.empty(n)
     for tr, te in kfold(n, spec.cv_folds, spec.seed):
-        cv[te] = forms.evaluate(spec.form, _refit(spec, xs[tr], ys[tr], p_hat, poly), xs[te], **extra)
+        cv[te] = forms.evaluate(spec.form, _refit(spec, xs, ys, p_hat, poly, tr), xs[te], **extra)
     m = metrics(ys, pred, spec.fit_space)
     m["cv_rms_rel"] = float(np.sqrt(np.mean(((cv - ys) / ys) ** 2)))
     m["cv_max_rel"] = float(np.max(np.abs((cv - ys) / ys)))

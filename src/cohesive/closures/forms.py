@@ -61,3 +61,19 @@ def evaluate(form: str, params: np.ndarray, x: np.ndarray, *, terms=None, mu=Non
     if form == "poly":
         return np.exp(poly_design(x, terms, mu, s) @ p)
     raise ValueError(f"form {form!r} is unknown; allowed: {FORMS}")
+
+
+def jacobian(form: str, params: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """d model/d params for the nonlinear forms, shape (n, n_params) (analytic: faster, exact)."""
+    p = np.asarray(params, dtype=float)
+    x = np.atleast_2d(np.asarray(x, dtype=float))
+    y = evaluate(form, p, x)
+    if form == "power":
+        # d ln y/dC = 1/C, d ln y/dp_i = ln x_i
+        return y[:, None] * np.column_stack([np.full(len(x), 1.0 / p[0]), np.log(x)])
+    if form == "exp":
+        return y[:, None] * np.column_stack([np.full(len(x), 1.0 / p[0]), x[:, 0], np.log(x[:, 1])])
+    if form == "series":
+        k = x[:, 0]
+        return np.column_stack([(-1.0) ** (j + 1) * k ** (j + 1) for j in range(p.size)])
+    raise ValueError(f"no analytic Jacobian for form {form!r}")
