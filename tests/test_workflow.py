@@ -23,9 +23,9 @@ OUTPUT_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delt
 pytestmark = pytest.mark.slow
 
 
-def snakemake(workdir, *args, configfile=CONFIG):
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir),
+def snakemake(workdir, *args, configfile=CONFIG, root=ROOT):
+    env = dict(os.environ, PYTHONPATH=str(root / "src"))
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(root / "Snakefile"), "-d", str(workdir),
            "--configfile", str(configfile), *args]
     r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
@@ -56,6 +56,7 @@ def test_workflow_end_to_end(tmp_path):
     check_yaml_round_trip_is_not_an_edit(a, tmp_path)
     check_editing_one_closure_refits_only_it(a, tmp_path)
     check_resume_recomputes_only_the_missing_chunk(a, tmp_path)
+    check_integrator_edit_reruns_simulations(a, tmp_path)
 
 
 def check_tables(wd):
@@ -136,3 +137,17 @@ def check_editing_one_closure_refits_only_it(wd, tmp_path):
     jobs = scheduled(out)
     assert jobs.get("fit_closure") == 1 and "simulate_chunk" not in jobs and "design" not in jobs, jobs
     assert "closure=jc_power" in out
+
+
+def check_integrator_edit_reruns_simulations(wd, tmp_path):
+    """A copy of the checkout runs against the complete workdir; editing its integrator reruns chunks."""
+    repo = tmp_path / "repo"
+    ignore = shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc")
+    for d in ("src", "workflow", "config"):
+        shutil.copytree(ROOT / d, repo / d, ignore=ignore)
+    shutil.copy2(ROOT / "Snakefile", repo / "Snakefile")
+    assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n", root=repo)
+    kernels = repo / "src" / "cohesive" / "integrator" / "kernels.py"
+    kernels.write_text(kernels.read_text() + "\n# edited\n")
+    jobs = scheduled(snakemake(wd, "--cores", "2", "-n", root=repo))
+    assert jobs.get("simulate_chunk") == 3 and jobs.get("warm_numba") == 1, jobs

@@ -9,6 +9,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from .closures.model import Closure  # noqa: E402
+from .closures.quantities import SCALE_LABELS  # noqa: E402
 from .pipeline import atomic_write  # noqa: E402
 
 # ------------------------------------------------------------------ parity
@@ -27,8 +28,9 @@ def parity_plot(table: pd.DataFrame, closure: Closure, png) -> None:
     ax.set_title(f"{closure.metadata.get('study', '')}/{closure.name}: {closure.target} ({closure.form}"
                  f" in {', '.join(closure.inputs)})\nn={m['n']}, rms={m['rms_rel']:.3g}, max={m['max_rel']:.3g},"
                  f" cv={m['cv_rms_rel']:.3g}", fontsize=8)
-    ax.set_xlabel(f"simulated {closure.target}/{closure.scale}")
-    ax.set_ylabel(f"closure {closure.target}/{closure.scale}")
+    lab = closure.target + SCALE_LABELS[closure.scale]
+    ax.set_xlabel(f"simulated {lab}")
+    ax.set_ylabel(f"closure {lab}")
     ax.legend(fontsize=7, loc="upper left")
     atomic_write(png, lambda p: fig.savefig(p, dpi=130, format="png"))
     plt.close(fig)

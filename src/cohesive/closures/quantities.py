@@ -47,6 +47,9 @@ V0_FREE_INPUTS = ("Pi2", "X", "Pi1Pi3")
 
 SCALES = ("none", "paper", "momentum", "A", "hertz_time", "R", "hertz_radius", "R_over_A")
 SCALE_CODES = {n: i for i, n in enumerate(SCALES)}
+#: how a target/scale is written on plots
+SCALE_LABELS = {"none": "", "paper": "/(v0 γ A²)", "momentum": "/(m* v0)", "A": "/A", "hertz_time": "/(δ_H/v0)",
+                "R": "/R*", "hertz_radius": "/√(R* δ_H)", "R_over_A": "/(R*/A)"}
 
 #: target -> (allowed scales, default scale, SI unit)
 TARGETS = {
