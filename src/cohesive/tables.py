@@ -45,7 +45,8 @@ def paper_comparison(points: pd.DataFrame, study: str, refits: list) -> pd.DataF
     rows = []
     printed = {c.name: c for c in paper_closures()}
     for c in list(printed.values()) + list(refits):
-        spec = ClosureSpec.from_config(c.name, {"target": c.target, "form": "power", "inputs": list(c.inputs),
+        # the points a closure of this target is scored on (same selection as its fit, no `where`)
+        spec = ClosureSpec.from_config(c.name, {"target": c.target, "form": c.form, "inputs": list(c.inputs),
                                                 "scale": c.scale,
                                                 "points": "restitution" if c.target == "e_m" else "impulse"})
         x, y, mask, _ = select(points, spec)
