@@ -66,7 +66,7 @@ def check_tables(wd):
     n = cfg["studies"]["tiny"]["impulse"]["size"] + cfg["studies"]["tiny"]["restitution"]["size"]
     assert len(pts) == len(csv) == n and list(pts["point"]) == list(range(n))
     for col in OUTPUT_KEYS + ("Pi1", "Pi2", "Pi3", "X", "Y", "g", "beta", "R_eff", "m_eff", "E_eff", "gamma", "A",
-                              "v0", "design", "chunk", "ok", "J_eff"):
+                              "v0", "design", "chunk", "ok", "J_eff", "status_message"):
         assert col in pts.columns, col
     assert pts["ok"].all()
     assert (pts.loc[pts.design == "restitution", "J_c"] == 0).all()

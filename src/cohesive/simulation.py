@@ -21,9 +21,10 @@ def simulate(points: pd.DataFrame, options: dict, threads: int | None = None) ->
     """Run every row through ``collide_batch`` (with its gamma = 0 partner for e_m).
 
     Returns the input table with every output of ``collide_batch`` appended
-    plus ``J_eff`` = m* (e_m - e) v0 [kg m/s] and ``ok`` (status 0 or 1).
+    plus ``J_eff`` = m* (e_m - e) v0 [kg m/s], ``ok`` (status 0 or 1) and
+    ``status_message`` (the integrator's text for the status code).
     """
-    from .integrator import collide_batch
+    from .integrator import collide_batch, status_message
 
     out = collide_batch(*(points[k].to_numpy(float) for k in DIM), partner=True, threads=threads, **options)
     df = points.copy()
@@ -31,6 +32,7 @@ def simulate(points: pd.DataFrame, options: dict, threads: int | None = None) ->
         df[k] = np.asarray(v)
     df["J_eff"] = df["m_eff"] * (df["e_m"] - df["e"]) * df["v0"]
     df["ok"] = df["status"].isin([0, 1])
+    df["status_message"] = [status_message(int(v)) for v in df["status"]]
     counts = df["status"].value_counts().to_dict()
     log.info("simulated %d points; status counts %s", len(df), counts)
     if (~df["ok"]).any():
