@@ -54,10 +54,9 @@ def main(argv=None):
         tables.append(t)
         print(f"\n## {name} ({len(df)} collisions; solve_ivp on {len(sub)}); reference: default rtol=1e-14")
         cols = ["method", "setting", "us_per_collision", "evals_per_collision", "max_rel_err_J", "max_rel_err_e",
-                "max_rel_err_t", "stuck_mismatch", "speedup_vs_paper", "speedup_vs_solve_ivp"]
+                "max_rel_err_t", "stuck_mismatch", "failed", "speedup_vs_paper", "speedup_vs_solve_ivp"]
         print(t[cols].to_markdown(index=False, floatfmt=".3g"))
         print(f"default per batch row incl. the gamma = 0 partner: {1e6 * row_t:.2f} us")
-    # the tight reference against the independent solve_ivp
     if a.csv:
         out = __import__("pandas").concat(tables, ignore_index=True)
         tmp = a.csv + ".tmp"

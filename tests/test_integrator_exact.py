@@ -94,6 +94,12 @@ def hysteresis_work(R, E, gamma):
     return quad(tensile, d_c, 0.0, epsabs=0.0, epsrel=1e-13, limit=200)[0]
 
 
+def test_hysteresis_work_closed_form():
+    for R, E, gamma in [(1e-3, 1e9, 0.1), (0.0025, 3.73e9, 0.37), (1e-8, 1e11, 2.0)]:
+        assert jkr.hysteresis_work(R, E, gamma) == pytest.approx(hysteresis_work(R, E, gamma), rel=1e-10)
+    assert jkr.HYSTERESIS_WORK_FACTOR == pytest.approx(11.12, abs=0.01)
+
+
 def test_hysteresis_work_scaling():
     # W ~ gamma^(5/3) R*^(4/3) E*^(-2/3)
     W1 = hysteresis_work(1e-3, 1e9, 0.1)

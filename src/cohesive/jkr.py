@@ -178,6 +178,26 @@ def stable_branch_end_overlap(R_eff, E_eff, gamma):
     return -a0 * a0 / (2.0 * 6.0 ** (1.0 / 3.0) * R_eff)
 
 
+#: W / (gamma^(5/3) R*^(4/3) E*^(-2/3)) = (4/3)(4 pi)^(5/3) (9/40 - (3/20)(3/4)^(4/3))
+HYSTERESIS_WORK_FACTOR = 4.0 / 3.0 * (4.0 * math.pi) ** (5.0 / 3.0) * (9.0 / 40.0 - 0.15 * 0.75 ** (4.0 / 3.0))
+
+
+@njit(cache=True)
+def hysteresis_work(R_eff, E_eff, gamma):
+    """Work of the tensile force from delta = 0 to pull-off on unloading [J].
+
+    W = 11.12 gamma^(5/3) R*^(4/3) E*^(-2/3): the energy an undamped JKR
+    collision loses (derivation: docs/integrator.md).
+    """
+    return HYSTERESIS_WORK_FACTOR * gamma ** (5.0 / 3.0) * R_eff ** (4.0 / 3.0) * E_eff ** (-2.0 / 3.0)
+
+
+@njit(cache=True)
+def sticking_speed(R_eff, m_eff, E_eff, gamma):
+    """Undamped sticking threshold v_c = sqrt(2 W/m*) [m/s]: slower pairs stick (A = 0)."""
+    return math.sqrt(2.0 * hysteresis_work(R_eff, E_eff, gamma) / m_eff)
+
+
 # --------------------------------------------------------------------------
 # scaled relations (x = sqrt(a/a_H); see module docstring)
 # --------------------------------------------------------------------------

@@ -95,12 +95,14 @@ def run_setting(df: pd.DataFrame, s: MethodSetting, repeats: int = 3, partner: b
 
 def relative_errors(out: dict, ref: dict) -> dict:
     """Max relative errors in J_c, e and t_col on the points both call non-stuck."""
-    ok = (~np.asarray(ref["stuck"])) & (~np.asarray(out["stuck"])) & (np.asarray(ref["J_c"]) > 0)
+    st = np.asarray(out.get("status", np.where(out["stuck"], 1, 0)))
+    ok = (~np.asarray(ref["stuck"])) & (st == 0) & (np.asarray(ref["J_c"]) > 0)
     res = {}
     for k in ("J_c", "e", "t_col"):
         a, b = np.asarray(out[k])[ok], np.asarray(ref[k])[ok]
         res[k] = float(np.max(np.abs(a / b - 1))) if ok.any() else np.nan
-    res["stuck_mismatch"] = int(np.sum(np.asarray(ref["stuck"]) != np.asarray(out["stuck"])))
+    res["stuck_mismatch"] = int(np.sum((np.asarray(ref["stuck"]) != np.asarray(out["stuck"])) & (st >= 0)))
+    res["failed"] = int(np.sum(st < 0))
     return res
 
 
@@ -111,7 +113,8 @@ def measure(df: pd.DataFrame, settings, reference: MethodSetting, repeats: int =
     -------
     pandas.DataFrame
         Columns method, setting, us_per_collision, evals_per_collision,
-        max_rel_err_J, max_rel_err_e, max_rel_err_t, stuck_mismatch, n.
+        max_rel_err_J, max_rel_err_e, max_rel_err_t, stuck_mismatch, failed
+        (status < 0: step cap, non-finite, unstable), n.
     """
     ref, _ = run_setting(df, reference, repeats=1)
     rows = []
@@ -122,6 +125,7 @@ def measure(df: pd.DataFrame, settings, reference: MethodSetting, repeats: int =
             "method": s.method, "setting": s.setting, "us_per_collision": 1e6 * t,
             "evals_per_collision": float(np.mean(out["n_eval"])), "max_rel_err_J": err["J_c"],
             "max_rel_err_e": err["e"], "max_rel_err_t": err["t_col"], "stuck_mismatch": err["stuck_mismatch"],
+            "failed": err["failed"],
             "n": len(df),
         })  # fmt: skip
     return pd.DataFrame(rows)

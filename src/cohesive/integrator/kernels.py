@@ -62,11 +62,13 @@ STATUS_SEPARATED = 0
 STATUS_STUCK = 1
 STATUS_MAX_STEPS = -1
 STATUS_NONFINITE = -2
+STATUS_UNSTABLE = -3
 STATUS_MESSAGES = {
     STATUS_SEPARATED: "the pair separated at the break point",
     STATUS_STUCK: "the pair turned back inside the adhesive well: stuck",
     STATUS_MAX_STEPS: "step cap reached before the contact ended",
     STATUS_NONFINITE: "the state became non-finite",
+    STATUS_UNSTABLE: "the energy increased: the step is beyond the method's stability limit",
 }
 
 NSTATE = 5
@@ -488,6 +490,12 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
     P_end = x_end**6 - 1.5 * c * g * x_end**3
     P_0 = x0**6 - 1.5 * c * g * x0**3
     J_dis = 1.25 * beta * (P_end - P_0)
+    if status == STATUS_SEPARATED and brk == 0:
+        # with the pull-off break both laws dissipate: the energy cannot grow
+        E_start = 0.5 + 1.25 * jkr.scaled_elastic_energy(x0, g)
+        E_end = 0.5 * y[1] * y[1] + E_break
+        if E_end > E_start + 1e-6 * (1.0 + abs(E_start)):
+            status = STATUS_UNSTABLE
     if status == STATUS_SEPARATED:
         J = g * y[3]
         e = -y[1]
