@@ -130,7 +130,7 @@ def test_gamma_to_zero_is_continuous(ice_pair):
 
 
 @pytest.mark.parametrize("E_eff", [1e5, 1e7, 1e9, 1e12])
-@pytest.mark.parametrize("gamma, A", [(0.0, 0.0), (0.37, 0.0), (0.37, 1e-5), (0.0, 1e-3), (1.0, 1e-3)])
+@pytest.mark.parametrize("gamma, A", [(0.0, 0.0), (0.37, 0.0), (0.37, 1e-5), (0.0, 1e-3), (1.0, 1e-3), (1.0, 1e-1)])
 def test_extremes_terminate_with_a_status(E_eff, gamma, A):
     for v0 in [1e-4, 1e-2, 1.0, 30.0]:
         r = collide(0.005, 1e-3, E_eff, gamma, A, v0)
@@ -140,10 +140,11 @@ def test_extremes_terminate_with_a_status(E_eff, gamma, A):
             assert 0.0 <= r.e <= 1.0 + 1e-9 and math.isfinite(r.J_c) and r.J_c >= 0
 
 
-def test_pi_far_outside_paper_ranges():
-    """Pi values 100x outside the printed ranges, corners of the box."""
-    lo = np.array([1.67e5, 5.4e12, 162.0]) / 100
-    hi = np.array([1.167e6, 2.76e13, 1620.0]) * 100
+@pytest.mark.parametrize("factor", [100.0, 1e5])
+def test_pi_far_outside_paper_ranges(factor):
+    """Pi values 100x (and 1e5x) outside the printed ranges, corners of the box."""
+    lo = np.array([1.67e5, 5.4e12, 162.0]) / factor
+    hi = np.array([1.167e6, 2.76e13, 1620.0]) * factor
     corners = np.array(np.meshgrid(*zip(lo, hi), indexing="ij")).reshape(3, -1).T
     d = groups.from_impulse_groups(corners[:, 0], corners[:, 1], corners[:, 2], 0.01, 0.05, 0.3)
     out = collide_batch(d["R_eff"], d["m_eff"], d["E_eff"], d["gamma"], d["A"], d["v0"])
@@ -152,11 +153,25 @@ def test_pi_far_outside_paper_ranges():
 
 
 def test_heavy_damping_gamma_zero_creeps_out():
-    """beta >> 1 without adhesion: e_m -> 0, the collision still ends (x cut-off)."""
-    for beta in [10.0, 100.0, 1000.0]:
+    """beta >> 1 without adhesion: e_m -> 0, the collision still ends (x cut-off),
+    in a bounded number of steps (the default switches to Radau IIA when stiff)."""
+    for beta in [10.0, 100.0, 1000.0, 1e4, 1e6]:
         r = collide_scaled(0.0, beta, 0, 0, 0, 1e-10, 1.0, 10**6)
         assert r[8] == 0 and 0 <= r[2] < 1e-4
         assert r[3] > SCALED_HERTZ_TIME
+        assert r[9] < 5000
+
+
+@pytest.mark.parametrize("A, v0", [(3e-4, 0.1), (1e-3, 0.3)])
+def test_stiff_path_agrees_with_scipy_radau(ice_pair, A, v0):
+    """Heavily damped (beta ~ 10-50): the implicit continuation against scipy's Radau in time."""
+    p = ice_pair
+    r = collide(p.R_eff, p.m_eff, p.E_eff, 0.0, A, v0)
+    ref = collide_reference(p.R_eff, p.m_eff, p.E_eff, 0.0, A, v0, method="Radau", rtol=1e-11, t_max_hertz=1e5)
+    assert r.status == 0 and not ref.stuck
+    assert r.t_col == pytest.approx(ref.t_col, rel=1e-7)
+    # e ~ 1e-6 ... 1e-9 here: compare on the scale of v0
+    assert r.e == pytest.approx(ref.e, abs=1e-12)
 
 
 def test_strong_overdamped_adhesion_sticks():

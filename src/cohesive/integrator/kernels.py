@@ -81,6 +81,23 @@ _SAFETY = 0.9
 _MIN_FACTOR = 0.2
 _MAX_FACTOR = 10.0
 _ERR_EXP = -1.0 / 8.0
+_ERR_EXP_STIFF = -1.0 / 6.0  # Radau IIA is order 5
+#: step attempts after which the default method switches to Radau IIA
+STIFF_SWITCH_STEPS = 400
+#: h |lambda| above which the explicit step counts as stability-limited
+#: (DOP853's stability region reaches about -6 on the real axis)
+STIFF_SWITCH_HLAMBDA = 3.0
+METHOD_STIFF = 3  # internal: entered by the default method, never chosen
+
+# Radau IIA, 3 stages, order 5 (Hairer & Wanner, Solving ODEs II, IV.5)
+_S6 = math.sqrt(6.0)
+_RA = np.array(
+    [
+        [(88.0 - 7.0 * _S6) / 360.0, (296.0 - 169.0 * _S6) / 1800.0, (-2.0 + 3.0 * _S6) / 225.0],
+        [(296.0 + 169.0 * _S6) / 1800.0, (88.0 + 7.0 * _S6) / 360.0, (-2.0 - 3.0 * _S6) / 225.0],
+        [(16.0 - _S6) / 36.0, (16.0 + _S6) / 36.0, 1.0 / 9.0],
+    ]
+)
 
 
 # --------------------------------------------------------------------------
@@ -183,14 +200,163 @@ def _put_vec(out, f):
 # one step
 # --------------------------------------------------------------------------
 @njit(cache=True)
-def _step(method, y, f0, h, g, beta, law, K, ynew, fnew, rtol):
+def _jac_s(x, w, g, beta, law):
+    """d(dw/ds)/dx and d(dw/ds)/dw of the default field (d(dx/ds)/dw = 1)."""
+    x2 = x * x
+    x3 = x2 * x
+    S = 4.0 * x3 - g
+    Fel = x3 * (x3 - 1.5 * g)
+    dFel = x2 * (6.0 * x3 - 4.5 * g)
+    c = 1.0 if law == 0 else math.sqrt(0.5)
+    D = x2 * (6.0 * x3 - 4.5 * c * g)
+    dD = 30.0 * x2 * x2 - 9.0 * c * g * x
+    return -1.25 * (dFel * S + Fel * 12.0 * x2 + beta * dD * w), -1.25 * beta * D
+
+
+@njit(cache=True)
+def _solve_inplace(M, b):
+    """Solve M x = b (small dense) by Gaussian elimination with partial
+    pivoting; M and b are overwritten, x is left in b.  Returns False for a
+    singular or non-finite system instead of raising (kernels must not
+    raise inside prange)."""
+    n = b.shape[0]
+    for c in range(n):
+        p = c
+        best = abs(M[c, c])
+        for r in range(c + 1, n):
+            if abs(M[r, c]) > best:
+                best = abs(M[r, c])
+                p = r
+        if not (best > 0.0) or not math.isfinite(best):
+            return False
+        if p != c:
+            for j in range(n):
+                M[c, j], M[p, j] = M[p, j], M[c, j]
+            b[c], b[p] = b[p], b[c]
+        for r in range(c + 1, n):
+            f = M[r, c] / M[c, c]
+            if f != 0.0:
+                for j in range(c, n):
+                    M[r, j] -= f * M[c, j]
+                b[r] -= f * b[c]
+    for c in range(n - 1, -1, -1):
+        s = b[c]
+        for j in range(c + 1, n):
+            s -= M[c, j] * b[j]
+        b[c] = s / M[c, c]
+    return math.isfinite(b.sum())
+
+
+@njit(cache=True)
+def _radau(y, h, g, beta, law, out, cnt):
+    """One Radau IIA step of the default field from y; out <- y(s + h).
+
+    The implicit system couples only (x, w) at the three stages (six
+    unknowns); t, j and J_el are the Radau quadratures of the stage values.
+    Simplified Newton with the Jacobian at the start of the step.  Returns
+    False when Newton does not converge (the caller shrinks the step).
+    """
+    x0 = y[0]
+    w0 = y[1]
+    jwx, jww = _jac_s(x0, w0, g, beta, law)
+    M = np.zeros((6, 6))
+    for i in range(3):
+        for j in range(3):
+            a = h * _RA[i, j]
+            M[2 * i, 2 * j + 1] -= a
+            M[2 * i + 1, 2 * j] -= a * jwx
+            M[2 * i + 1, 2 * j + 1] -= a * jww
+        M[2 * i, 2 * i] += 1.0
+        M[2 * i + 1, 2 * i + 1] += 1.0
+    Z = np.zeros(6)
+    G = np.empty(6)
+    Mw = np.empty((6, 6))
+    fx = np.empty(3)
+    fw = np.empty(3)
+    ok = False
+    scale = 1.0 + abs(x0) + abs(w0)
+    for _ in range(15):
+        for j in range(3):
+            f = _rhs_s(x0 + Z[2 * j], w0 + Z[2 * j + 1], g, beta, law)
+            fx[j] = f[0]
+            fw[j] = f[1]
+        cnt[0] += 3
+        for i in range(3):
+            sx = 0.0
+            sw = 0.0
+            for j in range(3):
+                sx += _RA[i, j] * fx[j]
+                sw += _RA[i, j] * fw[j]
+            G[2 * i] = -(Z[2 * i] - h * sx)
+            G[2 * i + 1] = -(Z[2 * i + 1] - h * sw)
+        for i in range(6):
+            for j in range(6):
+                Mw[i, j] = M[i, j]
+        if not _solve_inplace(Mw, G):
+            return False
+        dZ = G
+        nrm = 0.0
+        for i in range(6):
+            Z[i] += dZ[i]
+            nrm = max(nrm, abs(dZ[i]))
+        if not math.isfinite(nrm):
+            return False
+        if nrm <= 1e-15 * scale:
+            ok = True
+            break
+    if not ok:
+        return False
+    out[0] = x0 + Z[4]
+    out[1] = w0 + Z[5]
+    st = 0.0
+    sj = 0.0
+    se = 0.0
+    for j in range(3):
+        xj = x0 + Z[2 * j]
+        f = _rhs_s(xj, w0 + Z[2 * j + 1], g, beta, law)
+        st += _RA[2, j] * f[2]
+        sj += _RA[2, j] * f[3]
+        se += _RA[2, j] * f[4]
+    cnt[0] += 3
+    out[2] = y[2] + h * st
+    out[3] = y[3] + h * sj
+    out[4] = y[4] + h * se
+    return True
+
+
+@njit(cache=True)
+def _stiff_step(y, h, g, beta, law, ynew, fnew, rtol, cnt):
+    """Radau IIA with a step-doubling error estimate (order 5: /(2^5 - 1)).
+
+    Returns the error norm; ynew is the two-half-step solution.
+    """
+    n = NSTATE
+    full = np.empty(n + 1)
+    mid = np.empty(n + 1)
+    if not (_radau(y, h, g, beta, law, full, cnt) and _radau(y, 0.5 * h, g, beta, law, mid, cnt)):
+        return 1e10
+    if not _radau(mid, 0.5 * h, g, beta, law, ynew, cnt):
+        return 1e10
+    err = 0.0
+    for i in range(n):
+        sc = rtol * (1.0 + max(abs(y[i]), abs(ynew[i])))
+        err = max(err, abs(ynew[i] - full[i]) / (31.0 * sc))
+    _put_vec(fnew, _rhs_s(ynew[0], ynew[1], g, beta, law))
+    fnew[5] = ynew[0]
+    cnt[0] += 1
+    return err
+@njit(cache=True)
+def _step(method, y, f0, h, g, beta, law, K, ynew, fnew, rtol, cnt):
     """Advance y by h; fill ynew, fnew = f(ynew); return the error norm (0 for RK4).
 
     Stage values are formed for (q, w) only: the field does not depend on
     t, j or J_el, which are quadratures summed with the weights at the end.
     """
     n = NSTATE
+    if method == METHOD_STIFF:
+        return _stiff_step(y, h, g, beta, law, ynew, fnew, rtol, cnt)
     if method == METHOD_DEFAULT:
+        cnt[0] += N_STAGES
         for i in range(n):
             K[0, i] = f0[i]
         for s in range(1, N_STAGES):
@@ -228,6 +394,7 @@ def _step(method, y, f0, h, g, beta, law, K, ynew, fnew, rtol):
         return abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
     # classical RK4 in time; the contact radius x warm-starts from stage to
     # stage (slot 5 of a derivative vector holds the x it was evaluated at)
+    cnt[0] += 4
     for i in range(n + 1):
         K[0, i] = f0[i]
     f = _rhs_t(y[0] + 0.5 * h * K[0, 0], y[1] + 0.5 * h * K[0, 1], g, beta, law, K[0, n])
@@ -276,7 +443,7 @@ def _hermite_root(p0, d0, p1, d1, h):
 
 
 @njit(cache=True)
-def _locate(method, y, f0, h_hi, comp, target, g, beta, law, K, ynew, fnew, rtol):
+def _locate(method, y, f0, h_hi, comp, target, g, beta, law, K, ynew, fnew, rtol, cnt):
     """Step length h in (0, h_hi] with ynew[comp] == target; fills ynew, fnew.
 
     Safeguarded Newton iteration on the step length (derivative fnew[comp]),
@@ -296,7 +463,7 @@ def _locate(method, y, f0, h_hi, comp, target, g, beta, law, K, ynew, fnew, rtol
     for _ in range(60):
         if not (lo < h < hi):
             h = 0.5 * (lo + hi)
-        _step(method, y, f0, h, g, beta, law, K, ynew, fnew, rtol)
+        _step(method, y, f0, h, g, beta, law, K, ynew, fnew, rtol, cnt)
         nit += 1
         phi = ynew[comp] - target
         if abs(phi) <= tol or hi - lo <= 1e-15 * h_hi:
@@ -354,17 +521,17 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
         target_end = xb
         adaptive = True
         h = 0.5 * rtol**0.125
-        per_step = N_STAGES
     else:
         y[0] = 0.0  # delta = 0 at contact start
         target_end = jkr.scaled_overlap(xb, g)
         adaptive = False
         h = SCALED_HERTZ_TIME / steps_per_hertz_time if method == METHOD_RK4 else PAPER_SCALED_STEP
-        per_step = 4
     y[1] = 1.0
     f0[5] = x0
     _eval(method, y, g, beta, law, f0)
-    n_eval = 1
+    cnt = np.ones(1, dtype=np.int64)  # force evaluations
+    meth = method
+    err_exp = _ERR_EXP
     n_steps = 0
     phase = 0  # 0 compression (w > 0), 1 recovery
     status = STATUS_MAX_STEPS
@@ -378,7 +545,10 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
     E_break = 1.25 * jkr.scaled_elastic_energy(xb, g)
     # An overdamped trapped pair creeps towards equilibrium without turning
     # back; stop once its speed is negligible (a_max then within ~w_small).
-    w_small = 1e-3 * math.sqrt(rtol) if adaptive else 1e-10
+    # "Negligible" is relative to the speed scale of the well, sqrt(2|E_b|),
+    # which dwarfs v0 when adhesion dominates (g >> 1).
+    w_scale = max(1.0, math.sqrt(2.0 * abs(E_break)))
+    w_small = (1e-3 * math.sqrt(rtol) if adaptive else 1e-10) * w_scale
     # Without adhesion a heavily damped pair creeps out towards delta = 0 and
     # reaches it only asymptotically; below x_cut the remaining change of w,
     # (5/4)(beta x^6 + x^10/|w|...), is far below the tolerance.
@@ -387,8 +557,18 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
         x_cut = min(1e-3, (1e-3 * (rtol if adaptive else 1e-13) / max(beta, 1e-300)) ** (1.0 / 6.0))
     q_cut = x_cut if method == METHOD_DEFAULT else x_cut**4
     while n_steps < max_steps:
-        err = _step(method, y, f0, h, g, beta, law, K, ynew, fnew, rtol)
-        n_eval += per_step
+        if meth == METHOD_DEFAULT and (
+            n_steps >= STIFF_SWITCH_STEPS
+            or h * 1.25 * beta * abs(jkr.scaled_elastic_force_slope(y[0], g, law)) > STIFF_SWITCH_HLAMBDA
+        ):
+            # The damping term has eigenvalue -(5/4) beta F_el'(x) ~ -(15/2)
+            # beta x^5.  Once the step is held near the explicit pair's
+            # stability limit (or a regular 30-70-step collision has taken
+            # this many), the controller only trims noise of size rtol into
+            # w: continue with the L-stable Radau IIA.
+            meth = METHOD_STIFF
+            err_exp = _ERR_EXP_STIFF
+        err = _step(meth, y, f0, h, g, beta, law, K, ynew, fnew, rtol, cnt)
         n_steps += 1
         finite = math.isfinite(err)
         for i in range(n):
@@ -401,13 +581,12 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
             status = STATUS_NONFINITE
             break
         if adaptive and err > 1.0:
-            h *= max(_MIN_FACTOR, _SAFETY * err**_ERR_EXP)
+            h *= max(_MIN_FACTOR, _SAFETY * err**err_exp)
             rejected = True
             continue
         # accepted step: check events in order
         if phase == 0 and ynew[1] <= 0.0:
-            h_ev, nit = _locate(method, y, f0, h, 1, 0.0, g, beta, law, K, ynew, fnew, rtol)
-            n_eval += per_step * nit
+            h_ev, nit = _locate(meth, y, f0, h, 1, 0.0, g, beta, law, K, ynew, fnew, rtol, cnt)
             n_steps += nit
             phase = 1
             q_turn = ynew[0]
@@ -436,12 +615,22 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
                 status = STATUS_SEPARATED
                 break
             if ynew[0] <= target_end:
-                h_ev, nit = _locate(method, y, f0, h, 0, target_end, g, beta, law, K, ynew, fnew, rtol)
-                n_eval += per_step * nit
+                h_ev, nit = _locate(meth, y, f0, h, 0, target_end, g, beta, law, K, ynew, fnew, rtol, cnt)
                 n_steps += nit
                 for i in range(n):
                     y[i] = ynew[i]
                 y[0] = target_end
+                status = STATUS_SEPARATED
+                break
+            if ynew[1] > 0.0 and g == 0.0:
+                # Without adhesion a pair cannot turn back in recovery (at
+                # w = 0 the only force, F_el = x^6, pushes apart); a sign
+                # change means w ~ -(2/3) x^4/beta has fallen below the
+                # tolerance in a creeping, overdamped exit: e = 0 to within
+                # rtol.
+                for i in range(n):
+                    y[i] = ynew[i]
+                y[1] = 0.0
                 status = STATUS_SEPARATED
                 break
             if ynew[1] > 0.0:
@@ -449,12 +638,10 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
                 # threshold the trajectory of the (smooth, polynomial) field
                 # can dip below x_b and come back within one step: find the
                 # turning point and look at x there before calling it stuck.
-                h_w, nit = _locate(method, y, f0, h, 1, 0.0, g, beta, law, K, ynew, fnew, rtol)
-                n_eval += per_step * nit
+                h_w, nit = _locate(meth, y, f0, h, 1, 0.0, g, beta, law, K, ynew, fnew, rtol, cnt)
                 n_steps += nit
                 if ynew[0] <= target_end:
-                    h_ev, nit = _locate(method, y, f0, h_w, 0, target_end, g, beta, law, K, ynew, fnew, rtol)
-                    n_eval += per_step * nit
+                    h_ev, nit = _locate(meth, y, f0, h_w, 0, target_end, g, beta, law, K, ynew, fnew, rtol, cnt)
                     n_steps += nit
                     for i in range(n):
                         y[i] = ynew[i]
@@ -472,7 +659,7 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
             if err == 0.0:
                 factor = _MAX_FACTOR
             else:
-                factor = min(_MAX_FACTOR, _SAFETY * err**_ERR_EXP)
+                factor = min(_MAX_FACTOR, _SAFETY * err**err_exp)
             if rejected:
                 factor = min(1.0, factor)
             rejected = False
@@ -504,7 +691,7 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
         J = math.inf if status == STATUS_STUCK else math.nan
         e = 0.0 if status == STATUS_STUCK else math.nan
         t_col = math.inf if status == STATUS_STUCK else math.nan
-    return (J, g * J_comp, e, t_col, x_max, delta_max, y[4], J_dis, status, n_steps, n_eval)
+    return (J, g * J_comp, e, t_col, x_max, delta_max, y[4], J_dis, status, n_steps, cnt[0])
 
 
 @njit(cache=True)

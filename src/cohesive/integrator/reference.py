@@ -41,7 +41,8 @@ class ReferenceResult:
     message: str
 
 
-def collide_reference(R_eff, m_eff, E_eff, gamma, A, v0, *, dissipation="consistent", rtol=1e-12, atol_scale=1e-14):
+def collide_reference(R_eff, m_eff, E_eff, gamma, A, v0, *, dissipation="consistent", rtol=1e-12, atol_scale=1e-14,
+                      method="DOP853", t_max_hertz=200.0):
     """One collision with ``solve_ivp(method="DOP853")`` in time.
 
     Parameters
@@ -53,6 +54,11 @@ def collide_reference(R_eff, m_eff, E_eff, gamma, A, v0, *, dissipation="consist
         Relative tolerance of solve_ivp.
     atol_scale : float
         Absolute tolerance relative to the Hertz scales.
+    method : str
+        solve_ivp method ("DOP853"; "Radau" for heavily damped collisions).
+    t_max_hertz : float
+        Integration horizon in Hertz times (a contact still open then is
+        reported as stuck).
 
     Returns
     -------
@@ -92,7 +98,7 @@ def collide_reference(R_eff, m_eff, E_eff, gamma, A, v0, *, dissipation="consist
     turned_back.direction = 0
     atol = [atol_scale * d_H, atol_scale * v0, atol_scale * m_eff * v0]
     sol = solve_ivp(
-        rhs, (0.0, 200.0 * t_H), [0.0, v0, 0.0], method="DOP853", rtol=rtol, atol=atol,
+        rhs, (0.0, t_max_hertz * t_H), [0.0, v0, 0.0], method=method, rtol=rtol, atol=atol,
         events=(ended, turned_back), dense_output=True, max_step=t_H / 20.0,
     )  # fmt: skip
     if sol.status < 0:
