@@ -221,3 +221,19 @@ def test_bad_inputs(kwargs, key):
 def test_bad_batch_input_names_index():
     with pytest.raises(InputError, match=r"v0\[2\]"):
         collide_batch(0.0025, 2.6e-4, 3.7e9, 0.37, 1e-6, [0.1, 0.2, -0.3])
+
+
+def test_stress_ten_decades_beyond_paper_ranges():
+    """Log-uniform Pi over 10 decades beyond the printed box on every side:
+    every point ends physically (separated or stuck) in a bounded number of steps."""
+    rng = np.random.default_rng(5)
+    lo = np.log10([1.67e5, 5.4e12, 162.0]) - 10
+    hi = np.log10([1.167e6, 2.76e13, 1620.0]) + 10
+    P = 10 ** rng.uniform(lo, hi, (1500, 3))
+    d = groups.from_impulse_groups(P[:, 0], P[:, 1], P[:, 2], 0.01, 0.05, 0.3)
+    out = collide_batch(d["R_eff"], d["m_eff"], d["E_eff"], d["gamma"], d["A"], d["v0"], threads=2)
+    assert np.all(np.isin(out["status"], (0, 1)))
+    assert out["n_steps"].max() < 2000
+    ok = out["status"] == 0
+    assert np.all((out["e"][ok] >= 0) & (out["e"][ok] <= 1)) and np.all(np.isfinite(out["J_c"][ok]))
+    assert np.all((out["e_m"] >= 0) & (out["e_m"] <= 1))
