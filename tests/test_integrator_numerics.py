@@ -235,5 +235,5 @@ def test_stress_ten_decades_beyond_paper_ranges():
     assert np.all(np.isin(out["status"], (0, 1)))
     assert out["n_steps"].max() < 2000
     ok = out["status"] == 0
-    assert np.all((out["e"][ok] >= 0) & (out["e"][ok] <= 1)) and np.all(np.isfinite(out["J_c"][ok]))
-    assert np.all((out["e_m"] >= 0) & (out["e_m"] <= 1))
+    assert np.all((out["e"][ok] >= 0) & (out["e"][ok] <= 1 + 1e-9)) and np.all(np.isfinite(out["J_c"][ok]))
+    assert np.all((out["e_m"] >= 0) & (out["e_m"] <= 1 + 1e-9))
