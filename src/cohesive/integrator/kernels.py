@@ -248,7 +248,7 @@ def _solve_inplace(M, b):
 
 
 @njit(cache=True)
-def _radau(y, h, g, beta, law, out, cnt):
+def _radau(y, h, g, beta, law, out, cnt, rtol):
     """One Radau IIA step of the default field from y; out <- y(s + h).
 
     The implicit system couples only (x, w) at the three stages (six
@@ -274,8 +274,9 @@ def _radau(y, h, g, beta, law, out, cnt):
     fx = np.empty(3)
     fw = np.empty(3)
     ok = False
-    scale = 1.0 + abs(x0) + abs(w0)
-    for _ in range(15):
+    newton_tol = max(1e-3 * rtol, 1e-14) * (1.0 + abs(x0) + abs(w0))
+    prev = math.inf
+    for it in range(15):
         for j in range(3):
             f = _rhs_s(x0 + Z[2 * j], w0 + Z[2 * j + 1], g, beta, law)
             fx[j] = f[0]
@@ -301,9 +302,12 @@ def _radau(y, h, g, beta, law, out, cnt):
             nrm = max(nrm, abs(dZ[i]))
         if not math.isfinite(nrm):
             return False
-        if nrm <= 1e-15 * scale:
-            ok = True
+        # Newton only needs to beat the step's own error; demanding more
+        # fails at round-off when the forces are huge (g >> 1)
+        if nrm <= newton_tol or (it >= 2 and nrm > 0.5 * prev and nrm <= 100.0 * newton_tol):
+            ok = True  # converged, or stalled at round-off just above the target
             break
+        prev = nrm
     if not ok:
         return False
     out[0] = x0 + Z[4]
@@ -333,9 +337,9 @@ def _stiff_step(y, h, g, beta, law, ynew, fnew, rtol, cnt):
     n = NSTATE
     full = np.empty(n + 1)
     mid = np.empty(n + 1)
-    if not (_radau(y, h, g, beta, law, full, cnt) and _radau(y, 0.5 * h, g, beta, law, mid, cnt)):
+    if not (_radau(y, h, g, beta, law, full, cnt, rtol) and _radau(y, 0.5 * h, g, beta, law, mid, cnt, rtol)):
         return 1e10
-    if not _radau(mid, 0.5 * h, g, beta, law, ynew, cnt):
+    if not _radau(mid, 0.5 * h, g, beta, law, ynew, cnt, rtol):
         return 1e10
     err = 0.0
     for i in range(n):
@@ -549,6 +553,10 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
     # which dwarfs v0 when adhesion dominates (g >> 1).
     w_scale = max(1.0, math.sqrt(2.0 * abs(E_break)))
     w_small = (1e-3 * math.sqrt(rtol) if adaptive else 1e-10) * w_scale
+    # ... or once it is within sqrt(rtol) of the equilibrium x^3 = 3g/2 it
+    # creeps towards (an overdamped approach never passes it): a_max is then
+    # the equilibrium radius to that accuracy
+    x_settle = (1.5 * g) ** (1.0 / 3.0) * (1.0 - math.sqrt(rtol))
     # Without adhesion a heavily damped pair creeps out towards delta = 0 and
     # reaches it only asymptotically; below x_cut the remaining change of w,
     # (5/4)(beta x^6 + x^10/|w|...), is far below the tolerance.
@@ -596,7 +604,9 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
                 f0[i] = fnew[i]
             y[1] = 0.0
             continue
-        if trap_test and (phase == 1 or ynew[1] < w_small):
+        if trap_test and (
+            phase == 1 or ynew[1] < w_small or (method == METHOD_DEFAULT and ynew[0] >= x_settle)
+        ):
             E = 0.5 * ynew[1] ** 2 + 1.25 * jkr.scaled_elastic_energy(
                 ynew[0] if method == METHOD_DEFAULT else fnew[NSTATE], g
             )
