@@ -110,3 +110,13 @@ def test_unknown_option_names():
 def test_contact_radius_hertz_limit():
     assert jkr.contact_radius(1e-6, R, E, 0.0) == pytest.approx(math.sqrt(R * 1e-6), rel=1e-15)
     assert math.isnan(jkr.contact_radius(-1e-9, R, E, 0.0))
+
+
+def test_scaled_contact_x_warm_and_cold_agree():
+    g = 0.7
+    x_end = jkr.scaled_break_point(g, 1)
+    for x in np.linspace(x_end * 1.01, 3.0, 40):
+        d = jkr.scaled_overlap(x, g)
+        assert jkr.scaled_contact_x(d, g) == pytest.approx(x, rel=1e-14)
+        for guess in (x_end * 1.001, 0.5 * x, 2 * x + 1):  # either side of the root
+            assert jkr.scaled_contact_x(d, g, guess) == pytest.approx(x, rel=1e-14)

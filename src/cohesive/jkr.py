@@ -258,22 +258,29 @@ def scaled_break_point(g, brk):
 
 
 @njit(cache=True)
-def scaled_contact_x(delta, g):
-    """x on the stable branch for scaled overlap delta (Newton from above, monotone).
+def scaled_contact_x(delta, g, guess=0.0):
+    """x on the stable branch for scaled overlap delta, optionally warm-started.
 
-    Below the end of the stable branch there is no contact: returns the
-    branch end (g/4)^(1/3) (callers check the break point first).
+    f(x) = x^4 - g x - delta is convex for x > 0, so Newton from any point
+    with f'(x) > 0 lands at or above the largest root after one step and then
+    decreases monotonically.  A guess on the unstable side (or none) falls
+    back to the upper bound g^(1/3) + delta^(1/4).  Below the end of the
+    stable branch there is no contact: returns the branch end (g/4)^(1/3)
+    (callers check the break point first).
     """
-    xs = g ** (1.0 / 3.0)
-    x = xs + delta**0.25 if delta > 0.0 else xs
+    if g == 0.0:
+        return delta**0.25 if delta > 0.0 else 0.0
     x_end = (0.25 * g) ** (1.0 / 3.0)
-    for _ in range(100):
+    x = guess
+    if not (x > x_end * (1.0 + 1e-12)):
+        x = g ** (1.0 / 3.0) + (delta**0.25 if delta > 0.0 else 0.0)
+    for _ in range(60):
         fp = 4.0 * x**3 - g
         if fp <= 0.0:
             return x_end
         dx = (x**4 - g * x - delta) / fp
         x -= dx
-        if dx <= 1e-16 * x:
+        if abs(dx) <= 4e-16 * x:
             break
     if x < x_end:
         return x_end

@@ -117,41 +117,13 @@ def _rhs_s(x, w, g, beta, law):
 
 
 @njit(cache=True)
-def _contact_x(delta, g, guess):
-    """x on the stable branch for scaled overlap delta, warm-started.
-
-    f(x) = x^4 - g x - delta is convex for x > 0, so Newton from any point
-    with f'(x) > 0 lands at or above the largest root after one step and then
-    decreases monotonically.  A guess on the unstable side falls back to an
-    upper bound.  Below the end of the stable branch returns the branch end.
-    """
-    if g == 0.0:
-        return delta**0.25 if delta > 0.0 else 0.0
-    x_end = (0.25 * g) ** (1.0 / 3.0)
-    x = guess
-    if not (x > x_end * (1.0 + 1e-12)):
-        x = g ** (1.0 / 3.0) + (delta**0.25 if delta > 0.0 else 0.0)
-    for _ in range(60):
-        fp = 4.0 * x**3 - g
-        if fp <= 0.0:
-            return x_end
-        dx = (x**4 - g * x - delta) / fp
-        x -= dx
-        if abs(dx) <= 4e-16 * x:
-            break
-    if x < x_end:
-        return x_end
-    return x
-
-
-@njit(cache=True)
 def _rhs_t(delta, w, g, beta, law, xg):
     """Vector field in time (state [delta, w, t, j, J_el]).
 
     Returns (d delta, dw, dt, dj, dJ_el)/dt and the contact x it used
     (the warm start of the next evaluation).
     """
-    x = _contact_x(delta, g, xg)
+    x = jkr.scaled_contact_x(delta, g, xg)
     S = jkr.scaled_overlap_slope(x, g)
     Fel = jkr.scaled_elastic_force(x, g)
     # F_dis = beta F_el'(x) dx/dt,  dx/dt = w/S.  S -> 0 only at the end of
@@ -179,11 +151,7 @@ def _eval(method, y, g, beta, law, out):
         out[5] = y[0]
     else:
         f6 = _rhs_t(y[0], y[1], g, beta, law, out[5] if out[5] > 0.0 else 0.0)
-        out[0] = f6[0]
-        out[1] = f6[1]
-        out[2] = f6[2]
-        out[3] = f6[3]
-        out[4] = f6[4]
+        _put_vec(out, f6)
         out[5] = f6[5]
 
 
@@ -680,10 +648,10 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
         delta_max = jkr.scaled_overlap(q_turn, g)
     else:
         delta_max = q_turn
-        x_max = _contact_x(q_turn, g, 0.0)
+        x_max = jkr.scaled_contact_x(q_turn, g, 0.0)
     # impulse of F_dis = beta * integral of F_el'(x) dx: exact antiderivative
     c = 1.0 if law == 0 else math.sqrt(0.5)
-    x_end = xb if status == STATUS_SEPARATED else (y[0] if method == METHOD_DEFAULT else _contact_x(y[0], g, 0.0))
+    x_end = xb if status == STATUS_SEPARATED else (y[0] if method == METHOD_DEFAULT else jkr.scaled_contact_x(y[0], g, 0.0))
     P_end = x_end**6 - 1.5 * c * g * x_end**3
     P_0 = x0**6 - 1.5 * c * g * x0**3
     J_dis = 1.25 * beta * (P_end - P_0)
