@@ -178,6 +178,26 @@ def stable_branch_end_overlap(R_eff, E_eff, gamma):
     return -a0 * a0 / (2.0 * 6.0 ** (1.0 / 3.0) * R_eff)
 
 
+#: W / (gamma^(5/3) R*^(4/3) E*^(-2/3)) = (4/3)(4 pi)^(5/3) (9/40 - (3/20)(3/4)^(4/3))
+HYSTERESIS_WORK_FACTOR = 4.0 / 3.0 * (4.0 * math.pi) ** (5.0 / 3.0) * (9.0 / 40.0 - 0.15 * 0.75 ** (4.0 / 3.0))
+
+
+@njit(cache=True)
+def hysteresis_work(R_eff, E_eff, gamma):
+    """Work of the tensile force from delta = 0 to pull-off on unloading [J].
+
+    W = 11.12 gamma^(5/3) R*^(4/3) E*^(-2/3): the energy an undamped JKR
+    collision loses (derivation: docs/integrator.md).
+    """
+    return HYSTERESIS_WORK_FACTOR * gamma ** (5.0 / 3.0) * R_eff ** (4.0 / 3.0) * E_eff ** (-2.0 / 3.0)
+
+
+@njit(cache=True)
+def sticking_speed(R_eff, m_eff, E_eff, gamma):
+    """Undamped sticking threshold v_c = sqrt(2 W/m*) [m/s]: slower pairs stick (A = 0)."""
+    return math.sqrt(2.0 * hysteresis_work(R_eff, E_eff, gamma) / m_eff)
+
+
 # --------------------------------------------------------------------------
 # scaled relations (x = sqrt(a/a_H); see module docstring)
 # --------------------------------------------------------------------------
@@ -238,22 +258,29 @@ def scaled_break_point(g, brk):
 
 
 @njit(cache=True)
-def scaled_contact_x(delta, g):
-    """x on the stable branch for scaled overlap delta (Newton from above, monotone).
+def scaled_contact_x(delta, g, guess=0.0):
+    """x on the stable branch for scaled overlap delta, optionally warm-started.
 
-    Below the end of the stable branch there is no contact: returns the
-    branch end (g/4)^(1/3) (callers check the break point first).
+    f(x) = x^4 - g x - delta is convex for x > 0, so Newton from any point
+    with f'(x) > 0 lands at or above the largest root after one step and then
+    decreases monotonically.  A guess on the unstable side (or none) falls
+    back to the upper bound g^(1/3) + delta^(1/4).  Below the end of the
+    stable branch there is no contact: returns the branch end (g/4)^(1/3)
+    (callers check the break point first).
     """
-    xs = g ** (1.0 / 3.0)
-    x = xs + delta**0.25 if delta > 0.0 else xs
+    if g == 0.0:
+        return delta**0.25 if delta > 0.0 else 0.0
     x_end = (0.25 * g) ** (1.0 / 3.0)
-    for _ in range(100):
+    x = guess
+    if not (x > x_end * (1.0 + 1e-12)):
+        x = g ** (1.0 / 3.0) + (delta**0.25 if delta > 0.0 else 0.0)
+    for _ in range(60):
         fp = 4.0 * x**3 - g
         if fp <= 0.0:
             return x_end
         dx = (x**4 - g * x - delta) / fp
         x -= dx
-        if dx <= 1e-16 * x:
+        if abs(dx) <= 4e-16 * x:
             break
     if x < x_end:
         return x_end
