@@ -129,3 +129,21 @@ closures:
     degrees: [1, 2, 3, 4]
 figures:
   gamma: {min: 0.0, max: 1.0, n: 101}
+tradeoffs:
+  # cost vs error of every integrator method and knob (results/tradeoffs/integrator.csv)
+  integrator:
+    study: paper_cases
+    size: 200
+    seed: 21
+    rk4_steps: [250, 1000, 4000]
+    rtols: [1.0e-6, 1.0e-8, 1.0e-10, 1.0e-12]
+    paper: true
+    repeats: 3
+  # Pi over 10 decades beyond the printed Eq. 34 box on every side
+  extremes: {size: 20000, decades: 10, seed: 22}
+  # closure error vs number of design points
+  learning_curve:
+    study: paper_cases
+    closures: [jc_power, jc_poly_pi, jc_gbeta, em_exp, em_poly_kappa]
+    sizes: [32, 128, 512, 2048, 6000]
+    seed: 23

@@ -46,3 +46,7 @@ closures:
     bootstrap: 20
 figures:
   gamma: {min: 0.0, max: 1.0, n: 6}
+tradeoffs:
+  integrator: {study: tiny, size: 16, seed: 21, rk4_steps: [250, 1000], rtols: [1.0e-8, 1.0e-10], paper: true, repeats: 1}
+  extremes: {size: 300, decades: 10, seed: 22}
+  learning_curve: {study: tiny, closures: [jc_power, jc_gbeta], sizes: [8, 16, 32], seed: 23}

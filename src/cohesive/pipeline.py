@@ -62,6 +62,17 @@ def check_config(config: dict) -> None:
                                   f"{'impulse' if sp.target == 'v_stick' else sp.points!r} block")
     if int(config["simulation"]["chunk_size"]) < 1:
         raise ConfigError("simulation.chunk_size must be >= 1")
+    t = config.get("tradeoffs", {})
+    for block in ("integrator", "learning_curve"):
+        if block in t and t[block]["study"] not in studies:
+            raise ConfigError(f"tradeoffs.{block}.study = {t[block]['study']!r} is not a study; "
+                              f"allowed: {sorted(studies)}")
+    for cname in t.get("learning_curve", {}).get("closures", []):
+        if cname not in specs:
+            raise ConfigError(f"tradeoffs.learning_curve.closures: {cname!r} is not a closure; allowed: {sorted(specs)}")
+        if specs[cname].target == "v_stick":
+            raise ConfigError(f"tradeoffs.learning_curve.closures: {cname!r} fits v_stick (the threshold table), "
+                              "not design points; leave it out")
     f = config.get("figures", {})
     if "gamma" in f:
         lo, hi, n = f["gamma"]["min"], f["gamma"]["max"], f["gamma"]["n"]

@@ -24,15 +24,20 @@ PAPER_BOX = {"Pi1": (1.67e5, 1.167e6), "Pi2": (5.4e12, 2.76e13), "Pi3": (162.0, 
 INPUTS = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 
 
-def default_settings(rk4_steps=(250, 1000, 4000), rtols=(1e-6, 1e-8, 1e-10, 1e-12), paper=True):
-    """The method/knob grid of the trade-off study."""
-    s = [MethodSetting("paper", "dt=t_est/1e4")] if paper else []
-    s += [MethodSetting("rk4", f"N={n:g}", (("steps_per_hertz_time", float(n)),)) for n in rk4_steps]
-    s += [MethodSetting("default", f"rtol={r:g}", (("rtol", float(r)),)) for r in rtols]
+def default_settings(rk4_steps=(250, 1000, 4000), rtols=(1e-6, 1e-8, 1e-10, 1e-12), paper=True, options=None):
+    """The method/knob grid of the trade-off study.
+
+    ``options`` (e.g. dissipation, break_point) are passed to every setting.
+    """
+    o = tuple(sorted((options or {}).items()))
+    s = [MethodSetting("paper", "dt=t_est/1e4", o)] if paper else []
+    s += [MethodSetting("rk4", f"N={n:g}", (("steps_per_hertz_time", float(n)),) + o) for n in rk4_steps]
+    s += [MethodSetting("default", f"rtol={r:g}", (("rtol", float(r)),) + o) for r in rtols]
     return s
 
 
-def integrator_tradeoff(df: pd.DataFrame, settings=None, reference_rtol: float = 1e-14, repeats: int = 3) -> pd.DataFrame:
+def integrator_tradeoff(df: pd.DataFrame, settings=None, reference_rtol: float = 1e-13, repeats: int = 3,
+                        options=None) -> pd.DataFrame:
     """Cost and error of each method setting on the inputs ``df``.
 
     Parameters
@@ -45,6 +50,8 @@ def integrator_tradeoff(df: pd.DataFrame, settings=None, reference_rtol: float =
         Tolerance of the default-method reference.
     repeats : int
         Timing repeats (best of).
+    options : dict, optional
+        Integrator options (dissipation, break_point) of the reference.
 
     Returns
     -------
@@ -52,8 +59,9 @@ def integrator_tradeoff(df: pd.DataFrame, settings=None, reference_rtol: float =
         ``method, setting, us_per_collision, max_rel_err_J, max_rel_err_e,
         max_rel_err_t, evals_per_collision, stuck_mismatch, failed, n``.
     """
-    settings = default_settings() if settings is None else settings
-    ref = MethodSetting("default", f"rtol={reference_rtol:g}", (("rtol", reference_rtol),))
+    settings = default_settings(options=options) if settings is None else settings
+    o = tuple(sorted((options or {}).items()))
+    ref = MethodSetting("default", f"rtol={reference_rtol:g}", (("rtol", reference_rtol),) + o)
     t = measure(df, settings, ref, repeats=repeats)
     cols = ["method", "setting", "us_per_collision", "max_rel_err_J", "max_rel_err_e", "max_rel_err_t",
             "evals_per_collision", "stuck_mismatch", "failed", "n"]  # fmt: skip
@@ -95,7 +103,7 @@ def plot_integrator_tradeoff(t: pd.DataFrame, path) -> None:
         ax.set_ylabel(label)
         ax.grid(True, which="both", lw=0.3)
     axes[0].legend(fontsize=7)
-    fig.savefig(path, dpi=130)
+    fig.savefig(path, dpi=130, format="png")
     plt.close(fig)
 
 
@@ -115,7 +123,7 @@ def extremes_sample(n: int, decades: float, seed: int, box=PAPER_BOX) -> pd.Data
     return out
 
 
-def extremes_study(df: pd.DataFrame, rtol: float = 1e-10, reference_rtol: float = 1e-12, threads=None):
+def extremes_study(df: pd.DataFrame, rtol: float = 1e-10, reference_rtol: float = 1e-12, threads=None, options=None):
     """Run every point at ``rtol`` and at ``reference_rtol``; summarise outcomes.
 
     Returns
@@ -130,8 +138,9 @@ def extremes_study(df: pd.DataFrame, rtol: float = 1e-10, reference_rtol: float 
     from .integrator import status_message
 
     args = [df[k].to_numpy(dtype=float) for k in INPUTS]
-    out = collide_batch(*args, rtol=rtol, threads=threads)
-    ref = collide_batch(*args, rtol=reference_rtol, threads=threads)
+    o = options or {}
+    out = collide_batch(*args, rtol=rtol, threads=threads, **o)
+    ref = collide_batch(*args, rtol=reference_rtol, threads=threads, **o)
     pts = df.copy()
     for k in ("status", "stuck", "n_steps", "n_eval", "J_c", "e", "e_m"):
         pts[k] = out[k]
@@ -151,3 +160,58 @@ def extremes_study(df: pd.DataFrame, rtol: float = 1e-10, reference_rtol: float 
             "status_agreement": float(g["status_agrees"].mean()),
         })  # fmt: skip
     return pts, pd.DataFrame(rows)
+
+
+def learning_curve(points: pd.DataFrame, specs, sizes, seed: int, holdout: float = 0.2) -> pd.DataFrame:
+    """Each closure's error against the number of design points it is fitted on.
+
+    A fixed, seeded hold-out set (``holdout`` of the usable points) is kept
+    out of every fit; the closure is refitted (no bootstrap) on the first n
+    points of a seeded permutation of the rest, for each n in ``sizes``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``closure, target, form, n, n_holdout, cv_rms_rel, holdout_rms_rel,
+        holdout_max_rel`` (relative errors in the closure's own target).
+    """
+    from dataclasses import replace
+
+    from .closures.fit import fit, select
+
+    rows = []
+    for spec in specs:
+        x, y, mask, _ = select(points, spec)
+        perm = np.random.default_rng(seed).permutation(np.flatnonzero(mask))
+        n_test = max(1, int(round(holdout * perm.size)))
+        test, pool = perm[:n_test], perm[n_test:]
+        for n in sizes:
+            if n > pool.size:
+                continue
+            closure, _ = fit(replace(spec, bootstrap=0), points.iloc[np.sort(pool[:n])])
+            rel = closure.dimensionless(x[test]) / y[test] - 1.0
+            rows.append({
+                "closure": spec.name, "target": spec.target, "form": spec.form, "n": int(n), "n_holdout": int(n_test),
+                "cv_rms_rel": closure.metrics["cv_rms_rel"], "holdout_rms_rel": float(np.sqrt(np.mean(rel**2))),
+                "holdout_max_rel": float(np.max(np.abs(rel))),
+            })  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def plot_learning_curve(t: pd.DataFrame, path) -> None:
+    """Hold-out RMS relative error vs design size, one line per closure."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    for name, g in t.groupby("closure", sort=True):
+        ax.loglog(g["n"], g["holdout_rms_rel"], "o-", label=f"{name} (hold-out)")
+        ax.loglog(g["n"], g["cv_rms_rel"], ":", color=ax.lines[-1].get_color(), lw=0.8)
+    ax.set_xlabel("design points fitted")
+    ax.set_ylabel("RMS relative error (solid: hold-out, dotted: k-fold CV)")
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend(fontsize=7)
+    fig.savefig(path, dpi=130, format="png")
+    plt.close(fig)

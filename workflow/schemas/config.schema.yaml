@@ -140,6 +140,40 @@ properties:
         cv_folds: {type: integer, minimum: 2}
         bootstrap: {type: integer, minimum: 0}
         seed: {type: integer, minimum: 0}
+  tradeoffs:
+    type: object
+    additionalProperties: false
+    description: "speed-accuracy trade-off studies (issue 6); each block optional"
+    properties:
+      integrator:
+        type: object
+        additionalProperties: false
+        required: [study, size, seed, rk4_steps, rtols]
+        properties:
+          study: {type: string, description: "study whose impulse design is sampled"}
+          size: {type: integer, minimum: 1}
+          seed: {type: integer, minimum: 0}
+          rk4_steps: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+          rtols: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.01}}
+          paper: {type: boolean, default: true}
+          repeats: {type: integer, minimum: 1, default: 3}
+      extremes:
+        type: object
+        additionalProperties: false
+        required: [size, decades, seed]
+        properties:
+          size: {type: integer, minimum: 1}
+          decades: {type: number, minimum: 0, description: "decades beyond the printed Eq. 34 box on every side"}
+          seed: {type: integer, minimum: 0}
+      learning_curve:
+        type: object
+        additionalProperties: false
+        required: [study, closures, sizes, seed]
+        properties:
+          study: {type: string}
+          closures: {type: array, minItems: 1, items: {type: string}}
+          sizes: {type: array, minItems: 1, items: {type: integer, minimum: 3}}
+          seed: {type: integer, minimum: 0}
   figures:
     type: object
     additionalProperties: false
