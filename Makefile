@@ -13,7 +13,7 @@ install-peer:
 	-@command -v lmp >/dev/null 2>&1 || { (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq lammps >/dev/null) || echo "LAMMPS not installed: peer tests will skip"; }
 
 results: install
-	$(PY) benchmarks/bench_collision.py
+	$(PY) -m snakemake -j2
 
 test: install install-peer
 	$(PY) -m pytest -n 2 -q
