@@ -1,0 +1,15 @@
+# Local runs:  snakemake --profile profiles/default [--configfile config/test.yaml]
+#
+# Snakemake also loads this directory by itself, as the *workflow profile*,
+# whenever it exists (profiles/default next to the Snakefile), including under
+# `--profile profiles/slurm`, and a key set here then wins over the same key of
+# the other profile.  So only keys that are right for every executor belong
+# here: no executor, jobs, latency-wait, default-resources, set-resources or groups.
+# `cores` is one of them on purpose: under the slurm executor it caps the CPUs of
+# one grouped SLURM job (see profiles/slurm/config.yaml); override it with
+# `--cores N` on the command line, which beats both profiles.
+cores: 2
+# a job killed half-way (Ctrl-C, node crash) is redone, not trusted
+rerun-incomplete: true
+# print a failed job's log: every rule logs to results/logs/...
+show-failed-logs: true

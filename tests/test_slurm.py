@@ -1,0 +1,171 @@
+"""The workflow on a real SLURM cluster: a one-node cluster on this machine.
+
+tools/slurm/start.sh starts munged, slurmctld and slurmd (root, Debian's
+slurm-wlm and munge); then config/test.yaml runs twice from scratch, once with
+``--profile profiles/slurm`` (snakemake-executor-plugin-slurm: sbatch, squeue)
+and once with ``--profile profiles/default`` (local, 2 cores), side by side,
+and every table, fit and chunk of the two runs must be identical.
+
+Skipped, with the reason, when sbatch or the plugin is missing or the cluster
+does not come up; with COHESIVE_REQUIRE_SLURM=1 (CI lanes that install Slurm)
+those are failures instead, so a broken install cannot pass as a skip.
+
+    python -m pytest -m slurm -s tests/test_slurm.py     # -s prints the timings
+"""
+import importlib.util
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = ROOT / "config" / "test.yaml"
+START = ROOT / "tools" / "slurm" / "start.sh"
+STOP = ROOT / "tools" / "slurm" / "stop.sh"
+TIMEOUT = 1200  # s per Snakemake run; the SLURM run takes ~2-3 min here
+
+RULES = ("warm_numba", "design", "simulate_chunk", "thresholds", "combine_chunks", "fit_closure", "parity_plots",
+         "closure_tables", "paper_comparison", "section6_grid", "section6_figures")
+
+pytestmark = [pytest.mark.slurm, pytest.mark.slow]
+
+
+def _unavailable(reason):
+    if os.environ.get("COHESIVE_REQUIRE_SLURM") == "1":
+        pytest.fail(f"COHESIVE_REQUIRE_SLURM=1 but {reason}")
+    pytest.skip(reason)
+
+
+def _node_idle():
+    r = subprocess.run(["sinfo", "-h", "-o", "%t"], capture_output=True, text=True)
+    return r.returncode == 0 and r.stdout.strip().startswith("idle")
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A SLURM cluster that sbatch can reach: an existing idle one, or ours (stopped afterwards)."""
+    if shutil.which("sbatch") is None:
+        _unavailable("sbatch not found: install Slurm (apt-get install slurm-wlm munge, or tools/slurm/start.sh --install)")
+    if importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
+        _unavailable("snakemake-executor-plugin-slurm not installed (pip install snakemake-executor-plugin-slurm)")
+    if _node_idle():
+        yield {"started": False, "seconds": 0.0}
+        return
+    if os.geteuid() != 0:
+        _unavailable("no idle SLURM node, and starting the local one needs root")
+    t0 = time.perf_counter()
+    r = subprocess.run(["bash", str(START)], capture_output=True, text=True, timeout=180)
+    seconds = time.perf_counter() - t0
+    if r.returncode != 0:
+        _unavailable(f"local SLURM cluster did not start (tools/slurm/start.sh exit {r.returncode}): "
+                     f"{(r.stderr or r.stdout).strip()[-1500:]}")
+    print(f"\ncluster start: {seconds:.1f} s")
+    try:
+        yield {"started": True, "seconds": seconds}
+    finally:
+        subprocess.run(["bash", str(STOP)], capture_output=True, text=True, timeout=120)
+
+
+def _snakemake(workdir, profile, *extra):
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir),
+           "--profile", str(ROOT / "profiles" / profile), "--configfile", str(CONFIG), *extra]
+    return subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def _finish(proc, name):
+    try:
+        out, _ = proc.communicate(timeout=TIMEOUT)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, _ = proc.communicate()
+        pytest.fail(f"{name} run exceeded {TIMEOUT} s:\n{out[-3000:]}")
+    assert proc.returncode == 0, f"{name} run failed:\n{out[-5000:]}"
+    return out
+
+
+@pytest.fixture(scope="module")
+def runs(cluster, tmp_path_factory):
+    """The SLURM and the local run, started together (the SLURM one mostly waits on polls)."""
+    wd_slurm, wd_local = tmp_path_factory.mktemp("slurm"), tmp_path_factory.mktemp("local")
+    t0 = time.perf_counter()
+    p_slurm = _snakemake(wd_slurm, "slurm")
+    p_local = _snakemake(wd_local, "default")
+    out_local = _finish(p_local, "local")
+    t_local = time.perf_counter() - t0
+    out_slurm = _finish(p_slurm, "slurm")
+    t_slurm = time.perf_counter() - t0
+    print(f"\nlocal run: {t_local:.1f} s, slurm run: {t_slurm:.1f} s (concurrently; cluster start "
+          f"{cluster['seconds']:.1f} s)")
+    return {"slurm": (wd_slurm, out_slurm), "local": (wd_local, out_local)}
+
+
+def _outputs(results):
+    """Every table and fit of a run (csv, parquet, json), by path; logs and benchmarks excluded."""
+    skip = {"logs", "benchmarks", ".numba"}
+    return {p.relative_to(results).as_posix(): p for p in results.rglob("*")
+            if p.is_file() and p.suffix in (".csv", ".parquet", ".json") and not skip & set(p.relative_to(results).parts)}
+
+
+def _threads(output, rule):
+    """The threads Snakemake printed for each job of ``rule`` (1 when it prints none)."""
+    found = []
+    for block in re.split(r"\n(?=\s*\[\w{3} \w{3} )", output):  # a job block starts with its timestamp
+        m = re.search(rf"^\s*(?:local)?rule {rule}:$", block, re.M)
+        if m:
+            t = re.search(r"^\s*threads: (\d+)$", block, re.M)
+            found.append(int(t.group(1)) if t else 1)
+    return found
+
+
+def test_slurm_equals_local(runs):
+    a = _outputs(runs["slurm"][0] / "results")
+    b = _outputs(runs["local"][0] / "results")
+    assert a.keys() == b.keys()
+    for must in ("tiny/points.parquet", "tiny/points.csv", "tiny/thresholds.parquet", "closures.csv",
+                 "closure_metrics.csv", "paper_comparison.csv", "section6/grid.parquet", "tiny/chunks/0.parquet"):
+        assert must in a, must
+    differ = [k for k in sorted(a) if a[k].read_bytes() != b[k].read_bytes()]
+    # Not byte-identical (e.g. parquet metadata of another pyarrow): then the values must be.
+    for k in differ:
+        if k.endswith(".parquet"):
+            pd.testing.assert_frame_equal(pd.read_parquet(a[k]), pd.read_parquet(b[k]), check_exact=True, obj=k)
+        elif k.endswith(".csv"):
+            pd.testing.assert_frame_equal(pd.read_csv(a[k]), pd.read_csv(b[k]), check_exact=True, obj=k)
+        else:
+            pytest.fail(f"{k} differs between the SLURM and the local run")
+    print(f"\n{len(a)} outputs compared, {len(a) - len(differ)} byte-identical, {len(differ)} equal in value")
+
+
+def test_jobs_went_through_slurm_grouped(runs):
+    """Every rule ran on the cluster, and grouping turned 19 Snakemake jobs into 3 SLURM jobs."""
+    wd, out = runs["slurm"]
+    submitted = re.findall(r"has been submitted with SLURM jobid (\d+) \(log: ([^)]+)\)", out)
+    # SLURM's own output of each job, under slurm-logdir, one directory per group or rule
+    dirs = [Path(log).parent.name for _, log in submitted]
+    assert len(submitted) == 3 and all(d.startswith("group_") for d in dirs), dirs
+    for rule in RULES:
+        assert any(rule in d for d in dirs), (rule, dirs)
+    for _, log in submitted:  # kept by slurm-keep-successful-logs
+        assert Path(log).is_file() and Path(log).stat().st_size > 0, log
+    # the simulations ran with the profile's set-threads (2), the local run with the rule's 1
+    assert set(_threads(out, "simulate_chunk")) == {2}
+    assert set(_threads(runs["local"][1], "simulate_chunk")) == {1}
+
+
+def test_every_rule_logged(runs):
+    """A log file per rule and job (log: on every rule) in both runs, written by the jobs."""
+    for name in ("slurm", "local"):
+        logs = runs[name][0] / "results" / "logs"
+        for rel in ("warm_numba.log", "design/tiny.log", "simulate/tiny/0.log", "combine/tiny.log",
+                    "thresholds/tiny.log", "fit/tiny/jc_power.log", "parity/tiny.log", "closure_tables.log",
+                    "paper_comparison.log", "section6_grid.log", "section6_figures.log"):
+            assert (logs / rel).is_file(), f"{name}: {rel}"
+        assert "simulated" in (logs / "simulate/tiny/0.log").read_text()
+        assert len(list((logs / "simulate/tiny").glob("*.log"))) == len(list((logs.parent / "tiny/chunks").glob("*.parquet")))
