@@ -17,15 +17,18 @@ log = logging.getLogger(__name__)
 DIM = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 
 
-def simulate(points: pd.DataFrame, options: dict, threads: int | None = None) -> pd.DataFrame:
+def simulate(points: pd.DataFrame, options: dict, threads: int | None = None, progress: bool = False) -> pd.DataFrame:
     """Run every row through ``collide_batch`` (with its gamma = 0 partner for e_m).
+
+    ``progress`` shows collide_batch's tqdm bar (drawn only when stderr is a terminal).
 
     Returns the input table with every output of ``collide_batch`` appended
     plus ``J_eff`` = m* (e_m - e) v0 [kg m/s] and ``ok`` (status 0 or 1).
     """
     from .integrator import collide_batch
 
-    out = collide_batch(*(points[k].to_numpy(float) for k in DIM), partner=True, threads=threads, **options)
+    out = collide_batch(*(points[k].to_numpy(float) for k in DIM), partner=True, threads=threads,
+                       progress=progress, **options)
     df = points.copy()
     for k, v in out.items():
         df[k] = np.asarray(v)
