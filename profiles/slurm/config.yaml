@@ -11,8 +11,9 @@ latency-wait: 60
 # Under a remote executor `cores` does not limit the cluster as a whole (`jobs`
 # does); it is the width of one grouped job: components that would need more
 # CPUs than this run in series inside the job instead of asking for a bigger
-# allocation.  profiles/default sets it to 2, one node of the local test
-# cluster; on a real cluster pass `--cores 16` (the CPUs of one node you want).
+# allocation.  profiles/default sets it to 2, the node of the local test
+# cluster, and wins over this file: on a real cluster pass
+# `--cores N --set-threads simulate_chunk=N` on the command line (N <= CPUs per node).
 cores: 2
 rerun-incomplete: true
 show-failed-logs: true
@@ -23,17 +24,18 @@ default-resources:
   mem_mb: 1000
   runtime: 20
 set-resources:
-  # 10^4 points per chunk: inputs, ~40 output columns and numba's runtime, < 1 GB
+  # a chunk job reads its study's whole design: 0.66 GB peak for 10^4 rows of a
+  # 10^6-point design, 11 s (docs/scale-out.md); 10 min leaves room for slow nodes
   simulate_chunk:
     mem_mb: 2000
-    runtime: 60
+    runtime: 10
   # a whole study in memory (10^6 rows x ~45 columns = 0.4 GB) plus the CSV writer
   combine_chunks:
     mem_mb: 4000
     runtime: 30
   thresholds:
     mem_mb: 2000
-    runtime: 60
+    runtime: 30
   section6_grid:
     mem_mb: 2000
     runtime: 30
@@ -64,8 +66,9 @@ groups:
 group-components:
   # all of it in one job
   prep: 100
-  # simulation jobs per SLURM job; they run in series, so its runtime request
-  # is the sum of theirs: keep group-components x 60 min below the partition's MaxTime
+  # simulation jobs per SLURM job; they run in series, so the job's runtime
+  # request is the sum of theirs (20 x 10 min, + 30 min where thresholds is in it):
+  # keep it below the partition's MaxTime
   sim: 20
 # Members of a group run one at a time, so a chunk gets the whole allocation:
 # keep this equal to `cores`.  Per-point results do not depend on it (rows are
