@@ -19,7 +19,7 @@ def pytest_configure(config):
 
 
 def pytest_collection_modifyitems(config, items):
-    # The SLURM end-to-end test takes ~3.5 min of mostly waiting (docs/scale-out.md):
+    # The SLURM end-to-end test takes 3-3.5 min of mostly waiting (docs/scale-out.md):
     # it runs when asked for (-m slurm, COHESIVE_SLURM=1 or COHESIVE_REQUIRE_SLURM=1),
     # not in every `make test` on a machine that happens to have sbatch.
     if ("slurm" in (config.option.markexpr or "") or os.environ.get("COHESIVE_SLURM") == "1"
