@@ -1,7 +1,7 @@
 # The two entry points of the README.  Each installs what it needs first.
 PY ?= python3
 
-.PHONY: install install-peer results test benchmark
+.PHONY: install install-peer install-slurm results test benchmark
 
 install:
 	$(PY) -m pip install --quiet --upgrade pip
@@ -12,8 +12,15 @@ install:
 install-peer:
 	-@command -v lmp >/dev/null 2>&1 || { (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq lammps >/dev/null) || echo "LAMMPS not installed: peer tests will skip"; }
 
+# A one-node SLURM cluster on this machine for the scale-out test
+# (tests/test_slurm.py; tools/slurm/start.sh starts it, the test stops it).
+install-slurm: install
+	-@command -v sbatch >/dev/null 2>&1 || { (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm munge >/dev/null) || echo "SLURM not installed: the scale-out test will skip"; }
+	$(PY) -m pip install --quiet -e '.[test,slurm]'
+
 results: install
 	$(PY) -m snakemake -j2
 
-test: install install-peer
-	$(PY) -m pytest -n 2 -q
+# COHESIVE_SLURM=1: include the SLURM end-to-end test (~3.5 min)
+test: install install-peer install-slurm
+	COHESIVE_SLURM=1 $(PY) -m pytest -n 2 -q
