@@ -21,6 +21,9 @@ install-slurm: install
 results: install
 	$(PY) -m snakemake -j2
 
+benchmark: install
+	$(PY) benchmarks/bench_collision.py
+
 # COHESIVE_SLURM=1: include the SLURM end-to-end test (~3.5 min)
 test: install install-peer install-slurm
 	COHESIVE_SLURM=1 $(PY) -m pytest -n 2 -q
