@@ -31,7 +31,10 @@ STOP = ROOT / "tools" / "slurm" / "stop.sh"
 TIMEOUT = 1200  # s per Snakemake run; the SLURM run takes ~2-3 min here
 
 RULES = ("warm_numba", "design", "simulate_chunk", "thresholds", "combine_chunks", "fit_closure", "parity_plots",
-         "closure_tables", "paper_comparison", "section6_grid", "section6_figures")
+         "closure_tables", "paper_comparison", "section6_grid", "section6_figures", "tradeoff_integrator",
+         "tradeoff_extremes", "tradeoff_learning_curve")
+# wall-clock columns: the only outputs that legitimately differ between two runs
+TIMING_COLUMNS = {"tradeoffs/integrator.csv": ["us_per_collision"]}
 
 pytestmark = [pytest.mark.slurm, pytest.mark.slow]
 
@@ -137,7 +140,9 @@ def test_slurm_equals_local(runs):
         if k.endswith(".parquet"):
             pd.testing.assert_frame_equal(pd.read_parquet(a[k]), pd.read_parquet(b[k]), check_exact=True, obj=k)
         elif k.endswith(".csv"):
-            pd.testing.assert_frame_equal(pd.read_csv(a[k]), pd.read_csv(b[k]), check_exact=True, obj=k)
+            drop = TIMING_COLUMNS.get(k, [])
+            pd.testing.assert_frame_equal(pd.read_csv(a[k]).drop(columns=drop), pd.read_csv(b[k]).drop(columns=drop),
+                                          check_exact=True, obj=k)
         else:
             pytest.fail(f"{k} differs between the SLURM and the local run")
     print(f"\n{len(a)} outputs compared, {len(a) - len(differ)} byte-identical, {len(differ)} equal in value")

@@ -100,8 +100,13 @@ def check_tables(wd):
 def check_j1_equals_j2(a, b):
     for t in ("tiny/points.parquet", "tiny/thresholds.parquet", "section6/grid.parquet"):
         pd.testing.assert_frame_equal(pd.read_parquet(a / "results" / t), pd.read_parquet(b / "results" / t))
-    for t in ("closures.csv", "closure_metrics.csv", "paper_comparison.csv"):
+    for t in ("closures.csv", "closure_metrics.csv", "paper_comparison.csv", "tradeoffs/extremes.csv",
+              "tradeoffs/learning_curve.csv"):
         pd.testing.assert_frame_equal(pd.read_csv(a / "results" / t), pd.read_csv(b / "results" / t))
+    # the integrator trade-off: identical but for its wall-clock column
+    t = "tradeoffs/integrator.csv"
+    pd.testing.assert_frame_equal(pd.read_csv(a / "results" / t).drop(columns="us_per_collision"),
+                                  pd.read_csv(b / "results" / t).drop(columns="us_per_collision"))
 
 
 def check_resume_recomputes_only_the_missing_chunk(complete, tmp_path):

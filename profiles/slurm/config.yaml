@@ -52,6 +52,9 @@ groups:
   design: prep
   section6_grid: prep
   section6_figures: prep
+  # the integrator trade-off and the extremes study need only the warm-up and a design
+  tradeoff_integrator: prep
+  tradeoff_extremes: prep
   # the simulations: independent chunks and each study's threshold bisection,
   # packed `group-components` at a time
   simulate_chunk: sim
@@ -63,6 +66,7 @@ groups:
   parity_plots: post
   closure_tables: post
   paper_comparison: post
+  tradeoff_learning_curve: post
 group-components:
   # all of it in one job
   prep: 100
