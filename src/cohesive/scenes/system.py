@@ -1,0 +1,411 @@
+"""Python API of the scene engine: frozen descriptions in, arrays out.
+
+>>> sys = ParticleSystem(pos, vel, radius, density, domain, model)
+>>> sys.run(t_end=28.0, dt=0.1)
+>>> rec = sys.record          # CollisionRecord of every collision so far
+
+The kernels are in :mod:`cohesive.scenes.engine`; see docs/scenes.md.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..validation import InputError, check_nonnegative, check_positive
+from . import engine
+from .fluid import spin_up
+from .outcome import FIXED
+
+_EMPTY_WALLS = np.zeros((0, 3))
+
+
+@dataclass(frozen=True)
+class Domain:
+    """Box, periodic axes and walls.
+
+    Attributes
+    ----------
+    lo, hi : tuple of 3 floats
+        Box bounds [m]; -inf / +inf along open axes (no wall, not periodic).
+    periodic : tuple of 3 bools
+        Periodic axes (need finite bounds).
+    walls : tuple of (axis, side) pairs
+        Flat walls at lo[axis] (side "lo") or hi[axis] (side "hi").
+    """
+
+    lo: tuple = (-np.inf, -np.inf, -np.inf)
+    hi: tuple = (np.inf, np.inf, np.inf)
+    periodic: tuple = (False, False, False)
+    walls: tuple = ()
+
+    def __post_init__(self):
+        for ax in range(3):
+            if self.periodic[ax] and not (np.isfinite(self.lo[ax]) and np.isfinite(self.hi[ax])):
+                raise InputError(f"periodic axis {ax} needs finite lo, hi; got {self.lo[ax]}, {self.hi[ax]}")
+            if not self.hi[ax] > self.lo[ax]:
+                raise InputError(f"hi[{ax}] = {self.hi[ax]} must exceed lo[{ax}] = {self.lo[ax]}")
+        for axis, side in self.walls:
+            if side not in ("lo", "hi"):
+                raise InputError(f"wall side {side!r}; allowed: 'lo', 'hi'")
+            bound = self.lo[axis] if side == "lo" else self.hi[axis]
+            if not np.isfinite(bound) or self.periodic[axis]:
+                raise InputError(f"wall on axis {axis} needs a finite, non-periodic bound")
+
+    def arrays(self):
+        """(lo, hi, periodic, walls) as kernel arrays."""
+        lo = np.array(self.lo, dtype=float)
+        hi = np.array(self.hi, dtype=float)
+        per = np.array([1 if p else 0 for p in self.periodic], dtype=np.int64)
+        walls = np.array(
+            [[ax, lo[ax] if s == "lo" else hi[ax], 1.0 if s == "lo" else -1.0] for ax, s in self.walls],
+            dtype=float,
+        ).reshape(-1, 3)
+        return lo, hi, per, walls
+
+
+@dataclass(frozen=True)
+class CollisionModel:
+    """Particle-particle and particle-wall collision model.
+
+    Attributes
+    ----------
+    kind : int
+        Outcome code: ``outcome.FIXED`` or a :mod:`cohesive.providers` code.
+    iparams, fparams : tuple
+        Provider parameters (``FIXED``: fparams = (e_m, J_c [kg m/s])).
+    E_eff : float
+        E* of a particle pair of the (single) material [Pa].
+    gamma : float
+        Surface energy per surface [J/m^2].
+    A : float
+        Viscoelastic dissipation constant [s].
+    friction : float
+        Particle-particle Coulomb friction coefficient [-].
+    e_wall, f_wall : float
+        Restitution [-] and friction [-] of the standard hard-sphere walls.
+    friction_load : int
+        :data:`cohesive.hardsphere.FRICTION_LOADS` code (0 "net").
+    max_events_per_step : int
+        Safety cap on events within one step (inelastic collapse guard).
+    """
+
+    kind: int
+    iparams: tuple = ()
+    fparams: tuple = ()
+    E_eff: float = 1.0
+    gamma: float = 0.0
+    A: float = 0.0
+    friction: float = 0.0
+    e_wall: float = 1.0
+    f_wall: float = 0.0
+    friction_load: int = 0
+    max_events_per_step: int = 10_000_000
+
+    def __post_init__(self):
+        check_positive("E_eff", self.E_eff)
+        check_nonnegative("gamma", self.gamma)
+        check_nonnegative("A", self.A)
+        check_nonnegative("friction", self.friction)
+        check_nonnegative("f_wall", self.f_wall)
+        if not 0.0 <= self.e_wall <= 1.0:
+            raise InputError(f"e_wall = {self.e_wall}; allowed 0 <= e_wall <= 1")
+        if self.kind == FIXED:
+            e_m, J_c = self.fparams
+            if not 0.0 <= e_m <= 1.0:
+                raise InputError(f"fixed e_m = {e_m}; allowed 0 <= e_m <= 1")
+
+    @classmethod
+    def fixed(cls, e_m, J_c=0.0, **kw):
+        """Constant e_m [-] and J_c [kg m/s] at every contact."""
+        return cls(kind=FIXED, fparams=(float(e_m), float(J_c)), **kw)
+
+    def arrays(self, gravity=(0.0, 0.0, 0.0)):
+        matf = np.zeros(engine.N_MATF)
+        matf[engine.MF_ESTAR] = self.E_eff
+        matf[engine.MF_GAMMA] = self.gamma
+        matf[engine.MF_A] = self.A
+        matf[engine.MF_F] = self.friction
+        matf[engine.MF_EWALL] = self.e_wall
+        matf[engine.MF_FWALL] = self.f_wall
+        matf[engine.MF_GX:engine.MF_GZ + 1] = gravity
+        mati = np.zeros(engine.N_MATI, dtype=np.int64)
+        mati[engine.MI_KIND] = self.kind
+        mati[engine.MI_FLOAD] = self.friction_load
+        mati[engine.MI_MAXEV] = self.max_events_per_step
+        ip = np.array(self.iparams, dtype=np.int64).reshape(-1)
+        fp = np.array(self.fparams, dtype=float).reshape(-1)
+        if ip.size == 0:
+            ip = np.zeros(1, dtype=np.int64)
+        if fp.size == 0:
+            fp = np.zeros(1)
+        return matf, mati, ip, fp
+
+
+@dataclass(frozen=True)
+class ChannelFluid:
+    """1-D fixed-flow-rate channel flow along x between walls normal to y.
+
+    Attributes
+    ----------
+    H : float
+        Height (wall distance) [m].
+    nu : float
+        Kinematic viscosity [m^2/s].
+    rho : float
+        Density [kg/m^3].
+    U_bulk : float
+        Bulk velocity held fixed [m/s].
+    Lx, Lz : float
+        Periodic lengths [m] (for the two-way source per unit volume).
+    n_cells : int
+        Grid cells across the height.
+    two_way : bool
+        Feed the plane-averaged drag back into the flow.
+    """
+
+    H: float
+    nu: float
+    rho: float
+    U_bulk: float
+    Lx: float
+    Lz: float
+    n_cells: int = 128
+    two_way: bool = False
+
+    def __post_init__(self):
+        for name in ("H", "nu", "rho", "Lx", "Lz"):
+            check_positive(name, getattr(self, name))
+        check_nonnegative("U_bulk", self.U_bulk)
+        if self.n_cells < 4:
+            raise InputError(f"n_cells = {self.n_cells}; allowed >= 4")
+
+    def array(self):
+        fl = np.zeros(engine.N_FLUID)
+        fl[engine.FL_ON] = 1.0
+        fl[engine.FL_H] = self.H
+        fl[engine.FL_NU] = self.nu
+        fl[engine.FL_RHO] = self.rho
+        fl[engine.FL_UBULK] = self.U_bulk
+        fl[engine.FL_TWOWAY] = 1.0 if self.two_way else 0.0
+        fl[engine.FL_LX] = self.Lx
+        fl[engine.FL_LZ] = self.Lz
+        return fl
+
+    def nodes(self):
+        """Node positions y_k [m]."""
+        return np.linspace(0.0, self.H, self.n_cells + 1)
+
+
+@dataclass(frozen=True)
+class CollisionRecord:
+    """Every collision, in time order.
+
+    Attributes
+    ----------
+    t : ndarray
+        Time [s].
+    i, j : ndarray of int
+        Slots of the two particles (i < j); j = -1 - w for wall w.
+    vn : ndarray
+        Normal approach speed [m/s].
+    e_m : ndarray
+        Mechanical restitution coefficient [-] (the wall's e for walls).
+    J_c : ndarray
+        Cohesive impulse [kg m/s] (inf: stuck soft-sphere contact).
+    agglomerated : ndarray of bool
+    """
+
+    t: np.ndarray
+    i: np.ndarray
+    j: np.ndarray
+    vn: np.ndarray
+    e_m: np.ndarray
+    J_c: np.ndarray
+    agglomerated: np.ndarray
+
+    @classmethod
+    def from_arrays(cls, rec_f, rec_i, n):
+        return cls(
+            t=rec_f[:n, engine.RF_T].copy(),
+            i=rec_i[:n, engine.RI_I].copy(),
+            j=rec_i[:n, engine.RI_J].copy(),
+            vn=rec_f[:n, engine.RF_VN].copy(),
+            e_m=rec_f[:n, engine.RF_EM].copy(),
+            J_c=rec_f[:n, engine.RF_JC].copy(),
+            agglomerated=rec_i[:n, engine.RI_AGG].astype(bool),
+        )
+
+    def __len__(self):
+        return int(self.t.shape[0])
+
+    def particle_mask(self, t_max=np.inf):
+        """Particle-particle collisions with t <= t_max."""
+        return (self.j >= 0) & (self.t <= t_max)
+
+    def efficiency(self, t_max=np.inf):
+        """Agglomerating / all particle-particle collisions up to t_max (nan if none)."""
+        m = self.particle_mask(t_max)
+        n = int(m.sum())
+        return float(self.agglomerated[m].sum()) / n if n else float("nan")
+
+    def as_columns(self):
+        """dict of the columns (for a DataFrame)."""
+        return {
+            "t": self.t, "i": self.i, "j": self.j, "vn": self.vn, "e_m": self.e_m,
+            "J_c": self.J_c, "agglomerated": self.agglomerated,
+        }
+
+
+@dataclass
+class ParticleSystem:
+    """Mutable particle state advanced by the engine.
+
+    Parameters
+    ----------
+    pos, vel : array_like, shape (N, 3)
+        Positions [m] and velocities [m/s].
+    radius : array_like, shape (N,) or float
+        Radii [m].
+    density : float
+        Particle density [kg/m^3] (one material).
+    domain : Domain
+    model : CollisionModel
+    fluid : ChannelFluid or None
+    gravity : 3 floats
+        Body acceleration [m/s^2].
+    omega : array_like, shape (N, 3), optional
+        Angular velocities [rad/s] (default zero).
+    """
+
+    pos: np.ndarray
+    vel: np.ndarray
+    radius: np.ndarray
+    density: float
+    domain: Domain
+    model: CollisionModel
+    fluid: ChannelFluid | None = None
+    gravity: tuple = (0.0, 0.0, 0.0)
+    omega: np.ndarray | None = None
+    t: float = 0.0
+    u: np.ndarray | None = None
+    n_events: int = 0
+    _rec: list = field(default_factory=list, repr=False)
+
+    def __post_init__(self):
+        self.pos = np.array(self.pos, dtype=float).reshape(-1, 3)
+        n = self.pos.shape[0]
+        self.vel = np.array(self.vel, dtype=float).reshape(n, 3)
+        self.radius = np.broadcast_to(np.asarray(self.radius, dtype=float), (n,)).copy()
+        if not np.all(self.radius > 0):
+            raise InputError("radius must be > 0 [m]")
+        check_positive("density", self.density)
+        self.omega = np.zeros((n, 3)) if self.omega is None else np.array(self.omega, dtype=float).reshape(n, 3)
+        self.mass = 4.0 / 3.0 * np.pi * self.density * self.radius**3
+        self.alive = np.ones(n, dtype=bool)
+        self.cnt = np.zeros(n, dtype=np.int64)
+        lo, hi, per, walls = self.domain.arrays()
+        self._dom = (lo, hi, per, walls)
+        self._mod = self.model.arrays(self.gravity)
+        if self.fluid is not None:
+            self._fl = self.fluid.array()
+            if self.u is None:
+                self.u = np.zeros(self.fluid.n_cells + 1)
+        else:
+            self._fl = np.zeros(engine.N_FLUID)
+            self.u = np.zeros(2)
+        self._rec_f = np.empty((1024, engine.N_RF))
+        self._rec_i = np.empty((1024, engine.N_RI), dtype=np.int64)
+        self._n_rec = 0
+        self.status = engine.STATUS_OK
+
+    # ------------------------------------------------------------------
+    def spin_up_fluid(self, duration, dt):
+        """Advance the particle-free fluid from its current state by duration [s]."""
+        if self.fluid is None:
+            raise InputError("spin_up_fluid needs a fluid")
+        n = int(round(duration / dt))
+        f = self.fluid
+        return spin_up(self.u, n, dt, f.H, f.nu, f.U_bulk)
+
+    def run(self, t_end, dt):
+        """Advance to t_end [s] with steps of (at most) dt [s].
+
+        The number of steps is ceil((t_end - t)/dt - 1e-9); the step used is
+        (t_end - t)/steps, so t_end is reached exactly.
+        """
+        check_positive("dt", dt)
+        span = t_end - self.t
+        if span <= 0:
+            return
+        nsteps = max(1, int(np.ceil(span / dt - 1e-9)))
+        h = span / nsteps
+        lo, hi, per, walls = self._dom
+        matf, mati, ip, fp = self._mod
+        out = engine.advance(
+            self.pos, self.vel, self.omega, self.radius, self.mass, self.alive, self.cnt,
+            lo, hi, per, walls, matf, mati, ip, fp, self.u, self._fl,
+            self.t, h, nsteps, self._rec_f, self._rec_i, self._n_rec,
+        )
+        self._rec_f, self._rec_i, self._n_rec, self.status, nev = out
+        self.n_events += int(nev)
+        self.t = t_end
+        if self.status != engine.STATUS_OK:
+            raise RuntimeError(f"event cap exceeded in a step before t = {t_end} s (inelastic collapse?)")
+
+    def run_reference(self, t_end, dt):
+        """Advance with the O(N^2) brute-force reference (no fluid, no gravity)."""
+        if self.fluid is not None or any(self.gravity):
+            raise InputError("the reference has no fluid and no body force")
+        span = t_end - self.t
+        nsteps = max(1, int(np.ceil(span / dt - 1e-9)))
+        h = span / nsteps
+        lo, hi, per, walls = self._dom
+        matf, mati, ip, fp = self._mod
+        out = engine.advance_reference(
+            self.pos, self.vel, self.omega, self.radius, self.mass, self.alive,
+            lo, hi, per, walls, matf, mati, ip, fp,
+            self.t, h, nsteps, self._rec_f, self._rec_i, self._n_rec,
+        )
+        self._rec_f, self._rec_i, self._n_rec, self.status = out
+        self.t = t_end
+
+    # ------------------------------------------------------------------
+    @property
+    def record(self) -> CollisionRecord:
+        return CollisionRecord.from_arrays(self._rec_f, self._rec_i, self._n_rec)
+
+    @property
+    def n_alive(self):
+        return int(self.alive.sum())
+
+    def momentum(self):
+        """Total linear momentum [kg m/s] of the live particles."""
+        a = self.alive
+        return (self.mass[a, None] * self.vel[a]).sum(axis=0)
+
+    def total_mass(self):
+        return float(self.mass[self.alive].sum())
+
+    def kinetic_energy(self):
+        """Translational + rotational kinetic energy [J]."""
+        a = self.alive
+        m = self.mass[a]
+        I = 0.4 * m * self.radius[a] ** 2
+        return float(0.5 * (m * (self.vel[a] ** 2).sum(axis=1)).sum() + 0.5 * (I * (self.omega[a] ** 2).sum(axis=1)).sum())
+
+    def min_gap(self):
+        """Smallest surface gap [m] between live particles (O(N^2); for tests)."""
+        a = np.flatnonzero(self.alive)
+        x = self.pos[a]
+        d = x[:, None, :] - x[None, :, :]
+        lo, hi, per, _ = self._dom
+        for ax in range(3):
+            if per[ax]:
+                L = hi[ax] - lo[ax]
+                d[..., ax] -= L * np.rint(d[..., ax] / L)
+        dist = np.sqrt((d**2).sum(axis=-1))
+        s = self.radius[a][:, None] + self.radius[a][None, :]
+        g = dist - s
+        np.fill_diagonal(g, np.inf)
+        return float(g.min()) if g.size else float("inf")
