@@ -70,48 +70,36 @@ STATUS_EVENT_CAP = 1
 def _min_image(d, L, periodic):
     """Minimum-image component of a separation d along a periodic axis."""
     if periodic:
-        return d - L * np.rint(d / L)
+        return d - L * math.floor(d / L + 0.5)
     return d
 
 
 @njit(cache=True)
-def pair_time(x0, vel, rad, i, j, tnow, dt, lo, hi, periodic):
-    """Contact time of spheres i and j in [tnow, dt], or inf.
+def contact_time(dx0, dx1, dx2, dv0, dv1, dv2, sig, tnow, dt):
+    """Contact time in [tnow, dt] of a pair with separation dx0 + dv t, or inf.
 
     Parameters
     ----------
-    x0, vel : ndarray, shape (N, 3)
-        Virtual start positions [m] and velocities [m/s].
-    rad : ndarray, shape (N,)
-        Radii [m].
-    i, j : int
-        The pair (any order: the result is symmetric).
+    dx0, dx1, dx2 : float
+        Separation x0_a - x0_b at the start of the step [m] (minimum image).
+    dv0, dv1, dv2 : float
+        Relative velocity v_a - v_b [m/s].
+    sig : float
+        Contact distance r_a + r_b [m].
     tnow, dt : float
-        Current time and end of the step, both from the start of the step [s].
-    lo, hi : ndarray, shape (3,)
-        Box bounds [m] (used along periodic axes).
-    periodic : ndarray of int, shape (3,)
+        Current time and end of the step, from the start of the step [s].
 
     Returns
     -------
     float
-        First root t >= tnow of |dx0 + dv t| = r_i + r_j at which the pair
-        approaches; tnow if the pair overlaps and approaches now; inf if none
-        in [tnow, dt].
+        First root t >= tnow of |dx + dv t| = sig at which the pair
+        approaches; tnow if the pair overlaps and approaches now; inf if
+        none in [tnow, dt].
     """
-    a = min(i, j)
-    b = max(i, j)
-    dx0 = _min_image(x0[a, 0] - x0[b, 0], hi[0] - lo[0], periodic[0])
-    dx1 = _min_image(x0[a, 1] - x0[b, 1], hi[1] - lo[1], periodic[1])
-    dx2 = _min_image(x0[a, 2] - x0[b, 2], hi[2] - lo[2], periodic[2])
-    dv0 = vel[a, 0] - vel[b, 0]
-    dv1 = vel[a, 1] - vel[b, 1]
-    dv2 = vel[a, 2] - vel[b, 2]
     bb = dx0 * dv0 + dx1 * dv1 + dx2 * dv2
     if bb >= 0.0:
         return np.inf  # closest approach at t <= 0: separating for t >= 0
     aa = dv0 * dv0 + dv1 * dv1 + dv2 * dv2
-    sig = rad[a] + rad[b]
     cc = dx0 * dx0 + dx1 * dx1 + dx2 * dx2 - sig * sig
     disc = bb * bb - aa * cc
     if disc < 0.0:
@@ -131,6 +119,41 @@ def pair_time(x0, vel, rad, i, j, tnow, dt, lo, hi, periodic):
     if s >= 0.0:
         return np.inf
     return t
+
+
+@njit(cache=True)
+def pair_time(x0, vel, rad, i, j, tnow, dt, lo, hi, periodic):
+    """Contact time of spheres i and j in [tnow, dt], or inf.
+
+    Parameters
+    ----------
+    x0, vel : ndarray, shape (N, 3)
+        Virtual start positions [m] and velocities [m/s].
+    rad : ndarray, shape (N,)
+        Radii [m].
+    i, j : int
+        The pair (any order: evaluated as (min, max), so the result is
+        bitwise symmetric).
+    tnow, dt : float
+        Current time and end of the step, both from the start of the step [s].
+    lo, hi : ndarray, shape (3,)
+        Box bounds [m] (used along periodic axes).
+    periodic : ndarray of int, shape (3,)
+
+    Returns
+    -------
+    float
+        :func:`contact_time` of the pair.
+    """
+    a = min(i, j)
+    b = max(i, j)
+    return contact_time(
+        _min_image(x0[a, 0] - x0[b, 0], hi[0] - lo[0], periodic[0]),
+        _min_image(x0[a, 1] - x0[b, 1], hi[1] - lo[1], periodic[1]),
+        _min_image(x0[a, 2] - x0[b, 2], hi[2] - lo[2], periodic[2]),
+        vel[a, 0] - vel[b, 0], vel[a, 1] - vel[b, 1], vel[a, 2] - vel[b, 2],
+        rad[a] + rad[b], tnow, dt,
+    )
 
 
 @njit(cache=True)
@@ -270,15 +293,21 @@ def process_wall(i, wall, t, x0, vel, omg, rad, mass, matf, mati):
 # cell list
 # ---------------------------------------------------------------------------
 @njit(cache=True)
-def _cell_coord(x, ax, glo, gw, gn, periodic):
-    c = int(math.floor((x - glo[ax]) / gw[ax]))
-    if periodic[ax]:
-        c = c % gn[ax]
+def _coord(x, glo, gw, gn, per):
+    """Cell index along one axis: floor((x - glo)/gw), wrapped or clamped."""
+    c = int(math.floor((x - glo) / gw))
+    if per:
+        c = c % gn
     elif c < 0:
         c = 0
-    elif c >= gn[ax]:
-        c = gn[ax] - 1
+    elif c >= gn:
+        c = gn - 1
     return c
+
+
+@njit(cache=True)
+def _cell_coord(x, ax, glo, gw, gn, periodic):
+    return _coord(x, glo[ax], gw[ax], gn[ax], periodic[ax])
 
 
 @njit(cache=True)
@@ -311,6 +340,16 @@ def _cell_remove(i, head, nxt, prv, cell_of):
     nxt[i] = -1
     prv[i] = -1
     cell_of[i] = -1
+
+
+@njit(cache=True)
+def _wrap(a, n):
+    """a mod n for -n <= a < 2n (a neighbour offset never exceeds one period)."""
+    if a < 0:
+        return a + n
+    if a >= n:
+        return a - n
+    return a
 
 
 @njit(cache=True)
@@ -363,30 +402,62 @@ def _tree_update(tree, M, i, ev_t):
 # prediction
 # ---------------------------------------------------------------------------
 @njit(cache=True)
-def _predict(i, tnow, dt, x0, vel, rad, alive, cnt, lo, hi, periodic, walls,
+def _predict(i, tnow, dt, x0, vel, rad, cnt, lo, hi, periodic, walls,
              head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c):
-    """Earliest event of particle i in [tnow, dt] (writes ev_t/ev_p/ev_c)."""
+    """Earliest event of particle i in [tnow, dt] (writes ev_t/ev_p/ev_c).
+
+    Candidates: the particles in the cells within ceil(reach/w) layers of
+    i's cell, reach = r_i + r_max + (|v_i| + v_max) dt, and the walls.
+    Ties go to the lower partner code (particles before walls).
+    """
     n = x0.shape[0]
     best_t = np.inf
     best_p = -1
-    speed = math.sqrt(vel[i, 0] ** 2 + vel[i, 1] ** 2 + vel[i, 2] ** 2)
-    reach = rad[i] + rmax + (speed + vmax) * dt
-    c0 = _cell_coord(x0[i, 0], 0, glo, gw, gn, periodic)
-    c1 = _cell_coord(x0[i, 1], 1, glo, gw, gn, periodic)
-    c2 = _cell_coord(x0[i, 2], 2, glo, gw, gn, periodic)
-    s0, e0, w0 = _axis_range(c0, int(reach / gw[0]) + 1, gn[0], periodic[0])
-    s1, e1, w1 = _axis_range(c1, int(reach / gw[1]) + 1, gn[1], periodic[1])
-    s2, e2, w2 = _axis_range(c2, int(reach / gw[2]) + 1, gn[2], periodic[2])
+    xi0 = x0[i, 0]
+    xi1 = x0[i, 1]
+    xi2 = x0[i, 2]
+    vi0 = vel[i, 0]
+    vi1 = vel[i, 1]
+    vi2 = vel[i, 2]
+    ri = rad[i]
+    L0 = hi[0] - lo[0]
+    L1 = hi[1] - lo[1]
+    L2 = hi[2] - lo[2]
+    p0 = periodic[0]
+    p1 = periodic[1]
+    p2 = periodic[2]
+    n0 = gn[0]
+    n1 = gn[1]
+    n2 = gn[2]
+    reach = ri + rmax + (math.sqrt(vi0 * vi0 + vi1 * vi1 + vi2 * vi2) + vmax) * dt
+    c0 = _coord(xi0, glo[0], gw[0], n0, p0)
+    c1 = _coord(xi1, glo[1], gw[1], n1, p1)
+    c2 = _coord(xi2, glo[2], gw[2], n2, p2)
+    # layers: |cell(a) - cell(b)| <= ceil(|a - b|/w) for the floor (and clamped) index
+    s0, e0, w0 = _axis_range(c0, max(1, int(math.ceil(reach / gw[0]))), n0, p0)
+    s1, e1, w1 = _axis_range(c1, max(1, int(math.ceil(reach / gw[1]))), n1, p1)
+    s2, e2, w2 = _axis_range(c2, max(1, int(math.ceil(reach / gw[2]))), n2, p2)
     for a0 in range(s0, e0):
-        b0 = a0 % gn[0] if w0 else a0
+        b0 = _wrap(a0, n0) if w0 else a0
         for a1 in range(s1, e1):
-            b1 = a1 % gn[1] if w1 else a1
+            b1 = _wrap(a1, n1) if w1 else a1
+            base = (b0 * n1 + b1) * n2
             for a2 in range(s2, e2):
-                b2 = a2 % gn[2] if w2 else a2
-                j = head[(b0 * gn[1] + b1) * gn[2] + b2]
+                b2 = _wrap(a2, n2) if w2 else a2
+                j = head[base + b2]
                 while j >= 0:
                     if j != i:
-                        t = pair_time(x0, vel, rad, i, j, tnow, dt, lo, hi, periodic)
+                        # evaluated as the ordered pair (min, max): bitwise symmetric
+                        if i < j:
+                            t = contact_time(
+                                _min_image(xi0 - x0[j, 0], L0, p0), _min_image(xi1 - x0[j, 1], L1, p1),
+                                _min_image(xi2 - x0[j, 2], L2, p2),
+                                vi0 - vel[j, 0], vi1 - vel[j, 1], vi2 - vel[j, 2], ri + rad[j], tnow, dt)
+                        else:
+                            t = contact_time(
+                                _min_image(x0[j, 0] - xi0, L0, p0), _min_image(x0[j, 1] - xi1, L1, p1),
+                                _min_image(x0[j, 2] - xi2, L2, p2),
+                                vel[j, 0] - vi0, vel[j, 1] - vi1, vel[j, 2] - vi2, rad[j] + ri, tnow, dt)
                         if t < best_t or (t == best_t and t < np.inf and j < best_p):
                             best_t = t
                             best_p = j
@@ -596,7 +667,7 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
         # --- predict everybody, build the tree
         for i in range(n):
             if alive[i]:
-                _predict(i, 0.0, dt, pos, vel, rad, alive, cnt, lo, hi, periodic, walls,
+                _predict(i, 0.0, dt, pos, vel, rad, cnt, lo, hi, periodic, walls,
                          head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c)
             else:
                 ev_t[i] = np.inf
@@ -616,7 +687,7 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
             p = ev_p[i]
             if p < n:
                 if (not alive[p]) or cnt[p] != ev_c[i]:
-                    _predict(i, t, dt, pos, vel, rad, alive, cnt, lo, hi, periodic, walls,
+                    _predict(i, t, dt, pos, vel, rad, cnt, lo, hi, periodic, walls,
                              head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c)
                     _tree_update(tree, M, i, ev_t)
                     continue
@@ -641,10 +712,10 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
                     _cell_remove(b, head, nxt, prv, cell_of)
                     _cell_insert(b, _cell_of(pos, b, glo, gw, gn, periodic), head, nxt, prv, cell_of)
                     vmax = max(vmax, _speed(vel, b))
-                    _predict(b, t, dt, pos, vel, rad, alive, cnt, lo, hi, periodic, walls,
+                    _predict(b, t, dt, pos, vel, rad, cnt, lo, hi, periodic, walls,
                              head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c)
                     _tree_update(tree, M, b, ev_t)
-                _predict(a, t, dt, pos, vel, rad, alive, cnt, lo, hi, periodic, walls,
+                _predict(a, t, dt, pos, vel, rad, cnt, lo, hi, periodic, walls,
                          head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c)
                 _tree_update(tree, M, a, ev_t)
             else:
@@ -656,7 +727,7 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
                 _cell_remove(i, head, nxt, prv, cell_of)
                 _cell_insert(i, _cell_of(pos, i, glo, gw, gn, periodic), head, nxt, prv, cell_of)
                 vmax = max(vmax, _speed(vel, i))
-                _predict(i, t, dt, pos, vel, rad, alive, cnt, lo, hi, periodic, walls,
+                _predict(i, t, dt, pos, vel, rad, cnt, lo, hi, periodic, walls,
                          head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c)
                 _tree_update(tree, M, i, ev_t)
         # --- free flight to the end of the step, periodic wrap, clear cells

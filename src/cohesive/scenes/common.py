@@ -1,0 +1,130 @@
+"""Shared pieces of the scenes: material, collision-outcome choice, statistics."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import stats
+
+from ..properties import effective_modulus
+from ..validation import InputError, check_poisson, check_positive, check_nonnegative
+from .outcome import FIXED, collision_outcome
+from .system import CollisionModel
+
+
+@dataclass(frozen=True)
+class Material:
+    """Particle material of a scene (all particles alike).
+
+    Attributes
+    ----------
+    radius : float
+        Radius of a primary particle [m].
+    density : float
+        Density [kg/m^3].
+    youngs_modulus : float
+        E [Pa].
+    poisson_ratio : float
+        nu [-].
+    A : float
+        Viscoelastic dissipation constant [s].
+    """
+
+    radius: float = 5e-3
+    density: float = 1000.0
+    youngs_modulus: float = 7e9
+    poisson_ratio: float = 0.25
+    A: float = 1e-6
+
+    def __post_init__(self):
+        check_positive("radius", self.radius)
+        check_positive("density", self.density)
+        check_positive("youngs_modulus", self.youngs_modulus)
+        check_poisson("poisson_ratio", self.poisson_ratio)
+        check_nonnegative("A", self.A)
+
+    @classmethod
+    def from_config(cls, cfg):
+        return cls(**{k: float(v) for k, v in cfg.items()})
+
+    @property
+    def E_eff(self):
+        """E* of a particle pair [Pa] (E/(2(1 - nu^2)))."""
+        return effective_modulus(self.youngs_modulus, self.poisson_ratio, self.youngs_modulus, self.poisson_ratio)
+
+    @property
+    def mass(self):
+        """Mass of a primary particle [kg]."""
+        return 4.0 / 3.0 * math.pi * self.density * self.radius**3
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """The collision-outcome choice: a provider name and its kernel arrays.
+
+    Attributes
+    ----------
+    name : str
+        Provider name (``"fixed"`` for constant e_m, J_c).
+    kind : int
+        Kernel code.
+    iparams, fparams : tuple
+        Kernel parameters.
+    """
+
+    name: str
+    kind: int
+    iparams: tuple = ()
+    fparams: tuple = ()
+
+    @classmethod
+    def fixed(cls, e_m, J_c=0.0):
+        return cls("fixed", FIXED, (), (float(e_m), float(J_c)))
+
+    def model(self, material: Material, gamma, friction, e_wall=1.0, f_wall=0.0, friction_load=0):
+        """The :class:`CollisionModel` of this outcome for a material and gamma [J/m^2]."""
+        return CollisionModel(
+            kind=self.kind, iparams=self.iparams, fparams=self.fparams, E_eff=material.E_eff,
+            gamma=float(gamma), A=material.A, friction=float(friction), e_wall=float(e_wall),
+            f_wall=float(f_wall), friction_load=int(friction_load),
+        )
+
+    def evaluate(self, R_eff, m_eff, E_eff, gamma, A, v0):
+        """(e_m, J_c, J_c_comp, J_c_rec) of one collision, from Python."""
+        ip = np.array(self.iparams, dtype=np.int64).reshape(-1)
+        fp = np.array(self.fparams, dtype=float).reshape(-1)
+        if ip.size == 0:
+            ip = np.zeros(1, dtype=np.int64)
+        if fp.size == 0:
+            fp = np.zeros(1)
+        return collision_outcome(self.kind, ip, fp, float(R_eff), float(m_eff), float(E_eff),
+                                 float(gamma), float(A), float(v0))
+
+
+def mean_ci(values, level=0.95):
+    """Mean and two-sided Student-t confidence interval of independent replicates.
+
+    Returns (mean, low, high); with one finite value the interval is (nan, nan).
+    """
+    x = np.asarray(values, dtype=float)
+    x = x[np.isfinite(x)]
+    n = x.size
+    if n == 0:
+        return float("nan"), float("nan"), float("nan")
+    m = float(x.mean())
+    if n < 2:
+        return m, float("nan"), float("nan")
+    half = float(stats.t.ppf(0.5 + 0.5 * level, n - 1) * x.std(ddof=1) / math.sqrt(n))
+    return m, m - half, m + half
+
+
+def seed_list(cfg):
+    """Seeds of an ensemble: cfg['seeds'] (an int count or a list) from cfg['seed_base']."""
+    s = cfg.get("seeds", 5)
+    if isinstance(s, int):
+        if s < 1:
+            raise InputError(f"seeds = {s}; allowed >= 1")
+        base = int(cfg.get("seed_base", 0))
+        return [base + k for k in range(s)]
+    return [int(v) for v in s]

@@ -1,0 +1,153 @@
+"""Pair scene (paper Section 8.1, Figs. 8-9).
+
+Two identical particles approach along x, each at U_init; a head-on variant
+(impact parameter 0) and an oblique one (the second particle displaced by
+b (r1 + r2) along y) run through the scene engine, one collision each.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import brentq
+
+from ..validation import InputError
+from .common import Material, Outcome
+from .system import Domain, ParticleSystem
+
+
+@dataclass(frozen=True)
+class PairScene:
+    """Configuration of the pair scene.
+
+    Attributes
+    ----------
+    material : Material
+    friction : float
+        Coulomb friction coefficient [-].
+    gammas : tuple of float
+        Surface energies [J/m^2].
+    U_min, U_max : float
+        Range of U_init [m/s] (log-spaced).
+    n_speeds : int
+    impact_parameters : tuple of float
+        b/(r1 + r2) of the variants (0: head-on).
+    initial_gap : float
+        Surface gap at t = 0 [m].
+    """
+
+    material: Material = Material()
+    friction: float = 0.15
+    gammas: tuple = (0.0, 0.37)
+    U_min: float = 1e-4
+    U_max: float = 1.0
+    n_speeds: int = 41
+    impact_parameters: tuple = (0.0, 0.5)
+    initial_gap: float = 1e-3
+    friction_load: int = 0
+
+    def __post_init__(self):
+        if not 0 < self.U_min < self.U_max:
+            raise InputError(f"need 0 < U_min < U_max; got {self.U_min}, {self.U_max}")
+        for b in self.impact_parameters:
+            if not 0.0 <= b < 1.0:
+                raise InputError(f"impact parameter {b}; allowed 0 <= b/(r1 + r2) < 1")
+
+    @classmethod
+    def from_config(cls, cfg, material):
+        u = cfg.get("U_init", {})
+        return cls(
+            material=material,
+            friction=float(cfg.get("friction", 0.15)),
+            gammas=tuple(float(g) for g in cfg.get("gammas", (0.0, 0.37))),
+            U_min=float(u.get("min", 1e-4)), U_max=float(u.get("max", 1.0)), n_speeds=int(u.get("n", 41)),
+            impact_parameters=tuple(float(b) for b in cfg.get("impact_parameters", (0.0, 0.5))),
+            initial_gap=float(cfg.get("initial_gap", 1e-3)),
+            friction_load=int(cfg.get("friction_load", 0)),
+        )
+
+    def speeds(self):
+        return np.geomspace(self.U_min, self.U_max, self.n_speeds)
+
+
+def run_pair(scene: PairScene, outcome: Outcome, gamma, U, b):
+    """One pair collision through the engine.
+
+    Returns a dict: U_end [m/s] and omega_end [rad/s] of particle 1 (of the
+    agglomerate if merged), agglomerated, the recorded vn, e_m, J_c, and the
+    momentum / angular-momentum balance.
+    """
+    mat = scene.material
+    r = mat.radius
+    sep = 2.0 * r + scene.initial_gap
+    offset = b * 2.0 * r
+    dx = np.sqrt(sep**2 - offset**2)
+    pos = np.array([[-0.5 * dx, 0.0, 0.0], [0.5 * dx, offset, 0.0]])
+    vel = np.array([[U, 0.0, 0.0], [-U, 0.0, 0.0]])
+    model = outcome.model(mat, gamma, scene.friction, friction_load=scene.friction_load)
+    sys_ = ParticleSystem(pos, vel, r, mat.density, Domain(), model)
+    # contact when the x-distance has closed to sqrt((2r)^2 - offset^2)
+    t_contact = (dx - np.sqrt((2 * r) ** 2 - offset**2)) / (2.0 * U)
+    t_end = 2.0 * t_contact
+    sys_.run(t_end, t_end)
+    rec = sys_.record
+    if len(rec) != 1:
+        raise RuntimeError(f"pair scene: expected one collision, got {len(rec)} (U = {U}, b = {b})")
+    a = np.flatnonzero(sys_.alive)
+    v = sys_.vel[a[0]]
+    w = sys_.omega[a[0]]
+    return {
+        "U_end": float(np.linalg.norm(v)),
+        "omega_end": float(np.linalg.norm(w)),
+        "agglomerated": bool(rec.agglomerated[0]),
+        "vn": float(rec.vn[0]),
+        "e_m": float(rec.e_m[0]),
+        "J_c": float(rec.J_c[0]),
+        "momentum_error": float(np.linalg.norm(sys_.momentum())),
+    }
+
+
+def pair_table(scene: PairScene, outcomes):
+    """The pair-scene table: one row per (gamma, provider, impact parameter, U_init)."""
+    rows = []
+    for oc in outcomes:
+        for g in scene.gammas:
+            for b in scene.impact_parameters:
+                for U in scene.speeds():
+                    res = run_pair(scene, oc, g, U, b)
+                    rows.append({"gamma": g, "provider": oc.name, "impact_parameter": b, "U_init": U, **res})
+    cols = ["gamma", "provider", "impact_parameter", "U_init", "U_end", "omega_end", "agglomerated",
+            "vn", "e_m", "J_c", "momentum_error"]
+    return pd.DataFrame(rows)[cols]
+
+
+def agglomeration_threshold(scene: PairScene, outcome: Outcome, gamma):
+    """Largest head-on U_init [m/s] in [U_min, U_max] that agglomerates.
+
+    Agglomeration iff J_c >= e_m m* v0 with v0 = 2 U_init (Eq. 12).  Returns
+    nan if no speed in the range agglomerates, U_max if all do; otherwise the
+    root of J_c - e_m m* v0 bracketed on the scene's grid and refined by
+    Brent's method.
+    """
+    mat = scene.material
+    R = 0.5 * mat.radius
+    m = 0.5 * mat.mass
+    E = mat.E_eff
+
+    def margin(U):
+        e_m, J_c, _, _ = outcome.evaluate(R, m, E, gamma, mat.A, 2.0 * U)
+        return J_c - e_m * m * 2.0 * U if np.isfinite(J_c) else 1.0
+
+    grid = np.geomspace(scene.U_min, scene.U_max, 4 * scene.n_speeds)
+    f = np.array([margin(U) for U in grid])
+    stick = (f >= 0) & (grid > 0)
+    if gamma <= 0 or not stick.any():
+        return float("nan")
+    if stick.all():
+        return float(scene.U_max)
+    # the last sticking speed before the first rebound above it
+    k = int(np.flatnonzero(stick)[-1])
+    if k + 1 >= grid.size:
+        return float(scene.U_max)
+    return float(brentq(margin, grid[k], grid[k + 1], xtol=1e-12, rtol=1e-10))
