@@ -9,6 +9,7 @@ from scipy import stats
 
 from ..properties import effective_modulus
 from ..validation import InputError, check_poisson, check_positive, check_nonnegative
+from ..providers import make_provider
 from .outcome import FIXED, collision_outcome
 from .system import CollisionModel
 
@@ -80,7 +81,21 @@ class Outcome:
 
     @classmethod
     def fixed(cls, e_m, J_c=0.0):
+        """Constant e_m [-] and J_c [kg m/s] (tests; not a provider)."""
         return cls("fixed", FIXED, (), (float(e_m), float(J_c)))
+
+    @classmethod
+    def from_config(cls, name, spec):
+        """A named provider from its :func:`cohesive.providers.make_provider` mapping.
+
+        ``spec`` = ``{"kind": "fixed", "e_m": 1.0, "J_c": 0.0}`` is the
+        constant outcome; every other mapping goes to ``make_provider``.
+        """
+        spec = dict(spec)
+        if spec.get("kind") == "fixed":
+            return cls(name, FIXED, (), (float(spec.get("e_m", 1.0)), float(spec.get("J_c", 0.0))))
+        kind, ip, fp = make_provider(spec).kernel_arrays()
+        return cls(name, int(kind), tuple(int(v) for v in ip), tuple(float(v) for v in fp))
 
     def model(self, material: Material, gamma, friction, e_wall=1.0, f_wall=0.0, friction_load=0):
         """The :class:`CollisionModel` of this outcome for a material and gamma [J/m^2]."""

@@ -61,6 +61,8 @@ N_RI = 3
 
 STATUS_OK = 0
 STATUS_EVENT_CAP = 1
+STATUS_PROVIDER_FAILED = 2
+STATUS_STEP_TOO_LARGE = 3
 
 
 # ---------------------------------------------------------------------------
@@ -209,7 +211,8 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
     vn, e_m, J_c : float
         Normal approach speed [m/s], restitution [-], cohesive impulse [kg m/s].
     dead : int
-        Index of the slot removed by a merge, or -1 for a rebound.
+        Index of the slot removed by a merge, -1 for a rebound, -2 if the
+        provider failed (NaN outcome; nothing changed).
     """
     a = min(i, j)
     b = max(i, j)
@@ -234,12 +237,18 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
     e_m, J_c, J_cc, J_cr = collision_outcome(
         mati[MI_KIND], ip, fp, R_eff, m_eff, matf[MF_ESTAR], matf[MF_GAMMA], matf[MF_A], vn
     )
+    if e_m != e_m:
+        return vn, e_m, J_c, -2  # the provider failed: state untouched
     va = vel[a].copy()
     vb = vel[b].copy()
     wa = omg[a].copy()
     wb = omg[b].copy()
+    # a pair that overlaps (a merged sphere grown into a neighbour) gets no
+    # tangential impulse: with lever arms r_a + r_b > |d| friction would not
+    # conserve angular momentum
+    f = matf[MF_F] if dist >= (ra + rb) * (1.0 - 1e-9) else 0.0
     va_n, wa_n, vb_n, wb_n, regime = collide_pair_kernel(
-        xa, va, wa, ra, ma, xb, vb, wb, rb, mb, e_m, matf[MF_F], J_c, mati[MI_FLOAD]
+        xa, va, wa, ra, ma, xb, vb, wb, rb, mb, e_m, f, J_c, mati[MI_FLOAD]
     )
     if regime == AGGLOMERATED:
         xc, vc, wc, rc, mc = merge_kernel(xa, va, wa, ra, ma, xb, vb, wb, rb, mb)
@@ -576,7 +585,11 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
     rec_f, rec_i, n_rec
         The (possibly reallocated) record and its length.
     status : int
-        STATUS_OK, or STATUS_EVENT_CAP if a step exceeded the event cap.
+        STATUS_OK; STATUS_EVENT_CAP if a step exceeded the event cap;
+        STATUS_PROVIDER_FAILED if the provider returned NaN (the run stops
+        at that collision, the state is that just before it);
+        STATUS_STEP_TOO_LARGE if 2 r_max + 2 v_max dt >= L/2 along a
+        periodic axis (the state is that at the start of the step).
     n_events : int
         Events popped (valid collisions and stale re-predictions).
     """
@@ -628,6 +641,15 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
                 vmax = max(vmax, _speed(vel, i))
                 rmax = max(rmax, rad[i])
         hcell = 2.0 * rmax + 2.0 * vmax * dt
+        # periodic axes: the minimum image at the start of the step must stay
+        # the colliding image for the whole step
+        too_large = False
+        for ax in range(3):
+            if periodic[ax] and not hcell < 0.5 * (hi[ax] - lo[ax]):
+                too_large = True
+        if too_large:
+            status = STATUS_STEP_TOO_LARGE
+            break
         n_alive = 0
         for i in range(n):
             if alive[i]:
@@ -693,6 +715,9 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
                     continue
                 vn, e_m, J_c, dead = process_pair(i, p, t, pos, vel, omg, rad, mass, alive,
                                                   lo, hi, periodic, matf, mati, ip, fp)
+                if dead == -2:
+                    status = STATUS_PROVIDER_FAILED
+                    break
                 a = min(i, p)
                 b = max(i, p)
                 rec_f, rec_i, n_rec = _record(rec_f, rec_i, n_rec, tstep + t, vn, e_m, J_c,
@@ -807,6 +832,9 @@ def advance_reference(pos, vel, omg, rad, mass, alive, lo, hi, periodic, walls, 
             if best_b < n:
                 vn, e_m, J_c, dead = process_pair(best_a, best_b, tnow, pos, vel, omg, rad, mass, alive,
                                                   lo, hi, periodic, matf, mati, ip, fp)
+                if dead == -2:
+                    status = STATUS_PROVIDER_FAILED
+                    break
                 rec_f, rec_i, n_rec = _record(rec_f, rec_i, n_rec, tstep + tnow, vn, e_m, J_c,
                                               best_a, best_b, 1 if dead >= 0 else 0)
             else:

@@ -350,8 +350,16 @@ class ParticleSystem:
         self._rec_f, self._rec_i, self._n_rec, self.status, nev = out
         self.n_events += int(nev)
         self.t = t_end
-        if self.status != engine.STATUS_OK:
+        self._raise_status(t_end)
+
+    def _raise_status(self, t_end):
+        if self.status == engine.STATUS_EVENT_CAP:
             raise RuntimeError(f"event cap exceeded in a step before t = {t_end} s (inelastic collapse?)")
+        if self.status == engine.STATUS_STEP_TOO_LARGE:
+            raise InputError(f"step too large before t = {t_end} s: need 2 r_max + 2 v_max dt < L/2 "
+                             "along every periodic axis")
+        if self.status == engine.STATUS_PROVIDER_FAILED:
+            raise RuntimeError(f"the collision provider failed (NaN outcome) in a step before t = {t_end} s")
 
     def run_reference(self, t_end, dt):
         """Advance with the O(N^2) brute-force reference (no fluid, no gravity)."""
@@ -369,6 +377,7 @@ class ParticleSystem:
         )
         self._rec_f, self._rec_i, self._n_rec, self.status = out
         self.t = t_end
+        self._raise_status(t_end)
 
     # ------------------------------------------------------------------
     @property
