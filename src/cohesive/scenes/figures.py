@@ -1,0 +1,125 @@
+"""Figures of the scenes (paper Figs. 8, 9, 11-14), matplotlib Agg."""
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .. import pipeline as P  # noqa: E402
+
+_MARKERS = "osd^v<>"
+
+
+def _save(fig, path):
+    P.atomic_write(path, lambda t: fig.savefig(t, dpi=130, format="png"))
+    plt.close(fig)
+
+
+def fig8(df, thresholds, path):
+    """|v| after vs U_init of the head-on pair (U_end/U_init on the right)."""
+    d = df[df.impact_parameter == 0.0]
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+    for k, ((prov, g), grp) in enumerate(d.groupby(["provider", "gamma"])):
+        reb = grp[~grp.agglomerated]
+        agg = grp[grp.agglomerated]
+        lab = f"{prov}, $\\gamma$ = {g:g} J/m$^2$"
+        line, = a.loglog(reb.U_init, reb.U_end, _MARKERS[k % 7] + "-", ms=3, label=lab)
+        if len(agg):
+            a.plot(agg.U_init, np.full(len(agg), 1e-5), _MARKERS[k % 7],
+                   mfc="none", color=line.get_color(), ms=4)
+        b.semilogx(grp.U_init, grp.U_end / grp.U_init, _MARKERS[k % 7] + "-", ms=3, color=line.get_color(), label=lab)
+    for _, r in thresholds.iterrows():
+        if np.isfinite(r.U_threshold) and r.gamma > 0:
+            b.axvline(r.U_threshold, ls=":", lw=0.8, color="grey")
+    a.set_xlabel("$U_{init}$ [m/s]")
+    a.set_ylabel("$U_{end}$ [m/s] (open markers at 1e-5: agglomerated, $U_{end}$ = 0)")
+    b.set_xlabel("$U_{init}$ [m/s]")
+    b.set_ylabel("$U_{end}/U_{init}$ [-]")
+    b.set_title("dotted: agglomeration threshold", fontsize=8)
+    a.legend(fontsize=7)
+    fig.suptitle("Pair scene, head-on (paper Fig. 8)")
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def fig9(df, path):
+    """|omega| after vs U_init of the oblique pair."""
+    d = df[df.impact_parameter > 0.0]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for k, ((prov, g, b), grp) in enumerate(d.groupby(["provider", "gamma", "impact_parameter"])):
+        ax.loglog(grp.U_init, grp.omega_end, _MARKERS[k % 7] + "-", ms=3,
+                  label=f"{prov}, $\\gamma$ = {g:g}, b/(2r) = {b:g}")
+        agg = grp[grp.agglomerated]
+        if len(agg):
+            ax.plot(agg.U_init, agg.omega_end, "k.", ms=2)
+    ax.set_xlabel("$U_{init}$ [m/s]")
+    ax.set_ylabel("$|\\omega_{end}|$ [rad/s] (black dots: agglomerate)")
+    ax.set_title("Pair scene, oblique (paper Fig. 9)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def fig11(snaps, title, path):
+    """x-z snapshots; ``snaps`` = [(time, positions, radii)]."""
+    fig, axes = plt.subplots(len(snaps), 1, figsize=(9, 2.6 * len(snaps)), squeeze=False)
+    for ax, (t, x, r) in zip(axes[:, 0], snaps):
+        s = (r / r.min()) ** 2 * 0.6
+        ax.scatter(x[:, 0], x[:, 2], s=s, c=np.where(r > r.min() * 1.01, "C3", "C0"), lw=0)
+        ax.set_aspect("equal")
+        ax.set_ylabel("z [m]")
+        ax.set_title(f"t = {t:g} s ({len(r)} particles; red: agglomerates)", fontsize=9)
+    axes[-1, 0].set_xlabel("x [m]")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def _errorbars(ax, df, ycol, lo, hi):
+    for k, (prov, grp) in enumerate(df.groupby("provider")):
+        grp = grp.sort_values("gamma")
+        y = grp[ycol].to_numpy()
+        err = np.vstack([y - grp[lo].to_numpy(), grp[hi].to_numpy() - y])
+        err = np.where(np.isfinite(err), err, 0.0)
+        ax.errorbar(grp.gamma, y, yerr=err, fmt=_MARKERS[k % 7] + "-", capsize=3, label=prov)
+    ax.legend(fontsize=8)
+
+
+def fig12(eff, path, t_eff):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    _errorbars(ax, eff, "efficiency", "ci_low", "ci_high")
+    ax.set_xlabel("$\\gamma$ [J/m$^2$]")
+    ax.set_ylabel(f"collision efficiency at t = {t_eff:g} s [-]")
+    ax.set_title("Clouds (paper Fig. 12); bars: 95 % CI over seeds", fontsize=9)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def fig13(eff, path, n_first):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    _errorbars(ax, eff, "mean_e_m_first200", "e_m_ci_low", "e_m_ci_high")
+    ax.set_xlabel("$\\gamma$ [J/m$^2$]")
+    ax.set_ylabel(f"mean $e_m$ of the first {n_first} collisions [-]")
+    ax.set_title("Clouds (paper Fig. 13); bars: 95 % CI over seeds", fontsize=9)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def fig14(eff, flow, path, t_end):
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
+    _errorbars(a, eff, "efficiency", "ci_low", "ci_high")
+    a.set_xlabel("$\\gamma$ [J/m$^2$]")
+    a.set_ylabel(f"collision efficiency after {t_end:g} s [-]")
+    a.set_title("Channel (paper Fig. 14); bars: 95 % CI over seeds", fontsize=9)
+    y = flow["y"]
+    b.plot(flow["u"], y, "C0-", label="finite differences")
+    b.plot(flow["u_analytic"], y, "k:", label="series (constant flow rate)")
+    b.plot(flow["u_poiseuille"], y, "C1--", lw=0.8, label="Poiseuille")
+    b.set_xlabel("u [m/s]")
+    b.set_ylabel("y [m]")
+    b.set_title("fluid at particle insertion", fontsize=9)
+    b.legend(fontsize=8)
+    fig.tight_layout()
+    _save(fig, path)

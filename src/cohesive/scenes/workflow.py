@@ -1,0 +1,212 @@
+"""Library side of the scene rules (``workflow/rules/scenes.smk``).
+
+The ``workflow/scripts/scene_*.py`` scripts only map the ``snakemake``
+object onto these functions.  Config: the ``scenes:`` section
+(``workflow/schemas/scenes.schema.yaml``, docs/scenes.md).
+"""
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .. import pipeline as P
+from .channel import ChannelScene, run_channel, spun_up_flow
+from .clouds import CloudsScene, run_clouds
+from .common import Material, Outcome, mean_ci, seed_list
+from .fluid import poiseuille, startup_constant_flux
+from .pair import PairScene, agglomeration_threshold, pair_table
+
+log = logging.getLogger(__name__)
+SCENES = ("pair", "clouds", "channel")
+#: the sources whose edits rerun the scenes
+SCENE_SOURCES = ("scenes/*.py", "hardsphere/*.py", "providers.py", "integrator/*.py", "closures/*.py",
+                 "jkr.py", "properties.py", "validation.py")
+
+
+# ------------------------------------------------------------------ config
+def material(cfg) -> Material:
+    return Material.from_config(cfg.get("material", {}))
+
+
+def provider_files(cfg, name):
+    """Files a provider reads (its ``needs:`` list), for the rule's input."""
+    return list(cfg["providers"][name].get("needs", []))
+
+
+def outcome(cfg, name) -> Outcome:
+    """The named provider of ``scenes.providers`` (``needs:`` stripped)."""
+    spec = {k: v for k, v in cfg["providers"][name].items() if k != "needs"}
+    return Outcome.from_config(name, spec)
+
+
+def scene_providers(cfg, scene):
+    """Provider names a scene runs (``scenes.<scene>.providers``, default all)."""
+    return list(cfg[scene].get("providers", sorted(cfg["providers"])))
+
+
+def friction_load(cfg):
+    from ..hardsphere import friction_load_code
+
+    return friction_load_code(cfg.get("friction_load", "net"))
+
+
+def pair_scene(cfg) -> PairScene:
+    c = dict(cfg["pair"])
+    c["friction_load"] = friction_load(cfg)
+    return PairScene.from_config(c, material(cfg))
+
+
+def clouds_scene(cfg) -> CloudsScene:
+    c = dict(cfg["clouds"])
+    c["friction_load"] = friction_load(cfg)
+    return CloudsScene.from_config(c, material(cfg))
+
+
+def channel_scene(cfg) -> ChannelScene:
+    c = dict(cfg["channel"])
+    c["friction_load"] = friction_load(cfg)
+    return ChannelScene.from_config(c, material(cfg))
+
+
+def gammas(cfg, scene):
+    return [float(g) for g in cfg[scene]["gammas"]]
+
+
+def write_json(obj, path):
+    P.atomic_write(path, lambda t: Path(t).write_text(json.dumps(obj, indent=1, sort_keys=True)))
+
+
+def save_npz(path, **arrays):
+    def w(t):
+        with open(t, "wb") as fh:
+            np.savez_compressed(fh, **arrays)
+
+    P.atomic_write(path, w)
+
+
+# -------------------------------------------------------------------- pair
+def run_pair_scene(cfg, table_path, threshold_path):
+    scene = pair_scene(cfg)
+    ocs = [outcome(cfg, n) for n in scene_providers(cfg, "pair")]
+    df = pair_table(scene, ocs)
+    P.write_table(df, table_path)
+    rows = []
+    for oc in ocs:
+        for g in scene.gammas:
+            U = agglomeration_threshold(scene, oc, g)
+            rows.append({"gamma": g, "provider": oc.name, "U_threshold": U, "v0_threshold": 2 * U})
+            log.info("pair: provider %s gamma %g: agglomerates for U_init <= %s m/s", oc.name, g, U)
+    thr = pd.DataFrame(rows)
+    P.write_table(thr, threshold_path)
+    return df, thr
+
+
+# ------------------------------------------------------------------ clouds
+def record_arrays(prefix, rec):
+    return {f"{prefix}_{k}": np.asarray(v) for k, v in rec.as_columns().items()}
+
+
+def run_clouds_ensemble(cfg, provider, gi, json_path, npz_path):
+    """All seeds of one (provider, gamma) of the clouds scene."""
+    scene = clouds_scene(cfg)
+    oc = outcome(cfg, provider)
+    g = gammas(cfg, "clouds")[int(gi)]
+    summaries = []
+    arrays = {}
+    for seed in seed_list(cfg["clouds"]):
+        out = run_clouds(scene, oc, g, seed)
+        s = out["summary"]
+        log.info("clouds %s gamma %g seed %d: %s", provider, g, seed, s)
+        summaries.append(s)
+        arrays.update(record_arrays(f"s{seed}", out["record"]))
+        for ts, (x, r) in out["snapshots"].items():
+            arrays[f"s{seed}_snap{ts:g}_pos"] = x
+            arrays[f"s{seed}_snap{ts:g}_radius"] = r
+    write_json({"provider": provider, "gamma": g, "runs": summaries}, json_path)
+    save_npz(npz_path, **arrays)
+
+
+def efficiency_table(run_jsons, n_first_col="mean_e_m_first200"):
+    """Ensemble means and 95 % CIs (Student t over seeds) of the run summaries."""
+    rows = []
+    for path in run_jsons:
+        d = json.loads(Path(path).read_text())
+        runs = d["runs"]
+        eff = [r["efficiency"] for r in runs]
+        m, lo, hi = mean_ci(eff)
+        # an efficiency lies in [0, 1]: clip the symmetric t interval
+        lo, hi = max(0.0, lo), min(1.0, hi)
+        row = {"gamma": d["gamma"], "provider": d["provider"], "seeds": len(runs),
+               "efficiency": m, "ci_low": lo, "ci_high": hi}
+        if n_first_col and "mean_e_m_first" in runs[0]:
+            em, em_lo, em_hi = mean_ci([r["mean_e_m_first"] for r in runs])
+            row.update({n_first_col: em, "e_m_ci_low": em_lo, "e_m_ci_high": em_hi})
+        for key in ("collisions", "particles_end", "wall_time"):
+            row[f"mean_{key}"] = float(np.mean([r[key] for r in runs]))
+        row["pooled_efficiency"] = (
+            sum(r.get("agglomerations_at_t_eff", r.get("agglomerations", 0)) for r in runs)
+            / max(1, sum(r.get("collisions_at_t_eff", r["collisions"]) for r in runs))
+        )
+        rows.append(row)
+    return pd.DataFrame(rows).sort_values(["provider", "gamma"]).reset_index(drop=True)
+
+
+# ----------------------------------------------------------------- channel
+def run_channel_flow(cfg, npz_path, check_path):
+    """Spin-up of the particle-free channel and its analytic check at t = spin_up."""
+    scene = channel_scene(cfg)
+    u, G = spun_up_flow(scene)
+    y = scene.fluid.nodes()
+    H, nu, U = scene.size[1], scene.fluid_viscosity, scene.bulk_velocity
+    ua = startup_constant_flux(y, scene.spin_up, H, nu, U) if scene.spin_up > 0 else np.zeros_like(y)
+    up = poiseuille(y, H, U)
+    save_npz(npz_path, y=y, u=u, u_analytic=ua, u_poiseuille=up, G=np.array(G))
+    check = pd.DataFrame([{
+        "t": scene.spin_up, "n_cells": scene.n_cells, "dt": scene.spin_up_dt,
+        "max_error_vs_series": float(np.abs(u - ua).max() / U),
+        "max_deviation_from_poiseuille": float(np.abs(u - up).max() / U),
+        "G": float(G), "G_poiseuille": 12.0 * nu * U / H**2, "reynolds": scene.reynolds,
+        "stokes_time": scene.stokes_time,
+    }])
+    P.write_table(check, check_path)
+    log.info("channel flow: %s", check.iloc[0].to_dict())
+
+
+def run_channel_ensemble(cfg, provider, gi, flow_npz, json_path, npz_path):
+    scene = channel_scene(cfg)
+    oc = outcome(cfg, provider)
+    g = gammas(cfg, "channel")[int(gi)]
+    u0 = np.load(flow_npz)["u"]
+    summaries = []
+    arrays = {}
+    for seed in seed_list(cfg["channel"]):
+        out = run_channel(scene, oc, g, seed, u0=u0)
+        s = out["summary"]
+        log.info("channel %s gamma %g seed %d: %s", provider, g, seed, s)
+        summaries.append(s)
+        arrays.update(record_arrays(f"s{seed}", out["record"]))
+        arrays[f"s{seed}_u_end"] = out["u"]
+    write_json({"provider": provider, "gamma": g, "runs": summaries}, json_path)
+    save_npz(npz_path, **arrays)
+
+
+def clouds_snapshots(cfg, npz_paths):
+    """Snapshots of one run for Fig. 11: ``clouds.snapshot`` = {provider, gamma_index, seed}
+    (default: first provider, largest gamma, first seed).  Returns ([(t, x, r)], title)."""
+    c = cfg["clouds"]
+    gs = gammas(cfg, "clouds")
+    pick = c.get("snapshot", {})
+    prov = pick.get("provider", scene_providers(cfg, "clouds")[0])
+    gi = int(pick.get("gamma_index", int(np.argmax(gs))))
+    seed = int(pick.get("seed", seed_list(c)[0]))
+    name = f"{prov}_g{gi}.npz"
+    path = next(p for p in npz_paths if Path(p).name == name)
+    z = np.load(path)
+    snaps = []
+    for ts in clouds_scene(cfg).snapshots:
+        snaps.append((ts, z[f"s{seed}_snap{ts:g}_pos"], z[f"s{seed}_snap{ts:g}_radius"]))
+    return snaps, f"Clouds, provider {prov}, gamma = {gs[gi]:g} J/m^2, seed {seed} (paper Fig. 11)"

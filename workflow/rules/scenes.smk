@@ -1,0 +1,150 @@
+# Scenes of the paper's Section 8 (issue 5): pair (Figs. 8-9), clouds (Figs. 11-13),
+# channel (Fig. 14).  Active only when the config has a `scenes:` section
+# (workflow/schemas/scenes.schema.yaml, docs/scenes.md).  Every (provider, gamma)
+# ensemble is one job, so editing one provider or adding a gamma reruns only that.
+if "scenes" in config:
+    from cohesive.scenes import workflow as SW
+
+    SC = config["scenes"]
+    SCENE_HASH = P.code_hash(SRC / "cohesive", SW.SCENE_SOURCES)
+    SCENE_THREADS = int(SC.get("threads", 1))
+
+    def _scene_params(scene):
+        """The config a scene's jobs depend on (edits rerun them)."""
+        keep = {k: SC[k] for k in ("material", "friction_load") if k in SC}
+        keep[scene] = SC[scene]
+        keep["providers"] = {n: SC["providers"][n] for n in SW.scene_providers(SC, scene)}
+        return P.canonical(keep)
+
+    def _provider_inputs(wildcards):
+        return SW.provider_files(SC, wildcards.provider)
+
+    def _all_provider_inputs(scene):
+        return sorted({f for n in SW.scene_providers(SC, scene) for f in SW.provider_files(SC, n)})
+
+    wildcard_constraints:
+        provider="|".join(sorted(SC["providers"])) or "NO_PROVIDER",
+        gi=r"\d+",
+
+    if "pair" in SC:
+
+        rule scene_pair:
+            input:
+                _all_provider_inputs("pair"),
+            output:
+                table="results/scenes/pair/pair.csv",
+                thresholds="results/scenes/pair/thresholds.csv",
+                fig8="results/scenes/pair/fig8.png",
+                fig9="results/scenes/pair/fig9.png",
+            params:
+                cfg=_scene_params("pair"),
+                code=SCENE_HASH,
+            log:
+                "results/logs/scenes/pair.log",
+            benchmark:
+                "results/benchmarks/scenes/pair.tsv"
+            threads: 1
+            script:
+                "../scripts/scene_pair.py"
+
+        ALL_TARGETS.extend(rules.scene_pair.output)
+
+    if "clouds" in SC:
+        CLOUD_RUNS = [(p, i) for p in SW.scene_providers(SC, "clouds") for i in range(len(SC["clouds"]["gammas"]))]
+
+        rule scene_clouds_run:
+            input:
+                _provider_inputs,
+            output:
+                json="results/scenes/clouds/runs/{provider}_g{gi}.json",
+                npz="results/scenes/clouds/runs/{provider}_g{gi}.npz",
+            params:
+                cfg=_scene_params("clouds"),
+                code=SCENE_HASH,
+            log:
+                "results/logs/scenes/clouds/{provider}_g{gi}.log",
+            benchmark:
+                "results/benchmarks/scenes/clouds/{provider}_g{gi}.tsv"
+            threads: 1
+            script:
+                "../scripts/scene_clouds_run.py"
+
+        rule scene_clouds_summary:
+            input:
+                json=[f"results/scenes/clouds/runs/{p}_g{i}.json" for p, i in CLOUD_RUNS],
+                npz=[f"results/scenes/clouds/runs/{p}_g{i}.npz" for p, i in CLOUD_RUNS],
+            output:
+                efficiency="results/scenes/clouds/efficiency.csv",
+                fig11="results/scenes/clouds/fig11.png",
+                fig12="results/scenes/clouds/fig12.png",
+                fig13="results/scenes/clouds/fig13.png",
+            params:
+                cfg=_scene_params("clouds"),
+                code=SCENE_HASH,
+            log:
+                "results/logs/scenes/clouds_summary.log",
+            benchmark:
+                "results/benchmarks/scenes/clouds_summary.tsv"
+            threads: 1
+            script:
+                "../scripts/scene_clouds_summary.py"
+
+        ALL_TARGETS.extend(rules.scene_clouds_summary.output)
+
+    if "channel" in SC:
+        CHANNEL_RUNS = [(p, i) for p in SW.scene_providers(SC, "channel")
+                        for i in range(len(SC["channel"]["gammas"]))]
+
+        rule scene_channel_flow:
+            output:
+                npz="results/scenes/channel/flow.npz",
+                check="results/scenes/channel/flow_check.csv",
+            params:
+                cfg=_scene_params("channel"),
+                code=SCENE_HASH,
+            log:
+                "results/logs/scenes/channel_flow.log",
+            benchmark:
+                "results/benchmarks/scenes/channel_flow.tsv"
+            threads: 1
+            script:
+                "../scripts/scene_channel_flow.py"
+
+        rule scene_channel_run:
+            input:
+                _provider_inputs,
+                flow="results/scenes/channel/flow.npz",
+            output:
+                json="results/scenes/channel/runs/{provider}_g{gi}.json",
+                npz="results/scenes/channel/runs/{provider}_g{gi}.npz",
+            params:
+                cfg=_scene_params("channel"),
+                code=SCENE_HASH,
+            log:
+                "results/logs/scenes/channel/{provider}_g{gi}.log",
+            benchmark:
+                "results/benchmarks/scenes/channel/{provider}_g{gi}.tsv"
+            threads: 1
+            script:
+                "../scripts/scene_channel_run.py"
+
+        rule scene_channel_summary:
+            input:
+                json=[f"results/scenes/channel/runs/{p}_g{i}.json" for p, i in CHANNEL_RUNS],
+                flow="results/scenes/channel/flow.npz",
+            output:
+                efficiency="results/scenes/channel/efficiency.csv",
+                fig14="results/scenes/channel/fig14.png",
+            params:
+                cfg=_scene_params("channel"),
+                code=SCENE_HASH,
+            log:
+                "results/logs/scenes/channel_summary.log",
+            benchmark:
+                "results/benchmarks/scenes/channel_summary.tsv"
+            threads: 1
+            script:
+                "../scripts/scene_channel_summary.py"
+
+        ALL_TARGETS.extend(rules.scene_channel_summary.output)
+        ALL_TARGETS.extend(rules.scene_channel_flow.output)

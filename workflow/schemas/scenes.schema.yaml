@@ -1,0 +1,133 @@
+# Schema fragment of the `scenes:` config section (issue 5; docs/scenes.md).
+# Wire it into workflow/schemas/config.schema.yaml as
+#   properties: {scenes: {$ref: "scenes.schema.yaml"}}      (or paste it under properties.scenes)
+# Units: radius [m], density [kg/m^3], youngs_modulus [Pa], A [s], gamma [J/m^2],
+# speeds [m/s], lengths [m], times [s], viscosity [m^2/s].
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: the scenes of the paper's Section 8 (pair, clouds, channel)
+type: object
+additionalProperties: false
+required: [providers]
+$defs:
+  positive: {type: number, exclusiveMinimum: 0}
+  nonnegative: {type: number, minimum: 0}
+  vec3:
+    type: array
+    items: {type: number}
+    minItems: 3
+    maxItems: 3
+  gammas:
+    type: array
+    items: {type: number, minimum: 0}
+    minItems: 1
+  seeds:
+    description: an ensemble size (seeds seed_base, seed_base + 1, ...) or an explicit list
+    oneOf:
+      - {type: integer, minimum: 1}
+      - {type: array, items: {type: integer}, minItems: 1}
+  scene_providers:
+    type: array
+    items: {type: string}
+    minItems: 1
+properties:
+  threads: {type: integer, minimum: 1}
+  friction_load:
+    description: normal impulse that loads Coulomb friction (cohesive.hardsphere.FRICTION_LOADS)
+    enum: [net, paper]
+  material:
+    type: object
+    additionalProperties: false
+    properties:
+      radius: {$ref: "#/$defs/positive"}
+      density: {$ref: "#/$defs/positive"}
+      youngs_modulus: {$ref: "#/$defs/positive"}
+      poisson_ratio: {type: number, minimum: 0, exclusiveMaximum: 0.5}
+      A: {$ref: "#/$defs/nonnegative"}
+  providers:
+    description: >
+      named collision-outcome providers; each mapping goes to cohesive.providers.make_provider
+      (kind none | direct | paper | consistent ...), except kind fixed (constant e_m, J_c [kg m/s]).
+      `needs:` lists files the provider reads (closure JSONs), declared as rule inputs.
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      required: [kind]
+      properties:
+        kind: {type: string}
+        needs: {type: array, items: {type: string}}
+  pair:
+    type: object
+    additionalProperties: false
+    required: [gammas]
+    properties:
+      providers: {$ref: "#/$defs/scene_providers"}
+      friction: {$ref: "#/$defs/nonnegative"}
+      gammas: {$ref: "#/$defs/gammas"}
+      U_init:
+        type: object
+        additionalProperties: false
+        properties:
+          min: {$ref: "#/$defs/positive"}
+          max: {$ref: "#/$defs/positive"}
+          n: {type: integer, minimum: 2}
+      impact_parameters:
+        description: b/(r1 + r2) of the variants; 0 is head-on
+        type: array
+        items: {type: number, minimum: 0, exclusiveMaximum: 1}
+        minItems: 1
+      initial_gap: {$ref: "#/$defs/positive"}
+  clouds:
+    type: object
+    additionalProperties: false
+    required: [gammas]
+    properties:
+      providers: {$ref: "#/$defs/scene_providers"}
+      n_per_cloud: {type: integer, minimum: 1}
+      size: {$ref: "#/$defs/vec3"}
+      speed: {$ref: "#/$defs/positive"}
+      gap: {$ref: "#/$defs/nonnegative"}
+      friction: {$ref: "#/$defs/nonnegative"}
+      gammas: {$ref: "#/$defs/gammas"}
+      t_end: {$ref: "#/$defs/positive"}
+      t_efficiency: {$ref: "#/$defs/positive"}
+      snapshots: {type: array, items: {type: number, minimum: 0}}
+      dt: {$ref: "#/$defs/positive"}
+      n_first: {type: integer, minimum: 1}
+      seeds: {$ref: "#/$defs/seeds"}
+      seed_base: {type: integer, minimum: 0}
+      snapshot:
+        type: object
+        additionalProperties: false
+        properties:
+          provider: {type: string}
+          gamma_index: {type: integer, minimum: 0}
+          seed: {type: integer}
+  channel:
+    type: object
+    additionalProperties: false
+    required: [gammas]
+    properties:
+      providers: {$ref: "#/$defs/scene_providers"}
+      size: {$ref: "#/$defs/vec3"}
+      fluid:
+        type: object
+        additionalProperties: false
+        properties:
+          density: {$ref: "#/$defs/positive"}
+          viscosity: {$ref: "#/$defs/positive"}
+          bulk_velocity: {$ref: "#/$defs/nonnegative"}
+          n_cells: {type: integer, minimum: 4}
+          two_way: {type: boolean}
+      spin_up: {$ref: "#/$defs/nonnegative"}
+      spin_up_dt: {$ref: "#/$defs/positive"}
+      n_particles: {type: integer, minimum: 1}
+      friction: {$ref: "#/$defs/nonnegative"}
+      wall_restitution: {type: number, minimum: 0, maximum: 1}
+      wall_friction: {$ref: "#/$defs/nonnegative"}
+      gammas: {$ref: "#/$defs/gammas"}
+      t_end: {$ref: "#/$defs/positive"}
+      dt: {$ref: "#/$defs/positive"}
+      gravity: {$ref: "#/$defs/vec3"}
+      seeds: {$ref: "#/$defs/seeds"}
+      seed_base: {type: integer, minimum: 0}

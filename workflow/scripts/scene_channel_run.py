@@ -1,0 +1,8 @@
+"""Channel scene: every seed of one (provider, gamma)."""
+from cohesive import pipeline
+from cohesive.scenes import workflow
+
+pipeline.setup_logging(snakemake.log[0])
+pipeline.set_threads(snakemake.threads)
+workflow.run_channel_ensemble(snakemake.params.cfg, snakemake.wildcards.provider, snakemake.wildcards.gi,
+                              snakemake.input.flow, snakemake.output.json, snakemake.output.npz)

@@ -1,0 +1,12 @@
+"""Channel scene: efficiency table (95 % CIs over seeds), Fig. 14."""
+import numpy as np
+
+from cohesive import pipeline
+from cohesive.scenes import figures, workflow
+
+pipeline.setup_logging(snakemake.log[0])
+cfg = snakemake.params.cfg
+scene = workflow.channel_scene(cfg)
+eff = workflow.efficiency_table(snakemake.input.json, n_first_col=None)
+pipeline.write_table(eff, snakemake.output.efficiency)
+figures.fig14(eff, dict(np.load(snakemake.input.flow)), snakemake.output.fig14, scene.t_end)

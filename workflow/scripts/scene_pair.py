@@ -1,0 +1,9 @@
+"""Pair scene: table, agglomeration thresholds, Figs. 8-9."""
+from cohesive import pipeline
+from cohesive.scenes import figures, workflow
+
+pipeline.setup_logging(snakemake.log[0])
+cfg = snakemake.params.cfg
+df, thr = workflow.run_pair_scene(cfg, snakemake.output.table, snakemake.output.thresholds)
+figures.fig8(df, thr, snakemake.output.fig8)
+figures.fig9(df, snakemake.output.fig9)
