@@ -34,7 +34,8 @@ def fig8(df, thresholds, path):
         if np.isfinite(r.U_threshold) and r.gamma > 0:
             b.axvline(r.U_threshold, ls=":", lw=0.8, color="grey")
     a.set_xlabel("$U_{init}$ [m/s]")
-    a.set_ylabel("$U_{end}$ [m/s] (open markers at 1e-5: agglomerated, $U_{end}$ = 0)")
+    a.set_ylabel("$U_{end}$ [m/s]")
+    a.set_title("open markers at 1e-5 m/s: agglomerated ($U_{end}$ = 0)", fontsize=8)
     b.set_xlabel("$U_{init}$ [m/s]")
     b.set_ylabel("$U_{end}/U_{init}$ [-]")
     b.set_title("dotted: agglomeration threshold", fontsize=8)
@@ -66,7 +67,7 @@ def fig11(snaps, title, path):
     """x-z snapshots; ``snaps`` = [(time, positions, radii)]."""
     fig, axes = plt.subplots(len(snaps), 1, figsize=(9, 2.6 * len(snaps)), squeeze=False)
     for ax, (t, x, r) in zip(axes[:, 0], snaps):
-        s = (r / r.min()) ** 2 * 0.6
+        s = (r / r.min()) ** 2 * 1.5
         ax.scatter(x[:, 0], x[:, 2], s=s, c=np.where(r > r.min() * 1.01, "C3", "C0"), lw=0)
         ax.set_aspect("equal")
         ax.set_ylabel("z [m]")
