@@ -127,3 +127,55 @@ def test_efficiency_table_from_run_files(tmp_path):
     assert t.loc[0, "seeds"] == 3
     assert 0.0 <= t.loc[0, "ci_low"] < 0.3 < t.loc[0, "ci_high"] <= 1.0
     assert t.loc[0, "pooled_efficiency"] == pytest.approx(0.3)
+
+
+def test_closure_outcome_matches_the_closure_objects():
+    from cohesive.scenes.common import load_closure
+
+    oc = Outcome.from_config("paper", {"kind": "closure", "e_m": "printed:eq37_printed",
+                                       "impulse": "printed:eq34_reading_B"})
+    em_c = load_closure("printed:eq37_printed", ("e_m",))
+    jc_c = load_closure("printed:eq34_reading_B", ("J_c",))
+    R, m, E, A = 2.5e-3, 0.5 * MAT.mass, MAT.E_eff, 1e-6
+    for v0, g in ((0.01, 0.37), (0.1, 0.185), (0.5, 0.092)):
+        e_m, J_c, J_comp, J_rec = oc.evaluate(R, m, E, g, A, v0)
+        ref_e = em_c.predict(R, m, E, g, A, v0, on_out_of_range="ignore")
+        ref_j = jc_c.predict(R, m, E, g, A, v0, on_out_of_range="ignore")
+        assert e_m == pytest.approx(min(1.0, ref_e), rel=1e-12)
+        assert J_c == pytest.approx(ref_j, rel=1e-12) and J_rec == J_c and J_comp == 0.0
+    # no cohesion without surface energy; e_m never above 1 (Eq. 37 exceeds 1 at small Y)
+    assert oc.evaluate(R, m, E, 0.0, A, 0.1)[1] == 0.0
+    assert oc.evaluate(R, m, E, 0.37, A, 1e-7)[0] == 1.0
+
+
+def test_closure_sticking_speed_gives_infinite_impulse(tmp_path):
+    from cohesive.closures.model import Closure
+
+    # v_stick = C R*/A = 0.02 m/s for R* = 2.5 mm, A = 1 us
+    vs = Closure(name="vs", target="v_stick", form="power", scale="R_over_A", inputs=("Pi1Pi3", "Pi2"),
+                 parameters=(("C", 8e-6), ("a", 0.0), ("b", 0.0)),
+                 validity=(("Pi1Pi3", 0.0, 1e30), ("Pi2", 0.0, 1e30)))
+    path = tmp_path / "vs.json"
+    vs.save(path)
+    oc = Outcome.from_config("p", {"kind": "closure", "e_m": "printed:eq37_printed",
+                                   "impulse": "printed:eq34_reading_B", "v_stick": str(path)})
+    R, m, E, A = 2.5e-3, 0.5 * MAT.mass, MAT.E_eff, 1e-6
+    assert oc.evaluate(R, m, E, 0.37, A, 0.019)[1] == np.inf
+    assert np.isfinite(oc.evaluate(R, m, E, 0.37, A, 0.021)[1])
+    from cohesive.scenes.common import closure_files
+
+    assert closure_files({"kind": "closure", "e_m": "printed:eq37_printed", "impulse": "a.json"}) == ["a.json"]
+
+
+def test_printed_reading_b_threshold_near_the_papers():
+    """The paper reports agglomeration near U_init = 0.047 m/s; Eq. 34 reading B
+    with Eq. 37 gives ~0.040 m/s, reading A an order of magnitude less."""
+    sc = PairScene(gammas=(0.37,))
+    b = Outcome.from_config("b", {"kind": "closure", "e_m": "printed:eq37_printed",
+                                  "impulse": "printed:eq34_reading_B"})
+    a = Outcome.from_config("a", {"kind": "closure", "e_m": "printed:eq37_printed",
+                                  "impulse": "printed:eq34_reading_A"})
+    Ub = agglomeration_threshold(sc, b, 0.37)
+    Ua = agglomeration_threshold(sc, a, 0.37)
+    assert 0.03 < Ub < 0.05
+    assert Ua < 0.2 * Ub

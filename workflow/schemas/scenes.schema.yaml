@@ -45,9 +45,10 @@ properties:
       A: {$ref: "#/$defs/nonnegative"}
   providers:
     description: >
-      named collision-outcome providers; each mapping goes to cohesive.providers.make_provider
-      (kind none | direct | paper | consistent ...), except kind fixed (constant e_m, J_c [kg m/s]).
-      `needs:` lists files the provider reads (closure JSONs), declared as rule inputs.
+      named collision-outcome providers.  kind closure: {e_m, impulse, v_stick (optional)}, each a
+      closure JSON path (results/closures/<study>/<closure>.json, declared as a rule input) or
+      printed:<name> (eq34_reading_A, eq34_reading_B, eq37_printed); kind fixed: constant e_m [-],
+      J_c [kg m/s]; every other mapping goes to cohesive.providers.make_provider (kind none | direct).
     type: object
     minProperties: 1
     additionalProperties:
@@ -55,7 +56,10 @@ properties:
       required: [kind]
       properties:
         kind: {type: string}
-        needs: {type: array, items: {type: string}}
+        e_m: {type: [string, number]}
+        impulse: {type: string}
+        v_stick: {type: string}
+        J_c: {type: number}
   pair:
     type: object
     additionalProperties: false

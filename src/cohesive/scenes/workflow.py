@@ -16,7 +16,7 @@ import pandas as pd
 from .. import pipeline as P
 from .channel import ChannelScene, run_channel, spun_up_flow
 from .clouds import CloudsScene, run_clouds
-from .common import Material, Outcome, mean_ci, seed_list
+from .common import Material, Outcome, closure_files, mean_ci, seed_list
 from .fluid import poiseuille, startup_constant_flux
 from .pair import PairScene, agglomeration_threshold, pair_table
 
@@ -33,14 +33,13 @@ def material(cfg) -> Material:
 
 
 def provider_files(cfg, name):
-    """Files a provider reads (its ``needs:`` list), for the rule's input."""
-    return list(cfg["providers"][name].get("needs", []))
+    """Files a provider reads (closure JSONs), for the rule's input."""
+    return closure_files(cfg["providers"][name])
 
 
 def outcome(cfg, name) -> Outcome:
-    """The named provider of ``scenes.providers`` (``needs:`` stripped)."""
-    spec = {k: v for k, v in cfg["providers"][name].items() if k != "needs"}
-    return Outcome.from_config(name, spec)
+    """The named provider of ``scenes.providers``."""
+    return Outcome.from_config(name, cfg["providers"][name])
 
 
 def scene_providers(cfg, scene):

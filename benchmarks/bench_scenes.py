@@ -1,0 +1,133 @@
+"""Performance of the scene engine (docs/scenes.md, section 7).
+
+    PYTHONPATH=src python benchmarks/bench_scenes.py [--quick] [--json results/scenes/benchmark.json]
+
+Measured in one run, after a warm-up that compiles every kernel:
+
+* clouds at full size (2 x 4096 particles, 28 s) with the ``direct``
+  provider (soft-sphere integrator at every collision) and with a constant
+  outcome (engine cost alone); target <= 30 s on one core;
+* channel at full size (2048 particles, 2000 s spin-up + 3000 s) for
+  gamma = 0 (most collisions) and gamma = 0.037; target <= 60 s;
+* the speed-up over the O(N^2) brute-force reference
+  (:func:`cohesive.scenes.engine.advance_reference`) on a reduced clouds
+  scene that the reference finishes in reasonable time, both runs on the
+  same initial state (their collision lists are checked equal);
+* collisions processed per second.
+
+Wall-clock and CPU (process) times are both reported; the engine is
+single-threaded, so CPU time is the one-core cost even on a loaded machine.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from cohesive.scenes.channel import ChannelScene, run_channel, spun_up_flow
+from cohesive.scenes.clouds import CloudsScene, initial_state, run_clouds
+from cohesive.scenes.common import Outcome
+from cohesive.scenes.system import Domain, ParticleSystem
+
+DIRECT = {"kind": "direct", "impulse": "paper"}
+
+
+def timed(fn):
+    w, c = time.perf_counter(), time.process_time()
+    out = fn()
+    return out, time.perf_counter() - w, time.process_time() - c
+
+
+def warm_up():
+    sc = CloudsScene(n_per_cloud=50, size=(0.1, 0.1, 0.1), gap=0.02, t_end=2.0, t_efficiency=1.0,
+                     snapshots=(), dt=0.1)
+    run_clouds(sc, Outcome.from_config("direct", DIRECT), 0.37, 0)
+    run_clouds(sc, Outcome.fixed(0.9, 0.0), 0.37, 0)
+    ch = ChannelScene(n_particles=20, t_end=5.0, spin_up=5.0, n_cells=16)
+    run_channel(ch, Outcome.from_config("direct", DIRECT), 0.0, 0)
+    pos, vel = initial_state(sc, 0)
+    s = ParticleSystem(pos, vel, 5e-3, 1000.0, Domain(), Outcome.fixed(0.9, 0.0).model(sc.material, 0.0, 0.05))
+    s.run_reference(1.0, 0.1)
+
+
+def bench_clouds(outcome, gamma, seed=1000):
+    sc = CloudsScene()
+    out, wall, cpu = timed(lambda: run_clouds(sc, outcome, gamma, seed))
+    n = out["summary"]["collisions"]
+    return {"scene": "clouds", "provider": outcome.name, "gamma": gamma, "particles": 2 * sc.n_per_cloud,
+            "t_sim": sc.t_end, "wall_s": wall, "cpu_s": cpu, "collisions": n, "events": out["summary"]["events"],
+            "collisions_per_cpu_s": n / cpu, "efficiency": out["summary"]["efficiency"]}
+
+
+def bench_channel(outcome, gamma, seed=2000, t_end=3000.0):
+    sc = ChannelScene(t_end=t_end)
+    (u0, _), w0, c0 = timed(lambda: spun_up_flow(sc))
+    out, wall, cpu = timed(lambda: run_channel(sc, outcome, gamma, seed, u0=u0))
+    n = out["summary"]["collisions"] + out["summary"]["wall_collisions"]
+    return {"scene": "channel", "provider": outcome.name, "gamma": gamma, "particles": sc.n_particles,
+            "t_sim": sc.spin_up + sc.t_end, "wall_s": wall + w0, "cpu_s": cpu + c0, "spin_up_cpu_s": c0,
+            "collisions": n, "events": out["summary"]["events"], "collisions_per_cpu_s": n / (cpu + c0),
+            "efficiency": out["summary"]["efficiency"]}
+
+
+def bench_reference(n_per_cloud, t_end):
+    """Engine vs brute force on the same reduced clouds (constant outcome)."""
+    sc = CloudsScene(n_per_cloud=n_per_cloud, t_end=t_end, t_efficiency=t_end, snapshots=())
+    oc = Outcome.fixed(0.9, 0.9 * 0.5 * sc.material.mass * 0.05)
+    model = oc.model(sc.material, 0.37, sc.friction)
+    pos, vel = initial_state(sc, 1000)
+    a = ParticleSystem(pos.copy(), vel.copy(), sc.material.radius, sc.material.density, Domain(), model)
+    b = ParticleSystem(pos.copy(), vel.copy(), sc.material.radius, sc.material.density, Domain(), model)
+    _, wa, ca = timed(lambda: a.run(t_end, sc.dt))
+    _, wb, cb = timed(lambda: b.run_reference(t_end, sc.dt))
+    ra, rb = a.record, b.record
+    same = len(ra) == len(rb) and np.array_equal(ra.i, rb.i) and np.array_equal(ra.j, rb.j)
+    return {"scene": "clouds-reduced", "particles": 2 * n_per_cloud, "t_sim": t_end, "collisions": len(ra),
+            "engine_cpu_s": ca, "reference_cpu_s": cb, "engine_wall_s": wa, "reference_wall_s": wb,
+            "speedup_cpu": cb / ca, "identical_collision_lists": bool(same)}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="reduced reference comparison only at 2 x 256")
+    ap.add_argument("--json", default=None, help="write the numbers to this JSON file")
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    warm_up()
+    print(f"warm-up (compilation or cache load): {time.perf_counter() - t0:.1f} s", flush=True)
+    direct = Outcome.from_config("direct", DIRECT)
+    fixed = Outcome.fixed(0.9, 0.9 * 0.5 * CloudsScene().material.mass * 0.05)
+    rows = []
+    rows.append(bench_clouds(direct, 0.37))
+    rows.append(bench_clouds(direct, 0.092))
+    rows.append(bench_clouds(fixed, 0.37))
+    rows.append(bench_channel(direct, 0.037))
+    rows.append(bench_channel(direct, 0.0))
+    ref = [bench_reference(256, 28.0)] if args.quick else [bench_reference(256, 28.0), bench_reference(1024, 28.0)]
+    print("\n| scene | provider | gamma [J/m^2] | particles | simulated [s] | wall [s] | CPU [s] | collisions |"
+          " collisions / CPU s | target |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        target = 30.0 if r["scene"] == "clouds" else 60.0
+        ok = "ok" if r["cpu_s"] <= target else "MISSED"
+        print(f"| {r['scene']} | {r['provider']} | {r['gamma']:g} | {r['particles']} | {r['t_sim']:g} | "
+              f"{r['wall_s']:.2f} | {r['cpu_s']:.2f} | {r['collisions']} | {r['collisions_per_cpu_s']:.0f} | "
+              f"<= {target:g} s {ok} |")
+    print("\n| reduced clouds | particles | collisions | engine CPU [s] | brute force CPU [s] | speed-up |"
+          " identical lists |")
+    print("|---|---|---|---|---|---|---|")
+    for r in ref:
+        print(f"| 28 s | {r['particles']} | {r['collisions']} | {r['engine_cpu_s']:.3f} | "
+              f"{r['reference_cpu_s']:.2f} | {r['speedup_cpu']:.0f}x | {r['identical_collision_lists']} |")
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps({"runs": rows, "reference": ref}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
