@@ -179,3 +179,14 @@ def test_printed_reading_b_threshold_near_the_papers():
     Ua = agglomeration_threshold(sc, a, 0.37)
     assert 0.03 < Ub < 0.05
     assert Ua < 0.2 * Ub
+
+
+def test_oblique_threshold_scales_with_the_normal_speed():
+    m_star = 0.5 * MAT.mass
+    oc = Outcome.fixed(0.9, 0.9 * m_star * 0.05)  # sticks for v0 <= 0.05 m/s
+    sc = PairScene(gammas=(0.37,))
+    assert agglomeration_threshold(sc, oc, 0.37, 0.0) == pytest.approx(0.025, rel=1e-8)
+    assert agglomeration_threshold(sc, oc, 0.37, 0.5) == pytest.approx(0.025 / np.sqrt(0.75), rel=1e-8)
+    df = pair_table(PairScene(gammas=(0.37,), n_speeds=31), [oc])
+    obl = df[df.impact_parameter == 0.5]
+    np.testing.assert_array_equal(obl.agglomerated.to_numpy(), obl.U_init.to_numpy() <= 0.025 / np.sqrt(0.75))

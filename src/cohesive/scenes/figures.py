@@ -30,7 +30,7 @@ def fig8(df, thresholds, path):
             a.plot(agg.U_init, np.full(len(agg), 1e-5), _MARKERS[k % 7],
                    mfc="none", color=line.get_color(), ms=4)
         b.semilogx(grp.U_init, grp.U_end / grp.U_init, _MARKERS[k % 7] + "-", ms=3, color=line.get_color(), label=lab)
-    for _, r in thresholds.iterrows():
+    for _, r in thresholds[thresholds.impact_parameter == 0.0].iterrows():
         if np.isfinite(r.U_threshold) and r.gamma > 0:
             b.axvline(r.U_threshold, ls=":", lw=0.8, color="grey")
     a.set_xlabel("$U_{init}$ [m/s]")

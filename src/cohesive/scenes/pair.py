@@ -122,10 +122,12 @@ def pair_table(scene: PairScene, outcomes):
     return pd.DataFrame(rows)[cols]
 
 
-def agglomeration_threshold(scene: PairScene, outcome: Outcome, gamma):
-    """Largest head-on U_init [m/s] in [U_min, U_max] that agglomerates.
+def agglomeration_threshold(scene: PairScene, outcome: Outcome, gamma, b=0.0):
+    """Largest U_init [m/s] in [U_min, U_max] that agglomerates.
 
-    Agglomeration iff J_c >= e_m m* v0 with v0 = 2 U_init (Eq. 12).  Returns
+    Agglomeration iff J_c >= e_m m* v0 (Eq. 12) with the normal approach
+    speed v0 = 2 U_init sqrt(1 - b^2) at impact parameter b = b/(r1 + r2)
+    (0: head-on).  Returns
     nan if no speed in the range agglomerates, U_max if all do; otherwise the
     root of J_c - e_m m* v0 bracketed on the scene's grid and refined by
     Brent's method.
@@ -135,9 +137,11 @@ def agglomeration_threshold(scene: PairScene, outcome: Outcome, gamma):
     m = 0.5 * mat.mass
     E = mat.E_eff
 
+    c = 2.0 * np.sqrt(1.0 - b * b)
+
     def margin(U):
-        e_m, J_c, _, _ = outcome.evaluate(R, m, E, gamma, mat.A, 2.0 * U)
-        return J_c - e_m * m * 2.0 * U if np.isfinite(J_c) else 1.0
+        e_m, J_c, _, _ = outcome.evaluate(R, m, E, gamma, mat.A, c * U)
+        return J_c - e_m * m * c * U if np.isfinite(J_c) else 1.0
 
     grid = np.geomspace(scene.U_min, scene.U_max, 4 * scene.n_speeds)
     f = np.array([margin(U) for U in grid])

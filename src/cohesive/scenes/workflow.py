@@ -96,9 +96,11 @@ def run_pair_scene(cfg, table_path, threshold_path):
     rows = []
     for oc in ocs:
         for g in scene.gammas:
-            U = agglomeration_threshold(scene, oc, g)
-            rows.append({"gamma": g, "provider": oc.name, "U_threshold": U, "v0_threshold": 2 * U})
-            log.info("pair: provider %s gamma %g: agglomerates for U_init <= %s m/s", oc.name, g, U)
+            for b in scene.impact_parameters:
+                U = agglomeration_threshold(scene, oc, g, b)
+                rows.append({"gamma": g, "provider": oc.name, "impact_parameter": b, "U_threshold": U,
+                             "v0_threshold": 2 * U * float(np.sqrt(1 - b * b))})
+                log.info("pair: provider %s gamma %g b %g: agglomerates for U_init <= %s m/s", oc.name, g, b, U)
     thr = pd.DataFrame(rows)
     P.write_table(thr, threshold_path)
     return df, thr
