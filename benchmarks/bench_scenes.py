@@ -13,7 +13,9 @@ Measured in one run, after a warm-up that compiles every kernel:
   (:func:`cohesive.scenes.engine.advance_reference`) on a reduced clouds
   scene that the reference finishes in reasonable time, both runs on the
   same initial state (their collision lists are checked equal);
-* collisions processed per second.
+* collisions processed per second;
+* the cost of the engine step dt on the full clouds scene (collisions are
+  exact for any dt; large dt approaches an event-driven run with big cells).
 
 Wall-clock and CPU (process) times are both reported; the engine is
 single-threaded, so CPU time is the one-core cost even on a loaded machine.
@@ -74,6 +76,14 @@ def bench_channel(outcome, gamma, seed=2000, t_end=3000.0):
             "efficiency": out["summary"]["efficiency"]}
 
 
+def bench_dt(dt, outcome):
+    """Clouds at full size with engine step dt [s]: the cost of the step choice."""
+    sc = CloudsScene(dt=dt, snapshots=())
+    out, wall, cpu = timed(lambda: run_clouds(sc, outcome, 0.37, 1000))
+    return {"dt": dt, "cpu_s": cpu, "collisions": out["summary"]["collisions"],
+            "efficiency": out["summary"]["efficiency"]}
+
+
 def bench_reference(n_per_cloud, t_end):
     """Engine vs brute force on the same reduced clouds (constant outcome)."""
     sc = CloudsScene(n_per_cloud=n_per_cloud, t_end=t_end, t_efficiency=t_end, snapshots=())
@@ -107,6 +117,7 @@ def main(argv=None):
     rows.append(bench_clouds(fixed, 0.37))
     rows.append(bench_channel(direct, 0.037))
     rows.append(bench_channel(direct, 0.0))
+    sweep = [bench_dt(dt, fixed) for dt in (0.02, 0.1, 0.5, 2.0)]
     ref = [bench_reference(256, 28.0)] if args.quick else [bench_reference(256, 28.0), bench_reference(1024, 28.0)]
     print("\n| scene | provider | gamma [J/m^2] | particles | simulated [s] | wall [s] | CPU [s] | collisions |"
           " collisions / CPU s | target |")
@@ -123,9 +134,13 @@ def main(argv=None):
     for r in ref:
         print(f"| 28 s | {r['particles']} | {r['collisions']} | {r['engine_cpu_s']:.3f} | "
               f"{r['reference_cpu_s']:.2f} | {r['speedup_cpu']:.0f}x | {r['identical_collision_lists']} |")
+    print("\n| clouds step dt [s] | CPU [s] | collisions | efficiency at 20 s |")
+    print("|---|---|---|---|")
+    for r in sweep:
+        print(f"| {r['dt']:g} | {r['cpu_s']:.2f} | {r['collisions']} | {r['efficiency']:.4f} |")
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json).write_text(json.dumps({"runs": rows, "reference": ref}, indent=1))
+        Path(args.json).write_text(json.dumps({"runs": rows, "reference": ref, "dt_sweep": sweep}, indent=1))
     return 0
 
 
