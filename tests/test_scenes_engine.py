@@ -102,6 +102,16 @@ def test_too_large_step_on_a_periodic_axis_is_refused():
         s.run(1.0, 1.0)
 
 
+def test_event_cap_stops_at_the_event_without_overlaps():
+    pos, vel = gas(6)
+    model = CollisionModel.fixed(0.9, 0.0, max_events_per_step=3)
+    s = ParticleSystem(pos, vel, R, RHO, box(), model)
+    with pytest.raises(RuntimeError, match="event cap"):
+        s.run(1.0, 0.1)
+    assert len(s.record) >= 3
+    assert s.min_gap() > -1e-12
+
+
 def test_no_doubled_collisions():
     pos, vel = gas(5)
     s = ParticleSystem(pos, vel, R, RHO, box(), CollisionModel.fixed(0.8, 0.0, friction=0.3))

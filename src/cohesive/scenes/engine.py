@@ -586,10 +586,12 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
         The (possibly reallocated) record and its length.
     status : int
         STATUS_OK; STATUS_EVENT_CAP if a step exceeded the event cap;
-        STATUS_PROVIDER_FAILED if the provider returned NaN (the run stops
-        at that collision, the state is that just before it);
+        STATUS_PROVIDER_FAILED if the provider returned NaN; in both cases
+        the run stops at that event's time (positions advanced to it, the
+        event not processed, the second drag half-kick not applied);
         STATUS_STEP_TOO_LARGE if 2 r_max + 2 v_max dt >= L/2 along a
-        periodic axis (the state is that at the start of the step).
+        periodic axis (positions at the start of that step, after its
+        first drag half-kick).
     n_events : int
         Events popped (valid collisions and stale re-predictions).
     """
@@ -696,6 +698,7 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
         _tree_build(tree, M, n, ev_t)
         # --- the event loop of this step
         n_step_events = 0
+        t_flight = dt  # end of the free flight (earlier if the run stops in this step)
         while True:
             i = tree[1]
             t = ev_t[i]
@@ -705,6 +708,7 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
             n_step_events += 1
             if n_step_events > max_ev:
                 status = STATUS_EVENT_CAP
+                t_flight = t
                 break
             p = ev_p[i]
             if p < n:
@@ -717,6 +721,7 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
                                                   lo, hi, periodic, matf, mati, ip, fp)
                 if dead == -2:
                     status = STATUS_PROVIDER_FAILED
+                    t_flight = t
                     break
                 a = min(i, p)
                 b = max(i, p)
@@ -760,11 +765,13 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
             if alive[i]:
                 _cell_remove(i, head, nxt, prv, cell_of)
                 for ax in range(3):
-                    x = pos[i, ax] + vel[i, ax] * dt
+                    x = pos[i, ax] + vel[i, ax] * t_flight
                     if periodic[ax]:
                         L = hi[ax] - lo[ax]
                         x = x - L * math.floor((x - lo[ax]) / L)
                     pos[i, ax] = x
+        if status != STATUS_OK:
+            break
         # --- second half of the fluid force, then the fluid step
         if fluid_on:
             drag_kick(0.5 * dt, pos, vel, rad, mass, alive, u, fluid, g, src)
@@ -777,8 +784,6 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
                 if alive[i]:
                     for ax in range(3):
                         vel[i, ax] += 0.5 * dt * g[ax]
-        if status != STATUS_OK:
-            break
     return rec_f, rec_i, n_rec, status, n_events
 
 
