@@ -23,9 +23,9 @@ OUTPUT_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delt
 pytestmark = pytest.mark.slow
 
 
-def snakemake(workdir, *args, configfile=CONFIG):
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir),
+def snakemake(workdir, *args, configfile=CONFIG, root=ROOT):
+    env = dict(os.environ, PYTHONPATH=str(root / "src"))
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(root / "Snakefile"), "-d", str(workdir),
            "--configfile", str(configfile), *args]
     r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
@@ -43,24 +43,30 @@ def scheduled(dry_run_output):
     return jobs
 
 
-@pytest.fixture(scope="module")
-def runs(tmp_path_factory):
-    a = tmp_path_factory.mktemp("j2")
-    b = tmp_path_factory.mktemp("j1")
+def test_workflow_end_to_end(tmp_path):
+    """One test (not several sharing a fixture): under pytest-xdist a shared module fixture
+    would run the whole workflow once per worker."""
+    a, b = tmp_path / "j2", tmp_path / "j1"
+    a.mkdir()
+    b.mkdir()
     snakemake(a, "--cores", "2")
     snakemake(b, "--cores", "1")
-    return a, b
+    check_tables(a)
+    check_j1_equals_j2(a, b)
+    check_yaml_round_trip_is_not_an_edit(a, tmp_path)
+    check_editing_one_closure_refits_only_it(a, tmp_path)
+    check_resume_recomputes_only_the_missing_chunk(a, tmp_path)
+    check_integrator_edit_reruns_simulations(a, tmp_path)
 
 
-def test_tables(runs):
-    wd, _ = runs
+def check_tables(wd):
     cfg = yaml.safe_load(open(CONFIG))
     pts = pd.read_parquet(wd / "results/tiny/points.parquet")
     csv = pd.read_csv(wd / "results/tiny/points.csv")
     n = cfg["studies"]["tiny"]["impulse"]["size"] + cfg["studies"]["tiny"]["restitution"]["size"]
     assert len(pts) == len(csv) == n and list(pts["point"]) == list(range(n))
     for col in OUTPUT_KEYS + ("Pi1", "Pi2", "Pi3", "X", "Y", "g", "beta", "R_eff", "m_eff", "E_eff", "gamma", "A",
-                              "v0", "design", "chunk", "ok", "J_eff"):
+                              "v0", "design", "chunk", "ok", "J_eff", "status_message"):
         assert col in pts.columns, col
     assert pts["ok"].all()
     assert (pts.loc[pts.design == "restitution", "J_c"] == 0).all()
@@ -91,17 +97,17 @@ def test_tables(runs):
     assert not list((wd / "results").rglob(".tmp-*"))
 
 
-def test_j1_equals_j2(runs):
-    a, b = runs
+def check_j1_equals_j2(a, b):
     for t in ("tiny/points.parquet", "tiny/thresholds.parquet", "section6/grid.parquet"):
         pd.testing.assert_frame_equal(pd.read_parquet(a / "results" / t), pd.read_parquet(b / "results" / t))
     for t in ("closures.csv", "closure_metrics.csv", "paper_comparison.csv"):
         pd.testing.assert_frame_equal(pd.read_csv(a / "results" / t), pd.read_csv(b / "results" / t))
 
 
-def test_resume_recomputes_only_the_missing_chunk(runs):
+def check_resume_recomputes_only_the_missing_chunk(complete, tmp_path):
     """As after an interruption before the combine step: one chunk and the combined table missing."""
-    wd, _ = runs
+    wd = tmp_path / "copy"
+    shutil.copytree(complete, wd, symlinks=True)  # copy2 keeps mtimes
     assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n")
     chunks = sorted((wd / "results/tiny/chunks").glob("*.parquet"))
     assert len(chunks) >= 3
@@ -110,21 +116,19 @@ def test_resume_recomputes_only_the_missing_chunk(runs):
     (wd / "results/tiny/points.parquet").unlink()
     jobs = scheduled(snakemake(wd, "--cores", "2", "-n"))
     assert jobs.get("simulate_chunk") == 1 and "design" not in jobs and "warm_numba" not in jobs, jobs
-    snakemake(wd, "--cores", "2")
+    snakemake(wd, "--cores", "2", "results/tiny/points.parquet")  # the chunks' consumer is enough
     after = {p.name: p.stat().st_mtime_ns for p in (wd / "results/tiny/chunks").glob("*.parquet")}
     changed = [k for k in after if after[k] != before.get(k)]
     assert changed == [chunks[1].name]
 
 
-def test_yaml_round_trip_is_not_an_edit(runs, tmp_path):
-    wd, _ = runs
+def check_yaml_round_trip_is_not_an_edit(wd, tmp_path):
     p = tmp_path / "same.yaml"
     p.write_text(yaml.safe_dump(yaml.safe_load(open(CONFIG))))  # sorts the keys
     assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n", configfile=p)
 
 
-def test_editing_one_closure_refits_only_it(runs, tmp_path):
-    wd, _ = runs
+def check_editing_one_closure_refits_only_it(wd, tmp_path):
     cfg = yaml.safe_load(open(CONFIG))
     cfg["closures"]["jc_power"]["bootstrap"] = 7
     p = tmp_path / "edited.yaml"
@@ -133,3 +137,17 @@ def test_editing_one_closure_refits_only_it(runs, tmp_path):
     jobs = scheduled(out)
     assert jobs.get("fit_closure") == 1 and "simulate_chunk" not in jobs and "design" not in jobs, jobs
     assert "closure=jc_power" in out
+
+
+def check_integrator_edit_reruns_simulations(wd, tmp_path):
+    """A copy of the checkout runs against the complete workdir; editing its integrator reruns chunks."""
+    repo = tmp_path / "repo"
+    ignore = shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc")
+    for d in ("src", "workflow", "config"):
+        shutil.copytree(ROOT / d, repo / d, ignore=ignore)
+    shutil.copy2(ROOT / "Snakefile", repo / "Snakefile")
+    assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n", root=repo)
+    kernels = repo / "src" / "cohesive" / "integrator" / "kernels.py"
+    kernels.write_text(kernels.read_text() + "\n# edited\n")
+    jobs = scheduled(snakemake(wd, "--cores", "2", "-n", root=repo))
+    assert jobs.get("simulate_chunk") == 3 and jobs.get("warm_numba") == 1, jobs
