@@ -145,5 +145,64 @@ tradeoffs:
   learning_curve:
     study: paper_cases
     closures: [jc_power, jc_poly_pi, jc_gbeta, em_exp, em_poly_kappa]
-    sizes: [32, 128, 512, 2048, 6000]
+    sizes: [32, 128, 512, 1500, 5000]
     seed: 23
+# Scenes of the paper's Section 8 (docs/scenes.md).  Providers: `paper` = the
+# printed Eqs. 34 (reading B, the one our data support) and 37; `consistent` =
+# our fitted e_m, J_eff = m*(e_m - e) v0 and sticking-speed closures (study
+# `wide`); `direct` = the soft-sphere integrator at every collision (the
+# accuracy reference; impulse J_c as the paper defines it); `direct_consistent`
+# = the integrator with J_eff.
+scenes:
+  threads: 1
+  material: {radius: 0.005, density: 1000.0, youngs_modulus: 7.0e+9, poisson_ratio: 0.25, A: 1.0e-6}
+  friction_load: net
+  providers:
+    paper: {kind: closure, e_m: "printed:eq37_printed", impulse: "printed:eq34_reading_B"}
+    consistent:
+      kind: closure
+      e_m: results/closures/wide/em_poly_kappa.json
+      impulse: results/closures/wide/jeff_gbeta.json
+      v_stick: results/closures/wide/vstick_poly.json
+    direct: {kind: direct, impulse: paper}
+    direct_consistent: {kind: direct, impulse: consistent}
+  pair:
+    friction: 0.15
+    gammas: [0.0, 0.37]
+    U_init: {min: 1.0e-4, max: 1.0, n: 41}
+    impact_parameters: [0.0, 0.5]
+    initial_gap: 1.0e-3
+  clouds:
+    providers: [paper, consistent, direct, direct_consistent]
+    snapshot: {provider: paper, gamma_index: 2}
+    n_per_cloud: 4096
+    size: [0.853, 0.64, 0.64]
+    speed: 0.05
+    gap: 0.3
+    friction: 0.05
+    gammas: [0.092, 0.185, 0.37]
+    t_end: 28.0
+    t_efficiency: 20.0
+    snapshots: [10.0, 28.0]
+    dt: 0.1
+    n_first: 200
+    seeds: 5
+    seed_base: 1000
+  channel:
+    # reduced default (the 10-minute budget of `snakemake -j2`): 3 seeds, two
+    # providers; `--config` or an edit here runs the full study (docs/scenes.md)
+    providers: [paper, consistent]
+    size: [0.256, 0.64, 0.64]
+    fluid: {density: 1.0, viscosity: 1.0e-5, bulk_velocity: 0.015625, n_cells: 128, two_way: false}
+    spin_up: 2000.0
+    spin_up_dt: 0.5
+    n_particles: 2048
+    friction: 0.05
+    wall_restitution: 1.0
+    wall_friction: 0.05
+    gammas: [0.0, 0.0074, 0.0148, 0.0222, 0.0296, 0.037]
+    t_end: 3000.0
+    dt: 0.25
+    gravity: [0.0, 0.0, 0.0]
+    seeds: 3
+    seed_base: 2000

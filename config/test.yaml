@@ -50,3 +50,53 @@ tradeoffs:
   integrator: {study: tiny, size: 16, seed: 21, rk4_steps: [250, 1000], rtols: [1.0e-8, 1.0e-10], paper: true, repeats: 1}
   extremes: {size: 300, decades: 10, seed: 22}
   learning_curve: {study: tiny, closures: [jc_power, jc_gbeta], sizes: [8, 16, 32], seed: 23}
+scenes:
+  threads: 1
+  material: {radius: 0.005, density: 1000.0, youngs_modulus: 7.0e+9, poisson_ratio: 0.25, A: 1.0e-6}
+  friction_load: net
+  providers:
+    paper: {kind: closure, e_m: "printed:eq37_printed", impulse: "printed:eq34_reading_B"}
+    fitted:
+      kind: closure
+      e_m: results/closures/tiny/em_exp.json
+      impulse: results/closures/tiny/jc_gbeta.json
+      v_stick: results/closures/tiny/vstick_power.json
+    direct: {kind: direct, impulse: paper}
+  pair:
+    friction: 0.15
+    gammas: [0.0, 0.37]
+    U_init: {min: 1.0e-3, max: 0.5, n: 7}
+    impact_parameters: [0.0, 0.5]
+    initial_gap: 1.0e-3
+  clouds:
+    providers: [paper, direct]
+    snapshot: {provider: paper, gamma_index: 1}
+    n_per_cloud: 300
+    size: [0.853, 0.64, 0.64]
+    speed: 0.05
+    gap: 0.3
+    friction: 0.05
+    gammas: [0.092, 0.37]
+    t_end: 14.0
+    t_efficiency: 10.0
+    snapshots: [5.0, 14.0]
+    dt: 0.1
+    n_first: 50
+    seeds: 2
+    seed_base: 1000
+  channel:
+    providers: [paper]
+    size: [0.256, 0.64, 0.64]
+    fluid: {density: 1.0, viscosity: 1.0e-5, bulk_velocity: 0.015625, n_cells: 32, two_way: false}
+    spin_up: 200.0
+    spin_up_dt: 1.0
+    n_particles: 128
+    friction: 0.05
+    wall_restitution: 1.0
+    wall_friction: 0.05
+    gammas: [0.0, 0.037]
+    t_end: 200.0
+    dt: 0.5
+    gravity: [0.0, 0.0, 0.0]
+    seeds: 2
+    seed_base: 2000

@@ -140,6 +140,7 @@ properties:
         cv_folds: {type: integer, minimum: 2}
         bootstrap: {type: integer, minimum: 0}
         seed: {type: integer, minimum: 0}
+  scenes: {$ref: "scenes.schema.yaml"}
   tradeoffs:
     type: object
     additionalProperties: false
