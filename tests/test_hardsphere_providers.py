@@ -147,7 +147,7 @@ def test_make_provider():
     assert make_provider({"kind": "none", "restitution": 1.0}) == NoCohesion(restitution=1.0)
     assert make_provider({"kind": "direct", "impulse": "consistent"}) == DirectIntegrator(impulse="consistent")
     for kind in ("paper", "consistent"):
-        with pytest.raises(InputError, match="closures"):
+        with pytest.raises(InputError, match="needs keys e_m, impulse"):
             make_provider({"kind": kind})
     with pytest.raises(InputError, match="unknown"):
         make_provider({"kind": "magic"})
@@ -159,3 +159,60 @@ def test_make_provider():
         DirectIntegrator(impulse="gross")
     with pytest.raises(InputError, match="method"):
         DirectIntegrator(method="euler")
+
+
+# ---------------------------------------------------------------- closure providers
+def test_paper_provider_from_printed_closures_matches_the_closures():
+    """kind paper: e_m and J_c are the closures' own predictions (J_c acts on recovery)."""
+    import warnings
+
+    from cohesive.closures import ClosureRangeWarning
+    from cohesive.providers import ClosureProvider, load_closure
+
+    prov = make_provider({"kind": "paper", "e_m": "printed:eq37_printed", "impulse": "printed:eq34_reading_B",
+                          "on_out_of_range": "ignore"})
+    assert isinstance(prov, ClosureProvider) and prov.model == "paper"
+    v0 = np.array([0.01, 0.05, 0.2])
+    e_m, J, Jc, Jr = prov.outcome(PAIR.R_eff, PAIR.m_eff, PAIR.E_eff, GAMMA, A, v0)
+    em_c = load_closure("printed:eq37_printed")
+    jc_c = load_closure("printed:eq34_reading_B")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ClosureRangeWarning)
+        np.testing.assert_allclose(e_m, np.clip(em_c.predict(PAIR.R_eff, PAIR.m_eff, PAIR.E_eff, GAMMA, A, v0), 0, 1),
+                                   rtol=1e-12)
+        np.testing.assert_allclose(J, jc_c.predict(PAIR.R_eff, PAIR.m_eff, PAIR.E_eff, GAMMA, A, v0), rtol=1e-12)
+    np.testing.assert_array_equal(Jc, 0.0)
+    np.testing.assert_array_equal(Jr, J)
+    # no cohesion at gamma = 0
+    _, J0, _, _ = prov.outcome(PAIR.R_eff, PAIR.m_eff, PAIR.E_eff, 0.0, A, v0)
+    np.testing.assert_array_equal(J0, 0.0)
+
+
+def test_closure_provider_warns_or_refuses_outside_the_fitted_range():
+    from cohesive.closures import ClosureRangeError, ClosureRangeWarning
+
+    spec = {"kind": "paper", "e_m": "printed:eq37_printed", "impulse": "printed:eq34_reading_B"}
+    # the paper's ice particles are far outside the printed Eq. 34/37 boxes
+    with pytest.warns(ClosureRangeWarning, match="outside its fitted range"):
+        make_provider(spec).outcome(*_args(0.05))
+    with pytest.raises(ClosureRangeError):
+        make_provider({**spec, "on_out_of_range": "error"}).outcome(*_args(0.05))
+
+
+def test_closure_provider_kind_checks_the_impulse_target():
+    with pytest.raises(InputError, match="expected one of"):
+        make_provider({"kind": "consistent", "e_m": "printed:eq37_printed", "impulse": "printed:eq34_reading_B"})
+    with pytest.raises(InputError, match="on_out_of_range"):
+        make_provider({"kind": "paper", "e_m": "printed:eq37_printed", "impulse": "printed:eq34_reading_B",
+                       "on_out_of_range": "sometimes"})
+    with pytest.raises(InputError, match="unknown"):
+        make_provider({"kind": "paper", "e_m": "printed:eq37_printed", "impulse": "printed:eq34_reading_B", "x": 1})
+
+
+def test_closure_provider_kernel_form_equals_python_form():
+    prov = make_provider({"kind": "paper", "e_m": "printed:eq37_printed", "impulse": "printed:eq34_reading_B",
+                          "on_out_of_range": "ignore"})
+    kind, ip, fp = prov.kernel_arrays()
+    py = prov.outcome(*_args(0.07))
+    nb = provider_outcome(kind, ip, fp, PAIR.R_eff, PAIR.m_eff, PAIR.E_eff, GAMMA, A, 0.07)
+    assert tuple(float(v) for v in py) == nb

@@ -19,10 +19,16 @@ Kinds
     J_c = J_eff = m* (e_m - e) v0, J_c_comp = 0, J_c_rec = J_eff, for which
     the hard-sphere normal rebound e_m v0 - J_c/m* equals the soft-sphere
     one, e v0 (SPEC 7).
-``paper`` / ``consistent`` with fitted closures
-    Not available yet: they need the closures module (issue 3), whose
-    ``kernel_arrays()`` objects and njit evaluator are not on main.
-    :func:`make_provider` refuses them with a message saying so.
+``paper`` / ``consistent`` (kind ``closure``)
+    Fitted (or printed) closures of :mod:`cohesive.closures`: e_m from an
+    e_m closure (clipped to [0, 1]), the impulse from a J_c closure (the
+    paper's model) or a J_eff = m*(e_m - e) v0 closure (the soft-sphere-
+    consistent model), and optionally a sticking-speed closure (v0 <=
+    v_stick: stuck, J_c = +inf).  gamma = 0 gives J_c = 0.  The Python form
+    warns (``ClosureRangeWarning``) or refuses (``ClosureRangeError``)
+    outside the range each closure was fitted on, as configured; the numba
+    form evaluates wherever a scene needs it (range checks cannot raise
+    inside a kernel).
 
 Two forms of each provider:
 
@@ -46,6 +52,7 @@ import numpy as np
 from numba import njit, prange
 
 from . import jkr
+from .closures.kernel import evaluate as _closure_evaluate
 from .integrator import collide_kernel
 from .integrator.api import DEFAULT_MAX_STEPS, DEFAULT_RTOL, DEFAULT_STEPS_PER_HERTZ_TIME
 from .integrator.kernels import METHODS, STATUS_MESSAGES, STATUS_STUCK
@@ -54,9 +61,12 @@ from .validation import InputError, check_array, check_interval, check_positive
 #: provider kind codes of :func:`provider_outcome`
 KIND_NONE = 0
 KIND_DIRECT = 1
-PROVIDER_KINDS = {"none": KIND_NONE, "direct": KIND_DIRECT}
-#: kinds that need the fitted closures (issue 3) and are not wired yet
-CLOSURE_KINDS = ("paper", "consistent")
+KIND_CLOSURE = 2
+PROVIDER_KINDS = {"none": KIND_NONE, "direct": KIND_DIRECT, "closure": KIND_CLOSURE}
+#: config kinds served by closures: the impulse closure's target they require
+CLOSURE_KINDS = {"paper": ("J_c",), "consistent": ("J_eff",), "closure": ("J_c", "J_eff")}
+#: closure references of the form "printed:<name>" name the paper's own fits
+PRINTED = "printed:"
 
 #: which impulse a ``direct`` provider returns
 IMPULSE_PAPER = 0
@@ -68,6 +78,53 @@ _I_METHOD, _I_LAW, _I_BREAK, _I_MAX_STEPS, _I_IMPULSE, _I_FIXED = range(6)
 _F_RTOL, _F_STEPS, _F_RESTITUTION = range(3)
 
 
+def closure_arrays(e_m, impulse, v_stick=None):
+    """(iparams, fparams) of a closure provider from :class:`cohesive.closures.Closure` objects.
+
+    Layout: iparams = [n_e, iarr_e..., n_j, iarr_j..., n_v, iarr_v...],
+    fparams = [len_e, farr_e..., len_j, farr_j..., len_v, farr_v...] with the
+    closures' ``kernel_arrays()`` (n_v = len_v = 0: no sticking closure).
+    """
+    ints, flts = [], []
+    for c in (e_m, impulse, v_stick):
+        if c is None:
+            ints.append(0)
+            flts.append(0.0)
+            continue
+        ia, fa = c.kernel_arrays()
+        ints.append(len(ia))
+        ints.extend(int(v) for v in ia)
+        flts.append(float(len(fa)))
+        flts.extend(float(v) for v in fa)
+    return np.array(ints, dtype=np.int64), np.array(flts, dtype=np.float64)
+
+
+@njit(cache=True)
+def _closure_outcome(iparams, fparams, R, m, E, gamma, A, v0):
+    ni_e = iparams[0]
+    nf_e = int(fparams[0])
+    oi = 1 + ni_e
+    of = 1 + nf_e
+    ni_j = iparams[oi]
+    nf_j = int(fparams[of])
+    oi2 = oi + 1 + ni_j
+    of2 = of + 1 + nf_j
+    ni_v = iparams[oi2]
+    nf_v = int(fparams[of2])
+    e_m = _closure_evaluate(iparams[1:oi], fparams[1:of], R, m, E, gamma, A, v0)
+    e_m = min(1.0, max(0.0, e_m))
+    if gamma <= 0.0:
+        return e_m, 0.0, 0.0, 0.0
+    if ni_v > 0:
+        if v0 <= _closure_evaluate(iparams[oi2 + 1:oi2 + 1 + ni_v], fparams[of2 + 1:of2 + 1 + nf_v], R, m, E, gamma, A, v0):
+            return e_m, math.inf, 0.0, math.inf
+    J = _closure_evaluate(iparams[oi + 1:oi2], fparams[of + 1:of2], R, m, E, gamma, A, v0)
+    if not J > 0.0:
+        J = 0.0
+    # a closure gives no compression/recovery split: all of it acts on recovery
+    return e_m, J, 0.0, J
+
+
 @njit(cache=True)
 def provider_outcome(kind, iparams, fparams, R, m, E, gamma, A, v0):
     """e_m and cohesive impulses of one collision (numba form of a provider).
@@ -77,9 +134,11 @@ def provider_outcome(kind, iparams, fparams, R, m, E, gamma, A, v0):
     kind : int
         ``PROVIDER_KINDS`` code.
     iparams : ndarray of int64
-        [method, dissipation law, break point, max steps, impulse, fixed-e flag].
+        none/direct: [method, dissipation law, break point, max steps,
+        impulse, fixed-e flag]; closure: :func:`closure_arrays`.
     fparams : ndarray of float64
-        [rtol, steps per Hertz time, fixed restitution].
+        none/direct: [rtol, steps per Hertz time, fixed restitution];
+        closure: :func:`closure_arrays`.
     R, m, E, gamma, A, v0 : float
         R* [m], m* [kg], E* [Pa], gamma [J/m^2], A [s], v0 [m/s] (valid).
 
@@ -118,6 +177,8 @@ def provider_outcome(kind, iparams, fparams, R, m, E, gamma, A, v0):
             return e_m, math.inf, 0.0, math.inf
         J_eff = m * (e_m - r[3]) * v0
         return e_m, J_eff, 0.0, J_eff
+    if kind == KIND_CLOSURE:
+        return _closure_outcome(iparams, fparams, R, m, E, gamma, A, v0)
     return nan, nan, nan, nan
 
 
@@ -277,6 +338,100 @@ class DirectIntegrator(_IntegratorSettings):
         return KIND_DIRECT, self._int_params(IMPULSES[self.impulse], 0), self._float_params(math.nan)
 
 
+def load_closure(ref, targets=None):
+    """A :class:`cohesive.closures.Closure` from a JSON path or ``printed:<name>``.
+
+    ``printed:`` names are the paper's own fits (:func:`cohesive.tables.paper_closures`:
+    eq34_reading_A, eq34_reading_B, eq37_printed).  ``targets`` restricts the
+    closure's target.
+    """
+    from .closures.model import Closure
+
+    if isinstance(ref, Closure):
+        c = ref
+    elif str(ref).startswith(PRINTED):
+        from .tables import paper_closures
+
+        name = str(ref)[len(PRINTED):]
+        found = {c.name: c for c in paper_closures()}
+        if name not in found:
+            raise InputError(f"closure {ref!r} is unknown; allowed: {[PRINTED + n for n in sorted(found)]}")
+        c = found[name]
+    else:
+        c = Closure.load(ref)
+    if targets is not None and c.target not in targets:
+        raise InputError(f"closure {ref!r} has target {c.target!r}; expected one of {list(targets)}")
+    return c
+
+
+@dataclass(frozen=True)
+class ClosureProvider:
+    """e_m and the cohesive impulse from fitted closures (``paper`` / ``consistent``).
+
+    Attributes
+    ----------
+    e_m : Closure
+        Mechanical restitution closure (target e_m) [-].
+    impulse : Closure
+        Target J_c (the paper's model) or J_eff = m*(e_m - e) v0 (the
+        soft-sphere-consistent one) [kg m/s].
+    v_stick : Closure or None
+        Sticking-speed closure [m/s]; v0 <= v_stick gives J_c = +inf.
+    on_out_of_range : {"warn", "error", "ignore"}
+        What :meth:`outcome` does outside a closure's fitted range.
+    """
+
+    e_m: object
+    impulse: object
+    v_stick: object = None
+    on_out_of_range: str = "warn"
+
+    def __post_init__(self):
+        load_closure(self.e_m, ("e_m",))
+        load_closure(self.impulse, ("J_c", "J_eff"))
+        if self.v_stick is not None:
+            load_closure(self.v_stick, ("v_stick",))
+        if self.on_out_of_range not in ("warn", "error", "ignore"):
+            raise InputError(f"on_out_of_range = {self.on_out_of_range!r}; allowed: 'warn', 'error', 'ignore'")
+
+    @property
+    def model(self) -> str:
+        """``paper`` (J_c closure) or ``consistent`` (J_eff closure)."""
+        return "paper" if self.impulse.target == "J_c" else "consistent"
+
+    def kernel_arrays(self):
+        """(kind, iparams, fparams) for :func:`provider_outcome`."""
+        return (KIND_CLOSURE, *closure_arrays(self.e_m, self.impulse, self.v_stick))
+
+    def outcome(self, R_eff, m_eff, E_eff, gamma, A, v0):
+        """e_m, J_c, J_c_comp, J_c_rec for arrays of collisions (see :meth:`NoCohesion.outcome`).
+
+        Raises
+        ------
+        cohesive.closures.ClosureRangeError
+            Outside a closure's fitted range when ``on_out_of_range="error"``
+            (``"warn"`` emits ClosureRangeWarning instead).
+        """
+        arrays = np.broadcast_arrays(*(np.asarray(q, dtype=float) for q in (R_eff, m_eff, E_eff, gamma, A, v0)))
+        shape = arrays[0].shape
+        flat = [np.ascontiguousarray(a.ravel()) for a in arrays]
+        for name, arr, kind in zip(("R_eff", "m_eff", "E_eff", "gamma", "A", "v0"), flat,
+                                   ("positive", "positive", "positive", "nonnegative", "nonnegative", "positive")):
+            check_array(name, arr, kind)
+        if self.on_out_of_range != "ignore":
+            self.e_m.predict(*flat, on_out_of_range=self.on_out_of_range)
+            cohesive = flat[3] > 0  # the impulse closures are not used at gamma = 0
+            if cohesive.any():
+                sub = [a[cohesive] for a in flat]
+                for c in (self.impulse, self.v_stick):
+                    if c is not None:
+                        c.predict(*sub, on_out_of_range=self.on_out_of_range)
+        kind, ip, fp = self.kernel_arrays()
+        out = np.empty((flat[0].shape[0], 4))
+        _outcome_batch(kind, ip, fp, *flat, out)
+        return tuple(out[:, j].reshape(shape) for j in range(4))
+
+
 def make_provider(config: dict):
     """A provider from a scene's config mapping.
 
@@ -285,29 +440,39 @@ def make_provider(config: dict):
     config : dict
         ``{"kind": "none", "restitution": 1.0}``,
         ``{"kind": "none"}`` (e_m from the integrator),
-        ``{"kind": "direct", "impulse": "consistent", "method": "default", ...}``;
-        the remaining keys are the dataclass fields.
+        ``{"kind": "direct", "impulse": "consistent", "method": "default", ...}``,
+        ``{"kind": "paper", "e_m": PATH, "impulse": PATH_J_c, "v_stick": PATH}``,
+        ``{"kind": "consistent", "e_m": PATH, "impulse": PATH_J_eff, ...}``
+        (``kind: closure`` takes either impulse target; a PATH may be
+        ``printed:<name>`` for the paper's own fits); the remaining keys are
+        the dataclass fields.
 
     Returns
     -------
-    NoCohesion or DirectIntegrator
+    NoCohesion, DirectIntegrator or ClosureProvider
 
     Raises
     ------
     cohesive.validation.InputError
-        On an unknown kind or key, or a closure-based kind ("paper",
-        "consistent"), which needs the closures module that is not wired yet.
+        On an unknown kind or key, or a closure of the wrong target.
     """
     cfg = dict(config)
     kind = cfg.pop("kind", None)
     classes = {"none": NoCohesion, "direct": DirectIntegrator}
     if kind in CLOSURE_KINDS:
-        raise InputError(
-            f"provider kind = {kind!r} needs the fitted closures (cohesive.closures, issue 3), "
-            "which are not available in this version; allowed now: 'none', 'direct'"
+        allowed = {"e_m", "impulse", "v_stick", "on_out_of_range"}
+        unknown = sorted(set(cfg) - allowed)
+        if unknown or "e_m" not in cfg or "impulse" not in cfg:
+            raise InputError(f"provider {kind!r}: needs keys e_m, impulse (optional v_stick, on_out_of_range); "
+                             f"unknown: {unknown}")
+        return ClosureProvider(
+            e_m=load_closure(cfg["e_m"], ("e_m",)),
+            impulse=load_closure(cfg["impulse"], CLOSURE_KINDS[kind]),
+            v_stick=load_closure(cfg["v_stick"], ("v_stick",)) if cfg.get("v_stick") else None,
+            on_out_of_range=cfg.get("on_out_of_range", "warn"),
         )
     if kind not in classes:
-        raise InputError(f"provider kind = {kind!r} is unknown; allowed: {sorted(classes) + list(CLOSURE_KINDS)}")
+        raise InputError(f"provider kind = {kind!r} is unknown; allowed: {sorted(classes) + sorted(CLOSURE_KINDS)}")
     cls = classes[kind]
     fields = set(cls.__dataclass_fields__)
     unknown = sorted(set(cfg) - fields)

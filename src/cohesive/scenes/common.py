@@ -9,8 +9,8 @@ from scipy import stats
 
 from ..properties import effective_modulus
 from ..validation import InputError, check_poisson, check_positive, check_nonnegative
-from ..providers import make_provider
-from .outcome import CLOSURE, FIXED, closure_arrays, collision_outcome
+from ..providers import PRINTED, load_closure, make_provider
+from .outcome import FIXED, collision_outcome
 from .system import CollisionModel
 
 
@@ -60,35 +60,9 @@ class Material:
         return 4.0 / 3.0 * math.pi * self.density * self.radius**3
 
 
-PRINTED = "printed:"
-
-
-def load_closure(ref, targets):
-    """A :class:`cohesive.closures.Closure` from a JSON path or ``printed:<name>``.
-
-    ``printed:`` names are the paper's fits of :func:`cohesive.tables.paper_closures`
-    (eq34_reading_A, eq34_reading_B, eq37_printed).
-    """
-    from ..closures.model import Closure
-
-    if str(ref).startswith(PRINTED):
-        from ..tables import paper_closures
-
-        name = str(ref)[len(PRINTED):]
-        found = {c.name: c for c in paper_closures()}
-        if name not in found:
-            raise InputError(f"closure {ref!r} is unknown; allowed: {[PRINTED + n for n in sorted(found)]}")
-        c = found[name]
-    else:
-        c = Closure.load(ref)
-    if c.target not in targets:
-        raise InputError(f"closure {ref!r} has target {c.target!r}; expected one of {list(targets)}")
-    return c
-
-
 def closure_files(spec):
     """The JSON files a closure provider reads (its rule inputs)."""
-    if spec.get("kind") != "closure":
+    if spec.get("kind") not in ("closure", "paper", "consistent"):
         return []
     return [str(spec[k]) for k in ("e_m", "impulse", "v_stick") if spec.get(k) and not str(spec[k]).startswith(PRINTED)]
 
@@ -127,16 +101,6 @@ class Outcome:
         spec = dict(spec)
         if spec.get("kind") == "fixed":
             return cls(name, FIXED, (), (float(spec.get("e_m", 1.0)), float(spec.get("J_c", 0.0))))
-        if spec.get("kind") == "closure":
-            unknown = sorted(set(spec) - {"kind", "e_m", "impulse", "v_stick"})
-            if unknown or "e_m" not in spec or "impulse" not in spec:
-                raise InputError(f"provider {name!r}: a closure provider needs keys e_m, impulse "
-                                 f"(optional v_stick); unknown: {unknown}")
-            e_m = load_closure(spec["e_m"], ("e_m",))
-            imp = load_closure(spec["impulse"], ("J_c", "J_eff"))
-            vs = load_closure(spec["v_stick"], ("v_stick",)) if spec.get("v_stick") else None
-            ip, fp = closure_arrays(e_m, imp, vs)
-            return cls(name, CLOSURE, tuple(int(v) for v in ip), tuple(float(v) for v in fp))
         kind, ip, fp = make_provider(spec).kernel_arrays()
         return cls(name, int(kind), tuple(int(v) for v in ip), tuple(float(v) for v in fp))
 
