@@ -147,6 +147,11 @@ tradeoffs:
     closures: [jc_power, jc_poly_pi, jc_gbeta, em_exp, em_poly_kappa]
     sizes: [32, 128, 512, 1500, 5000]
     seed: 23
+  # scene time step: collision list, efficiency and cost against dt (reduced scenes)
+  scene_dt: {dts: [0.1, 0.25, 0.5, 1.0], provider: paper, gamma_index: 2, seed: 7, clouds_particles: 1024,
+             channel_particles: 512, channel_t_end: 1000.0}
+  # closure-fed providers against the direct soft-sphere integrator in the scenes
+  scene_providers: {reference: direct}
 # Scenes of the paper's Section 8 (docs/scenes.md).  Providers: `paper` = the
 # printed Eqs. 34 (reading B, the one our data support) and 37; `consistent` =
 # our fitted e_m, J_eff = m*(e_m - e) v0 and sticking-speed closures (study
@@ -173,7 +178,7 @@ scenes:
     impact_parameters: [0.0, 0.5]
     initial_gap: 1.0e-3
   clouds:
-    providers: [paper, consistent, direct, direct_consistent]
+    providers: [paper, consistent, direct]
     snapshot: {provider: paper, gamma_index: 2}
     n_per_cloud: 4096
     size: [0.853, 0.64, 0.64]
@@ -202,7 +207,10 @@ scenes:
     wall_friction: 0.05
     gammas: [0.0, 0.0074, 0.0148, 0.0222, 0.0296, 0.037]
     t_end: 3000.0
-    dt: 0.25
+    # collisions are found exactly within a step; dt only sets how often the
+    # drag sees a new fluid velocity (particle response time ~ 550 s):
+    # dt = 0.1 ... 1 s give the same collision list (results/tradeoffs/scene_dt.csv)
+    dt: 1.0
     gravity: [0.0, 0.0, 0.0]
     seeds: 3
     seed_base: 2000

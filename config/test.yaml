@@ -50,6 +50,9 @@ tradeoffs:
   integrator: {study: tiny, size: 16, seed: 21, rk4_steps: [250, 1000], rtols: [1.0e-8, 1.0e-10], paper: true, repeats: 1}
   extremes: {size: 300, decades: 10, seed: 22}
   learning_curve: {study: tiny, closures: [jc_power, jc_gbeta], sizes: [8, 16, 32], seed: 23}
+  scene_dt: {dts: [0.1, 0.5], provider: paper, gamma_index: 1, seed: 7, clouds_particles: 150,
+             channel_particles: 64, channel_t_end: 100.0}
+  scene_providers: {reference: direct}
 scenes:
   threads: 1
   material: {radius: 0.005, density: 1000.0, youngs_modulus: 7.0e+9, poisson_ratio: 0.25, A: 1.0e-6}

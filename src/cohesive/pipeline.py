@@ -73,6 +73,12 @@ def check_config(config: dict) -> None:
         if specs[cname].target == "v_stick":
             raise ConfigError(f"tradeoffs.learning_curve.closures: {cname!r} fits v_stick (the threshold table), "
                               "not design points; leave it out")
+    sc = config.get("scenes", {})
+    for block, key in (("scene_dt", "provider"), ("scene_providers", "reference")):
+        name = t.get(block, {}).get(key)
+        if name is not None and name not in sc.get("providers", {}):
+            raise ConfigError(f"tradeoffs.{block}.{key} = {name!r} is not a scenes provider; "
+                              f"allowed: {sorted(sc.get('providers', {}))}")
     f = config.get("figures", {})
     if "gamma" in f:
         lo, hi, n = f["gamma"]["min"], f["gamma"]["max"], f["gamma"]["n"]

@@ -73,3 +73,49 @@ if "learning_curve" in TRADEOFFS:
             "../scripts/tradeoff_learning_curve.py"
 
     ALL_TARGETS.extend(rules.tradeoff_learning_curve.output)
+
+
+if "scene_dt" in TRADEOFFS and "scenes" in config:
+
+    rule tradeoff_scene_dt:
+        input:
+            _all_provider_inputs("clouds"),
+        output:
+            table=report("results/tradeoffs/scene_dt.csv", category="Trade-offs", caption="../report/tradeoff_scene_dt.rst"),
+        params:
+            spec=P.canonical(TRADEOFFS["scene_dt"]),
+            cfg=P.canonical(config["scenes"]),
+            code=SCENE_HASH,
+        log:
+            "results/logs/tradeoffs/scene_dt.log",
+        benchmark:
+            "results/benchmarks/tradeoffs/scene_dt.tsv"
+        threads: 1
+        script:
+            "../scripts/tradeoff_scene_dt.py"
+
+    ALL_TARGETS.extend(rules.tradeoff_scene_dt.output)
+
+
+if "scene_providers" in TRADEOFFS and {"pair", "clouds", "channel"} <= set(config.get("scenes", {})):
+
+    rule tradeoff_scene_providers:
+        input:
+            pair="results/scenes/pair/pair.csv",
+            thresholds="results/scenes/pair/thresholds.csv",
+            clouds="results/scenes/clouds/efficiency.csv",
+            channel="results/scenes/channel/efficiency.csv",
+        output:
+            table=report("results/tradeoffs/scene_providers.csv", category="Trade-offs", caption="../report/tradeoff_scene_providers.rst"),
+        params:
+            spec=P.canonical(TRADEOFFS["scene_providers"]),
+            code=FIG_HASH,
+        log:
+            "results/logs/tradeoffs/scene_providers.log",
+        benchmark:
+            "results/benchmarks/tradeoffs/scene_providers.tsv"
+        threads: 1
+        script:
+            "../scripts/tradeoff_scene_providers.py"
+
+    ALL_TARGETS.extend(rules.tradeoff_scene_providers.output)

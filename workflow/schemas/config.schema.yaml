@@ -175,6 +175,23 @@ properties:
           closures: {type: array, minItems: 1, items: {type: string}}
           sizes: {type: array, minItems: 1, items: {type: integer, minimum: 3}}
           seed: {type: integer, minimum: 0}
+      scene_dt:
+        type: object
+        additionalProperties: false
+        required: [dts, provider, gamma_index, seed, clouds_particles, channel_particles, channel_t_end]
+        properties:
+          dts: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}, description: "time steps [s]"}
+          provider: {type: string}
+          gamma_index: {type: integer, minimum: 0}
+          seed: {type: integer, minimum: 0}
+          clouds_particles: {type: integer, minimum: 1, description: "particles per cloud"}
+          channel_particles: {type: integer, minimum: 1}
+          channel_t_end: {type: number, exclusiveMinimum: 0, description: "[s] after insertion"}
+      scene_providers:
+        type: object
+        additionalProperties: false
+        properties:
+          reference: {type: string, default: direct}
   figures:
     type: object
     additionalProperties: false

@@ -1,0 +1,16 @@
+"""Closure-fed providers against the direct soft-sphere reference in the scenes."""
+import logging
+
+import pandas as pd
+
+from cohesive import pipeline, tradeoffs
+
+pipeline.setup_logging(snakemake.log[0])
+i = snakemake.input
+table = tradeoffs.scene_provider_comparison(
+    pd.read_csv(i.pair), pd.read_csv(i.thresholds),
+    {"clouds": pd.read_csv(i.clouds), "channel": pd.read_csv(i.channel)},
+    reference=snakemake.params.spec.get("reference", "direct"),
+)
+logging.info("\n%s", table.to_string())
+pipeline.write_table(table, snakemake.output.table)
