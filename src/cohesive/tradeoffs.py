@@ -330,3 +330,34 @@ def scene_provider_comparison(pair: pd.DataFrame, thresholds: pd.DataFrame, effi
                              "wall_time_s": r.get("mean_wall_time", np.nan),
                              "wall_time_reference_s": float(ref["mean_wall_time"].iloc[0]) if len(ref) else np.nan})
     return pd.DataFrame(rows)
+
+
+def plot_scene_provider_comparison(t: pd.DataFrame, efficiencies: dict, path) -> None:
+    """Collision efficiency vs gamma per provider (clouds, channel) and the pair thresholds."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
+    for ax, (scene, eff) in zip(axes[:2], efficiencies.items()):
+        for prov, g in eff.groupby("provider", sort=True):
+            g = g.sort_values("gamma")
+            ax.errorbar(g["gamma"], g["efficiency"], yerr=[(g["efficiency"] - g["ci_low"]).clip(lower=0).fillna(0),
+                                                           (g["ci_high"] - g["efficiency"]).clip(lower=0).fillna(0)],
+                        marker="o", capsize=3, label=prov)  # fmt: skip
+        ax.set_xlabel("gamma [J/m^2]")
+        ax.set_ylabel("collision efficiency")
+        ax.set_title(scene)
+        ax.legend(fontsize=7)
+    pair = t[t["scene"] == "pair"]
+    ax = axes[2]
+    for b, g in pair.groupby("impact_parameter"):
+        ax.bar([f"{p}\nb={b:g}" for p in g["provider"]], g["U_threshold"], alpha=0.7)
+        ax.axhline(float(g["U_threshold_reference"].iloc[0]), ls="--", lw=0.8, color="k")
+    ax.set_yscale("log")
+    ax.set_ylabel("largest agglomerating U_init [m/s] (dashed: direct)")
+    ax.set_title("pair, gamma > 0")
+    ax.tick_params(axis="x", labelsize=7)
+    fig.savefig(path, dpi=130, format="png")
+    plt.close(fig)

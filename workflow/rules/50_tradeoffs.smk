@@ -107,6 +107,7 @@ if "scene_providers" in TRADEOFFS and {"pair", "clouds", "channel"} <= set(confi
             channel="results/scenes/channel/efficiency.csv",
         output:
             table=report("results/tradeoffs/scene_providers.csv", category="Trade-offs", caption="../report/tradeoff_scene_providers.rst"),
+            figure=report("results/tradeoffs/scene_providers.png", category="Trade-offs", caption="../report/tradeoff_scene_providers.rst"),
         params:
             spec=P.canonical(TRADEOFFS["scene_providers"]),
             code=FIG_HASH,

@@ -7,10 +7,9 @@ from cohesive import pipeline, tradeoffs
 
 pipeline.setup_logging(snakemake.log[0])
 i = snakemake.input
-table = tradeoffs.scene_provider_comparison(
-    pd.read_csv(i.pair), pd.read_csv(i.thresholds),
-    {"clouds": pd.read_csv(i.clouds), "channel": pd.read_csv(i.channel)},
-    reference=snakemake.params.spec.get("reference", "direct"),
-)
+eff = {"clouds": pd.read_csv(i.clouds), "channel": pd.read_csv(i.channel)}
+table = tradeoffs.scene_provider_comparison(pd.read_csv(i.pair), pd.read_csv(i.thresholds), eff,
+                                            reference=snakemake.params.spec.get("reference", "direct"))
 logging.info("\n%s", table.to_string())
 pipeline.write_table(table, snakemake.output.table)
+pipeline.atomic_write(snakemake.output.figure, lambda tmp: tradeoffs.plot_scene_provider_comparison(table, eff, tmp))
