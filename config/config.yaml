@@ -194,8 +194,8 @@ scenes:
     seeds: 5
     seed_base: 1000
   channel:
-    # reduced default (the 10-minute budget of `snakemake -j2`): 3 seeds, two
-    # providers; `--config` or an edit here runs the full study (docs/scenes.md)
+    # reduced default (the 10-minute budget of `snakemake -j2`): 2 seeds, two
+    # providers (~70 s per job); edit seeds/providers here for the full study
     providers: [paper, consistent]
     size: [0.256, 0.64, 0.64]
     fluid: {density: 1.0, viscosity: 1.0e-5, bulk_velocity: 0.015625, n_cells: 128, two_way: false}
@@ -209,8 +209,8 @@ scenes:
     t_end: 3000.0
     # collisions are found exactly within a step; dt only sets how often the
     # drag sees a new fluid velocity (particle response time ~ 550 s):
-    # dt = 0.1 ... 1 s give the same collision list (results/tradeoffs/scene_dt.csv)
+    # dt = 0.1 ... 1 s give the same collision count and efficiency (results/tradeoffs/scene_dt.csv)
     dt: 1.0
     gravity: [0.0, 0.0, 0.0]
-    seeds: 3
+    seeds: 2
     seed_base: 2000
