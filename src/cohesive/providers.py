@@ -190,6 +190,16 @@ def _outcome_batch(kind, iparams, fparams, R, m, E, gamma, A, v0, out):
             out[i, j] = res[j]
 
 
+def _validated_inputs(R_eff, m_eff, E_eff, gamma, A, v0):
+    """Broadcast shape and flat, contiguous, checked copies of the six inputs."""
+    arrays = np.broadcast_arrays(*(np.asarray(q, dtype=float) for q in (R_eff, m_eff, E_eff, gamma, A, v0)))
+    flat = [np.ascontiguousarray(a.ravel()) for a in arrays]
+    for name, arr, kind in zip(("R_eff", "m_eff", "E_eff", "gamma", "A", "v0"), flat,
+                               ("positive", "positive", "positive", "nonnegative", "nonnegative", "positive")):
+        check_array(name, arr, kind)
+    return arrays[0].shape, flat
+
+
 @dataclass(frozen=True)
 class _IntegratorSettings:
     """Soft-sphere integrator options shared by the providers (see
@@ -260,12 +270,7 @@ class _IntegratorSettings:
         RuntimeError
             If the integrator failed for some collision (status < 0).
         """
-        arrays = np.broadcast_arrays(*(np.asarray(q, dtype=float) for q in (R_eff, m_eff, E_eff, gamma, A, v0)))
-        shape = arrays[0].shape
-        flat = [np.ascontiguousarray(a.ravel()) for a in arrays]
-        for name, arr, kind in zip(("R_eff", "m_eff", "E_eff", "gamma", "A", "v0"), flat,
-                                   ("positive", "positive", "positive", "nonnegative", "nonnegative", "positive")):
-            check_array(name, arr, kind)
+        shape, flat = _validated_inputs(R_eff, m_eff, E_eff, gamma, A, v0)
         kind, ip, fp = self.kernel_arrays()
         out = np.empty((flat[0].shape[0], 4))
         _outcome_batch(kind, ip, fp, *flat, out)
@@ -412,12 +417,7 @@ class ClosureProvider:
             Outside a closure's fitted range when ``on_out_of_range="error"``
             (``"warn"`` emits ClosureRangeWarning instead).
         """
-        arrays = np.broadcast_arrays(*(np.asarray(q, dtype=float) for q in (R_eff, m_eff, E_eff, gamma, A, v0)))
-        shape = arrays[0].shape
-        flat = [np.ascontiguousarray(a.ravel()) for a in arrays]
-        for name, arr, kind in zip(("R_eff", "m_eff", "E_eff", "gamma", "A", "v0"), flat,
-                                   ("positive", "positive", "positive", "nonnegative", "nonnegative", "positive")):
-            check_array(name, arr, kind)
+        shape, flat = _validated_inputs(R_eff, m_eff, E_eff, gamma, A, v0)
         if self.on_out_of_range != "ignore":
             self.e_m.predict(*flat, on_out_of_range=self.on_out_of_range)
             cohesive = flat[3] > 0  # the impulse closures are not used at gamma = 0

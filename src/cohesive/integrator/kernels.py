@@ -592,43 +592,40 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
                     y[i] = ynew[i]
                 status = STATUS_SEPARATED
                 break
-            if ynew[0] <= target_end:
-                h_ev, nit = _locate(meth, y, f0, h, 0, target_end, g, beta, law, K, ynew, fnew, rtol, cnt)
-                n_steps += nit
-                for i in range(n):
-                    y[i] = ynew[i]
-                y[0] = target_end
-                status = STATUS_SEPARATED
-                break
-            if ynew[1] > 0.0 and g == 0.0:
-                # Without adhesion a pair cannot turn back in recovery (at
-                # w = 0 the only force, F_el = x^6, pushes apart); a sign
-                # change means w ~ -(2/3) x^4/beta has fallen below the
-                # tolerance in a creeping, overdamped exit: e = 0 to within
-                # rtol.
-                for i in range(n):
-                    y[i] = ynew[i]
-                y[1] = 0.0
-                status = STATUS_SEPARATED
-                break
-            if ynew[1] > 0.0:
+            h_break = h if ynew[0] <= target_end else -1.0
+            if h_break < 0.0 and ynew[1] > 0.0:
+                if g == 0.0:
+                    # Without adhesion a pair cannot turn back in recovery (at
+                    # w = 0 the only force, F_el = x^6, pushes apart); a sign
+                    # change means w ~ -(2/3) x^4/beta has fallen below the
+                    # tolerance in a creeping, overdamped exit: e = 0 to
+                    # within rtol.
+                    for i in range(n):
+                        y[i] = ynew[i]
+                    y[1] = 0.0
+                    status = STATUS_SEPARATED
+                    break
                 # w changed sign inside the step.  Near the sticking
                 # threshold the trajectory of the (smooth, polynomial) field
                 # can dip below x_b and come back within one step: find the
                 # turning point and look at x there before calling it stuck.
                 h_w, nit = _locate(meth, y, f0, h, 1, 0.0, g, beta, law, K, ynew, fnew, rtol, cnt)
                 n_steps += nit
-                if ynew[0] <= target_end:
-                    h_ev, nit = _locate(meth, y, f0, h_w, 0, target_end, g, beta, law, K, ynew, fnew, rtol, cnt)
-                    n_steps += nit
+                if ynew[0] > target_end:
                     for i in range(n):
                         y[i] = ynew[i]
-                    y[0] = target_end
-                    status = STATUS_SEPARATED
+                    status = STATUS_STUCK
                     break
+                h_break = h_w
+            if h_break > 0.0:
+                # the break point lies inside (0, h_break]; ynew holds the
+                # state at h_break, beyond it
+                h_ev, nit = _locate(meth, y, f0, h_break, 0, target_end, g, beta, law, K, ynew, fnew, rtol, cnt)
+                n_steps += nit
                 for i in range(n):
                     y[i] = ynew[i]
-                status = STATUS_STUCK
+                y[0] = target_end
+                status = STATUS_SEPARATED
                 break
         for i in range(n + 1):
             y[i] = ynew[i]
