@@ -1,7 +1,7 @@
 # The two entry points of the README.  Each installs what it needs first.
 PY ?= python3
 
-.PHONY: install install-peer install-slurm results test benchmark
+.PHONY: install install-peer install-slurm results test test-slurm benchmark
 
 install:
 	$(PY) -m pip install --quiet --upgrade pip
@@ -24,6 +24,11 @@ results: install
 benchmark: install
 	$(PY) benchmarks/bench_collision.py
 
-# COHESIVE_SLURM=1: include the SLURM end-to-end test (~3.5 min)
-test: install install-peer install-slurm
-	COHESIVE_SLURM=1 $(PY) -m pytest -n 2 -q
+test: install install-peer
+	$(PY) -m pytest -n 2 -q
+
+# The SLURM end-to-end test (marker `slurm`, ~4 min): a real one-node cluster
+# on this machine runs config/test.yaml through profiles/slurm and must give
+# the tables of a local run.  Kept out of `make test` (docs/scale-out.md).
+test-slurm: install-slurm
+	COHESIVE_REQUIRE_SLURM=1 $(PY) -m pytest -m slurm -q -s tests/test_slurm.py

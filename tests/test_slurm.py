@@ -32,7 +32,9 @@ TIMEOUT = 1200  # s per Snakemake run; the SLURM run takes ~2-3 min here
 
 RULES = ("warm_numba", "design", "simulate_chunk", "thresholds", "combine_chunks", "fit_closure", "parity_plots",
          "closure_tables", "paper_comparison", "section6_grid", "section6_figures", "tradeoff_integrator",
-         "tradeoff_extremes", "tradeoff_learning_curve")
+         "tradeoff_extremes", "tradeoff_learning_curve", "scene_pair", "scene_clouds_run", "scene_clouds_summary",
+         "scene_channel_flow", "scene_channel_run", "scene_channel_summary", "tradeoff_scene_dt",
+         "tradeoff_scene_providers")
 # wall-clock columns: the only outputs that legitimately differ between two runs
 TIMING_COLUMNS = {"tradeoffs/integrator.csv": ["us_per_collision"]}
 
@@ -149,12 +151,13 @@ def test_slurm_equals_local(runs):
 
 
 def test_jobs_went_through_slurm_grouped(runs):
-    """Every rule ran on the cluster, and grouping turned 19 Snakemake jobs into 3 SLURM jobs."""
+    """Every rule ran on the cluster, and grouping turned the Snakemake jobs into 4 SLURM jobs
+    (prep, sim, post, scenes)."""
     wd, out = runs["slurm"]
     submitted = re.findall(r"has been submitted with SLURM jobid (\d+) \(log: ([^)]+)\)", out)
     # SLURM's own output of each job, under slurm-logdir, one directory per group or rule
     dirs = [Path(log).parent.name for _, log in submitted]
-    assert len(submitted) == 3 and all(d.startswith("group_") for d in dirs), dirs
+    assert len(submitted) == 4 and all(d.startswith("group_") for d in dirs), dirs
     for rule in RULES:
         assert any(rule in d for d in dirs), (rule, dirs)
     for _, log in submitted:  # kept by slurm-keep-successful-logs

@@ -67,9 +67,19 @@ groups:
   closure_tables: post
   paper_comparison: post
   tradeoff_learning_curve: post
+  # the scenes (and their trade-off studies): one job for all of them
+  scene_pair: scenes
+  scene_clouds_run: scenes
+  scene_clouds_summary: scenes
+  scene_channel_flow: scenes
+  scene_channel_run: scenes
+  scene_channel_summary: scenes
+  tradeoff_scene_dt: scenes
+  tradeoff_scene_providers: scenes
 group-components:
   # all of it in one job
   prep: 100
+  scenes: 1000
   # simulation jobs per SLURM job; they run in series, so the job's runtime
   # request is the sum of theirs (20 x 10 min, + 30 min where thresholds is in it):
   # keep it below the partition's MaxTime
