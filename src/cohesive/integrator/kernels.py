@@ -41,9 +41,7 @@ import numpy as np
 from numba import njit
 
 from .. import hertz, jkr
-from ._tableau import A as _A
 from ._tableau import B as _B
-from ._tableau import C as _C  # noqa: F401  (autonomous system: nodes unused)
 from ._tableau import E3 as _E3
 from ._tableau import E5 as _E5
 from ._tableau import A_COL as _A_COL
@@ -562,7 +560,7 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
             continue
         # accepted step: check events in order
         if phase == 0 and ynew[1] <= 0.0:
-            h_ev, nit = _locate(meth, y, f0, h, 1, 0.0, g, beta, law, K, ynew, fnew, rtol, cnt)
+            _, nit = _locate(meth, y, f0, h, 1, 0.0, g, beta, law, K, ynew, fnew, rtol, cnt)
             n_steps += nit
             phase = 1
             q_turn = ynew[0]
@@ -620,7 +618,7 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
             if h_break > 0.0:
                 # the break point lies inside (0, h_break]; ynew holds the
                 # state at h_break, beyond it
-                h_ev, nit = _locate(meth, y, f0, h_break, 0, target_end, g, beta, law, K, ynew, fnew, rtol, cnt)
+                _, nit = _locate(meth, y, f0, h_break, 0, target_end, g, beta, law, K, ynew, fnew, rtol, cnt)
                 n_steps += nit
                 for i in range(n):
                     y[i] = ynew[i]
