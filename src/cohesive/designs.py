@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
-from . import groups
+from . import groups, scaling
 from .properties import identical_pair
 
 SAMPLERS = ("sobol", "lhs", "grid")
@@ -221,27 +221,16 @@ def _frame(design: str, dim: dict) -> pd.DataFrame:
     return pd.DataFrame(cols)
 
 
-def hertz_overlap(R_eff, m_eff, E_eff, v0):
-    """delta_H [m], vectorised (same formula as :func:`cohesive.hertz.max_overlap`)."""
-    return (15.0 * m_eff * v0 * v0 / (16.0 * E_eff * np.sqrt(R_eff))) ** 0.4
-
-
 def add_groups(df: pd.DataFrame) -> pd.DataFrame:
     """Add Pi1, Pi2, Pi3, X, Y, g, beta, kappa columns computed from the dimensional ones."""
     R, m, E, gam, A, v = (df[k].to_numpy(float) for k in ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0"))
     with np.errstate(divide="ignore"):
         df["Pi1"], df["Pi2"], df["Pi3"] = groups.impulse_groups(R, m, E, gam, A, v)
     df["X"], df["Y"] = groups.restitution_groups(R, m, E, A, v)
-    d = hertz_overlap(R, m, E, v)
-    df["g"] = np.sqrt(4.0 * np.pi * gam / E) * R**0.25 * d**-0.75
-    df["beta"] = A * v / d
-    df["kappa"] = viscoelastic_kappa(R, m, E, A, v)
+    df["g"] = scaling.adhesion_parameter(R, m, E, gam, v)
+    df["beta"] = scaling.damping_parameter(R, m, E, A, v)
+    df["kappa"] = scaling.viscoelastic_kappa(R, m, E, A, v)
     return df
-
-
-def viscoelastic_kappa(R_eff, m_eff, E_eff, A, v0):
-    """kappa = (3/2) A ((4/3) E* sqrt(R*)/m*)^(2/5) v0^(1/5) [-] (SPEC section 5)."""
-    return 1.5 * A * (4.0 / 3.0 * E_eff * np.sqrt(R_eff) / m_eff) ** 0.4 * v0**0.2
 
 
 # --------------------------------------------------------------------------

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 
+from numba import vectorize
 from scipy.special import beta as _beta
 
 #: t_H / (delta_H / v0), exact: 2 (2/5) B(2/5, 1/2).
@@ -26,8 +27,12 @@ HERTZ_TIME_PREFACTOR = HERTZ_TIME_FACTOR * (15.0 / 16.0) ** 0.4
 PAPER_TIME_ESTIMATE_PREFACTOR = 0.238
 
 
-def max_overlap(R_eff: float, m_eff: float, E_eff: float, v0: float) -> float:
-    """delta_H = (15 m* v0^2/(16 E* sqrt(R*)))^(2/5) [m]."""
+@vectorize(["float64(float64, float64, float64, float64)"], cache=True)
+def max_overlap(R_eff, m_eff, E_eff, v0):
+    """delta_H = (15 m* v0^2/(16 E* sqrt(R*)))^(2/5) [m].
+
+    A numba ufunc: scalars, arrays, and callable from other kernels.
+    """
     return (15.0 * m_eff * v0 * v0 / (16.0 * E_eff * math.sqrt(R_eff))) ** 0.4
 
 

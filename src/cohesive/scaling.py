@@ -23,6 +23,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from numba import vectorize
+
 from . import hertz
 
 #: F_H delta_H / (m* v0^2)
@@ -66,12 +68,20 @@ def scales(R_eff: float, m_eff: float, E_eff: float, v0: float) -> Scales:
     )
 
 
-def adhesion_parameter(R_eff: float, m_eff: float, E_eff: float, gamma: float, v0: float) -> float:
-    """g = sqrt(4 pi gamma/E*) R*^(1/4) delta_H^(-3/4) [-]; gamma [J/m^2] per surface."""
-    d = hertz.max_overlap(R_eff, m_eff, E_eff, v0)
-    return math.sqrt(4.0 * math.pi * gamma / E_eff) * R_eff**0.25 * d**-0.75
+@vectorize(["float64(float64, float64, float64, float64, float64)"], cache=True)
+def adhesion_parameter(R_eff, m_eff, E_eff, gamma, v0):
+    """g = sqrt(4 pi gamma/E*) R*^(1/4) delta_H^(-3/4) [-]; gamma [J/m^2] per surface (numba ufunc)."""
+    return math.sqrt(4.0 * math.pi * gamma / E_eff) * R_eff**0.25 * hertz.max_overlap(R_eff, m_eff, E_eff, v0) ** -0.75
 
 
-def damping_parameter(R_eff: float, m_eff: float, E_eff: float, A: float, v0: float) -> float:
-    """beta = A v0/delta_H [-]; A [s]."""
+@vectorize(["float64(float64, float64, float64, float64, float64)"], cache=True)
+def damping_parameter(R_eff, m_eff, E_eff, A, v0):
+    """beta = A v0/delta_H [-]; A [s] (numba ufunc)."""
     return A * v0 / hertz.max_overlap(R_eff, m_eff, E_eff, v0)
+
+
+@vectorize(["float64(float64, float64, float64, float64, float64)"], cache=True)
+def viscoelastic_kappa(R_eff, m_eff, E_eff, A, v0):
+    """kappa = (3/2) A ((4/3) E* sqrt(R*)/m*)^(2/5) v0^(1/5) [-], the small parameter of
+    the viscoelastic restitution series (SPEC section 5); kappa = (3/2)(5/4)^(2/5) beta."""
+    return 1.5 * A * (4.0 / 3.0 * E_eff * math.sqrt(R_eff) / m_eff) ** 0.4 * v0**0.2

@@ -21,12 +21,9 @@ import math
 import numpy as np
 from numba import njit
 
+from ..hertz import max_overlap
+from ..scaling import adhesion_parameter, damping_parameter, viscoelastic_kappa
 from .model import LAYOUT_VERSION  # noqa: F401  (re-exported: the layout this kernel reads)
-
-
-@njit(cache=True)
-def _hertz_overlap(R, m, E, v0):
-    return (15.0 * m * v0 * v0 / (16.0 * E * math.sqrt(R))) ** 0.4
 
 
 @njit(cache=True)
@@ -43,11 +40,11 @@ def input_value(code, R, m, E, gamma, A, v0):
     if code == 4:
         return v0 * A / R
     if code == 5:
-        return math.sqrt(4.0 * math.pi * gamma / E) * R**0.25 * _hertz_overlap(R, m, E, v0) ** -0.75
+        return adhesion_parameter(R, m, E, gamma, v0)
     if code == 6:
-        return A * v0 / _hertz_overlap(R, m, E, v0)
+        return damping_parameter(R, m, E, A, v0)
     if code == 7:
-        return 1.5 * A * (4.0 / 3.0 * E * math.sqrt(R) / m) ** 0.4 * v0**0.2
+        return viscoelastic_kappa(R, m, E, A, v0)
     if code == 8:
         return R * E / gamma
     return math.nan
@@ -65,11 +62,11 @@ def scale_value(code, R, m, E, gamma, A, v0):
     if code == 3:
         return A
     if code == 4:
-        return _hertz_overlap(R, m, E, v0) / v0
+        return max_overlap(R, m, E, v0) / v0
     if code == 5:
         return R
     if code == 6:
-        return math.sqrt(R * _hertz_overlap(R, m, E, v0))
+        return math.sqrt(R * max_overlap(R, m, E, v0))
     if code == 7:
         return R / A
     return math.nan

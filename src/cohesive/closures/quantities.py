@@ -38,7 +38,8 @@ from __future__ import annotations
 import numpy as np
 
 from .. import groups
-from ..designs import hertz_overlap, viscoelastic_kappa
+from ..hertz import max_overlap
+from ..scaling import adhesion_parameter, damping_parameter, viscoelastic_kappa
 
 INPUTS = ("Pi1", "Pi2", "Pi3", "X", "Y", "g", "beta", "kappa", "Pi1Pi3")
 INPUT_CODES = {n: i for i, n in enumerate(INPUTS)}
@@ -72,9 +73,9 @@ def input_values(name: str, R, m, E, gamma, A, v0) -> np.ndarray:
         if name in ("X", "Y"):
             return groups.restitution_groups(R, m, E, A, v0)["XY".index(name)]
         if name == "g":
-            return np.sqrt(4.0 * np.pi * gamma / E) * R**0.25 * hertz_overlap(R, m, E, v0) ** -0.75
+            return adhesion_parameter(R, m, E, gamma, v0)
         if name == "beta":
-            return A * v0 / hertz_overlap(R, m, E, v0)
+            return damping_parameter(R, m, E, A, v0)
         if name == "kappa":
             return viscoelastic_kappa(R, m, E, A, v0)
         if name == "Pi1Pi3":
@@ -94,11 +95,11 @@ def scale_values(scale: str, R, m, E, gamma, A, v0) -> np.ndarray:
     if scale == "A":
         return A * np.ones_like(R)
     if scale == "hertz_time":
-        return hertz_overlap(R, m, E, v0) / v0
+        return max_overlap(R, m, E, v0) / v0
     if scale == "R":
         return R * np.ones_like(A)
     if scale == "hertz_radius":
-        return np.sqrt(R * hertz_overlap(R, m, E, v0))
+        return np.sqrt(R * max_overlap(R, m, E, v0))
     if scale == "R_over_A":
         return R / A
     raise ValueError(f"scale {scale!r} is unknown; allowed: {SCALES}")

@@ -40,7 +40,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .. import hertz, jkr
+from .. import hertz, jkr, scaling
 from ._tableau import B as _B
 from ._tableau import E3 as _E3
 from ._tableau import E5 as _E5
@@ -691,10 +691,10 @@ def collide_kernel(R, m, E, gamma, A, v0, method, law, brk, rtol, steps_per_hert
         t_col [s], a_max [m], delta_max [m], stuck (0/1), status,
         n_steps, n_eval, J_el [kg m/s], J_dis [kg m/s]).
     """
-    d_H = (15.0 * m * v0 * v0 / (16.0 * E * math.sqrt(R))) ** 0.4
+    d_H = hertz.max_overlap(R, m, E, v0)
     a_H = math.sqrt(R * d_H)
-    g = math.sqrt(4.0 * math.pi * gamma / E) * R**0.25 * d_H**-0.75
-    beta = A * v0 / d_H
+    g = scaling.adhesion_parameter(R, m, E, gamma, v0)
+    beta = scaling.damping_parameter(R, m, E, A, v0)
     J, Jc, e, t, xm, dm, Jel, Jdis, st, ns, ne = collide_scaled(
         g, beta, method, law, brk, rtol, steps_per_hertz_time, max_steps
     )

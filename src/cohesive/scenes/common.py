@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
-from ..properties import effective_modulus
+from ..properties import effective_modulus, sphere_mass
 from ..validation import InputError, check_poisson, check_positive, check_nonnegative
 from ..providers import PRINTED, load_closure, make_provider
 from .outcome import FIXED, collision_outcome
@@ -57,7 +57,7 @@ class Material:
     @property
     def mass(self):
         """Mass of a primary particle [kg]."""
-        return 4.0 / 3.0 * math.pi * self.density * self.radius**3
+        return sphere_mass(self.radius, self.density)
 
 
 def closure_files(spec):

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..properties import sphere_mass
 from ..validation import InputError, check_nonnegative, check_positive
 from . import engine
 from .fluid import spin_up
@@ -301,7 +302,7 @@ class ParticleSystem:
             raise InputError("radius must be > 0 [m]")
         check_positive("density", self.density)
         self.omega = np.zeros((n, 3)) if self.omega is None else np.array(self.omega, dtype=float).reshape(n, 3)
-        self.mass = 4.0 / 3.0 * np.pi * self.density * self.radius**3
+        self.mass = sphere_mass(self.radius, self.density)
         self.alive = np.ones(n, dtype=bool)
         self.cnt = np.zeros(n, dtype=np.int64)
         lo, hi, per, walls = self.domain.arrays()
