@@ -26,7 +26,7 @@ if not workflow.config_settings.configfiles:
 
 validate(config, str(ROOT / "workflow" / "schemas" / "config.schema.yaml"))
 
-from cohesive import pipeline as _pipeline  # noqa: E402
+from cohesive.study import pipeline as _pipeline  # noqa: E402
 
 _pipeline.check_config(config)
 

@@ -15,7 +15,7 @@ import sys
 
 import numba
 
-from cohesive.performance import MethodSetting, measure, paper_section6_grid, random_pi_sample, run_setting
+from cohesive.study.performance import MethodSetting, measure, paper_section6_grid, random_pi_sample, run_setting
 
 
 def main(argv=None):

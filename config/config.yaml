@@ -23,7 +23,7 @@ studies:
       Box spanned by the Section 6 grid (rho = 1000, E = 7 GPa, nu = 0.25, R* in {0.01, 0.02} m,
       v0 in {0.002, 0.05} m/s, A in {1e-4, 1e-5} s, gamma in [0.05, 1] J/m^2): exactly
       Pi1 2.0e+3..1.0e+6, Pi2 1.676e+6..2.681e+10, Pi3 74.67..3.733e+5, X 0.05570..22.28, Y 1.0e-6..5.0e-4
-      (cohesive.designs.section6_ranges(0.05)), rounded outward.
+      (cohesive.study.designs.section6_ranges(0.05)), rounded outward.
     sampler: sobol
     seed: 12
     impulse:

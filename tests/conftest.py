@@ -3,7 +3,7 @@ import os
 
 import pytest
 
-from cohesive.properties import identical_pair
+from cohesive.physics.properties import identical_pair
 
 
 @pytest.fixture(scope="session")

@@ -9,7 +9,7 @@ import pytest
 
 from cohesive.cli import main
 from cohesive.integrator import collide
-from cohesive.properties import identical_pair
+from cohesive.physics.properties import identical_pair
 
 KEYS = {"J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max", "stuck", "status"}
 

@@ -6,11 +6,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cohesive import scaling
+from cohesive.physics import scaling
 from cohesive.closures import Closure, ClosureRangeError, ClosureRangeWarning, ClosureSpec
 from cohesive.closures import kernel, quantities
 from cohesive.closures.fit import fit
-from cohesive.designs import Study
+from cohesive.study.designs import Study
 
 C1_EXACT = math.sqrt(math.pi) * math.gamma(0.6) / (2**0.2 * 5**0.4 * math.gamma(2.1))
 DIMS = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")

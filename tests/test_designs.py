@@ -4,8 +4,8 @@ import pytest
 import yaml
 from pathlib import Path
 
-from cohesive import groups
-from cohesive.designs import Box, DesignError, Study, sample, section6_grid, section6_ranges
+from cohesive.physics import groups
+from cohesive.study.designs import Box, DesignError, Study, sample, section6_grid, section6_ranges
 
 ROOT = Path(__file__).resolve().parents[1]
 RANGES = {"Pi1": [1.67e5, 1.167e6], "Pi2": [5.4e12, 2.76e13], "Pi3": [162, 1620]}

@@ -16,14 +16,14 @@ from numba import njit
 
 from cohesive.hardsphere import AGGLOMERATED, collide_pair, collide_pair_kernel, collide_wall
 from cohesive.integrator import collide
-from cohesive.properties import identical_pair
+from cohesive.physics.properties import identical_pair
 from cohesive.providers import (
     DirectIntegrator,
     NoCohesion,
     make_provider,
     provider_outcome,
 )
-from cohesive.validation import InputError
+from cohesive.physics.validation import InputError
 
 # the paper's Section 8 particles: r = 5 mm, rho = 1000, E = 7 GPa, nu = 0.25, A = 1e-6 s
 R_P, RHO, A = 5e-3, 1000.0, 1e-6

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cohesive.hardsphere import collide_pair, collide_wall, merge
-from cohesive.validation import InputError
+from cohesive.physics.validation import InputError
 from hardsphere_reference import sphere_mass
 
 R = 5e-3

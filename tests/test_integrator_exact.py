@@ -13,7 +13,7 @@ from scipy.integrate import quad
 from scipy.special import beta as beta_fn
 from scipy.special import gamma as gamma_fn
 
-from cohesive import hertz, jkr, scaling
+from cohesive.physics import hertz, jkr, scaling
 from cohesive.integrator import collide
 from cohesive.integrator.kernels import collide_scaled
 

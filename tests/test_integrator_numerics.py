@@ -4,11 +4,11 @@ import math
 import numpy as np
 import pytest
 
-from cohesive import groups
+from cohesive.physics import groups
 from cohesive.integrator import collide, collide_batch
 from cohesive.integrator.kernels import SCALED_HERTZ_TIME, collide_scaled
 from cohesive.integrator.reference import collide_reference
-from cohesive.validation import InputError
+from cohesive.physics.validation import InputError
 
 
 def dimensionless(r, R, m, E, gamma, A, v0):

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from cohesive import jkr, scaling
+from cohesive.physics import jkr, scaling
 
 R, E, GAMMA = 0.0025, 3.733e9, 0.37
 

@@ -43,7 +43,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent / "peer"))
 import jkr_exact  # noqa: E402
 import lammps_runner  # noqa: E402
 
-from cohesive import hertz, integrator, jkr  # noqa: E402
+from cohesive.physics import hertz, jkr  # noqa: E402
+
+from cohesive import integrator  # noqa: E402
 
 LMP = lammps_runner.find_lammps()
 

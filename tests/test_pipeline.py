@@ -5,7 +5,7 @@ import time
 import pandas as pd
 import pytest
 
-from cohesive import pipeline
+from cohesive.study import pipeline
 
 
 def test_atomic_write_failure_leaves_old_file(tmp_path):
@@ -45,7 +45,7 @@ def test_real_simulation_sources_are_found():
 
     src = Path(cohesive.__file__).parent
     files = {p.relative_to(src).as_posix() for pat in pipeline.SIMULATION_SOURCES for p in src.glob(pat)}
-    assert {"jkr.py", "scaling.py", "designs.py", "simulation.py"} <= files
+    assert {"physics/jkr.py", "physics/scaling.py", "study/designs.py", "study/simulation.py"} <= files
     assert any(f.startswith("integrator") for f in files)
 
 

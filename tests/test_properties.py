@@ -2,8 +2,8 @@ import math
 
 import pytest
 
-from cohesive.properties import Particle, Wall, effective_modulus, identical_pair, pair_properties
-from cohesive.validation import InputError
+from cohesive.physics.properties import Particle, Wall, effective_modulus, identical_pair, pair_properties
+from cohesive.physics.validation import InputError
 
 
 def test_identical_spheres_closed_forms():

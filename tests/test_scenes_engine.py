@@ -8,7 +8,7 @@ from cohesive.scenes.common import Material, Outcome
 from cohesive.scenes.engine import contact_time
 from cohesive.scenes.placement import random_spheres
 from cohesive.scenes.system import CollisionModel, Domain, ParticleSystem
-from cohesive.validation import InputError
+from cohesive.physics.validation import InputError
 
 R = 0.01
 RHO = 1000.0

@@ -1,13 +1,15 @@
 """cohesive: the cohesive impulse for the extended hard-sphere collision model.
 
-Modules
--------
-validation   physical-input checks with messages that name the parameter
-properties   particle / wall inputs -> pair properties R*, m*, E*
-hertz        Hertz scales (overlap, contact radius, force, contact time)
-jkr          JKR relations (contact radius, forces, dissipation, break points)
-groups       the Buckingham-Pi groups of the paper (one place)
+Packages, lowest layer first (a layer imports only from layers below it)
+-------------------------------------------------------------------------
+physics      properties, Hertz scales, JKR relations, scaling, Pi groups, input checks
 integrator   the soft-sphere collision integrator (numba)
+closures     fitted algebraic models of collision outputs
+hardsphere   the extended hard-sphere collision operators
+providers    cohesion providers feeding the hard-sphere operators
+scenes       two particles, two clouds, a particle-laden channel
+study        designs, simulation runs, tables, figures, trade-off studies
+cli          ``cohesive`` command line
 """
 
 import hashlib

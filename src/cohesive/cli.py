@@ -15,7 +15,7 @@ import tempfile
 
 import numpy as np
 
-from .validation import InputError
+from cohesive.physics.validation import InputError
 
 _OUT_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max", "stuck", "status")
 _UNITS = {"J_c": "kg m/s", "J_c_comp": "kg m/s", "J_c_rec": "kg m/s", "e": "-", "e_m": "-", "t_col": "s",
@@ -57,7 +57,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _pair_from_args(a):
-    from .properties import Particle, Wall, pair_properties
+    from cohesive.physics.properties import Particle, Wall, pair_properties
 
     eff = (a.R_eff, a.m_eff, a.E_eff)
     part = (a.r1, a.rho, a.E, a.nu)
@@ -90,7 +90,7 @@ def _json_value(v):
 
 
 def _single(a) -> int:
-    from .integrator import collide
+    from cohesive.integrator import collide
 
     R, m, E = _pair_from_args(a)
     missing = [n for n, v in (("--gamma", a.gamma), ("--A", a.A), ("--v0", a.v0)) if v is None]
@@ -168,7 +168,7 @@ def _atomic_write_csv(df, path):
 
 
 def _batch(a) -> int:
-    from .integrator import collide_batch
+    from cohesive.integrator import collide_batch
 
     if not a.out:
         raise InputError("--from needs --out OUT.csv")

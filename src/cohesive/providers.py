@@ -51,12 +51,12 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-from . import jkr
-from .closures.kernel import evaluate as _closure_evaluate
-from .integrator import collide_kernel
-from .integrator.api import DEFAULT_MAX_STEPS, DEFAULT_RTOL, DEFAULT_STEPS_PER_HERTZ_TIME
-from .integrator.kernels import METHODS, STATUS_MESSAGES, STATUS_STUCK
-from .validation import InputError, check_array, check_interval, check_positive
+from cohesive.physics import jkr
+from cohesive.closures.kernel import evaluate as _closure_evaluate
+from cohesive.integrator import collide_kernel
+from cohesive.integrator.api import DEFAULT_MAX_STEPS, DEFAULT_RTOL, DEFAULT_STEPS_PER_HERTZ_TIME
+from cohesive.integrator.kernels import METHODS, STATUS_MESSAGES, STATUS_STUCK
+from cohesive.physics.validation import InputError, check_array, check_interval, check_positive
 
 #: provider kind codes of :func:`provider_outcome`
 KIND_NONE = 0
@@ -265,7 +265,7 @@ class _IntegratorSettings:
 
         Raises
         ------
-        cohesive.validation.InputError
+        cohesive.physics.validation.InputError
             On invalid input (naming the array and the first bad index).
         RuntimeError
             If the integrator failed for some collision (status < 0).
@@ -346,16 +346,16 @@ class DirectIntegrator(_IntegratorSettings):
 def load_closure(ref, targets=None):
     """A :class:`cohesive.closures.Closure` from a JSON path or ``printed:<name>``.
 
-    ``printed:`` names are the paper's own fits (:func:`cohesive.tables.paper_closures`:
+    ``printed:`` names are the paper's own fits (:func:`cohesive.study.tables.paper_closures`:
     eq34_reading_A, eq34_reading_B, eq37_printed).  ``targets`` restricts the
     closure's target.
     """
-    from .closures.model import Closure
+    from cohesive.closures.model import Closure
 
     if isinstance(ref, Closure):
         c = ref
     elif str(ref).startswith(PRINTED):
-        from .tables import paper_closures
+        from cohesive.study.tables import paper_closures
 
         name = str(ref)[len(PRINTED):]
         found = {c.name: c for c in paper_closures()}
@@ -453,7 +453,7 @@ def make_provider(config: dict):
 
     Raises
     ------
-    cohesive.validation.InputError
+    cohesive.physics.validation.InputError
         On an unknown kind or key, or a closure of the wrong target.
     """
     cfg = dict(config)

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from cohesive import jkr
+from cohesive.physics import jkr
 
 
 def potential(a, R_eff, E_eff, gamma):
@@ -106,7 +106,7 @@ def exact_collision(R_eff, m_eff, E_eff, gamma, v0):
     ExactCollision
     """
     if not gamma > 0.0:
-        raise ValueError("exact_collision needs gamma > 0 (gamma = 0 is the Hertz limit in cohesive.hertz)")
+        raise ValueError("exact_collision needs gamma > 0 (gamma = 0 is the Hertz limit in cohesive.physics.hertz)")
     R, m, E = R_eff, m_eff, E_eff
     a1 = jkr.contact_onset_radius(R, E, gamma)
     ac = jkr.pull_off_radius(R, E, gamma)

@@ -42,8 +42,8 @@ from pathlib import Path
 
 import numpy as np
 
-from cohesive import hertz, jkr
-from cohesive.properties import identical_pair
+from cohesive.physics import hertz, jkr
+from cohesive.physics.properties import identical_pair
 
 #: the input template
 TEMPLATE = Path(__file__).resolve().parent / "lammps" / "two_sphere.in"
@@ -92,7 +92,7 @@ class LammpsCollision:
         Maximum overlap [m] (parabola through the three largest samples).
     J_c : float
         Cohesive impulse int F_adh dt [kg m/s], reconstructed from the
-        overlap history with the JKR relations of :mod:`cohesive.jkr`, as
+        overlap history with the JKR relations of :mod:`cohesive.physics.jkr`, as
         dt * sum of F_adh over the steps in contact (velocity Verlet
         delivers exactly dt * sum F_n as impulse).  0 at gamma = 0.
     impulse : float
@@ -100,7 +100,7 @@ class LammpsCollision:
         equals m* v0 (1 + e) up to round-off (a consistency check).
     max_force_mismatch : float
         max |F_LAMMPS - F_el(delta) - F_dis| / (3 pi gamma R* + max|F|)
-        over the steps in contact, F_el from :mod:`cohesive.jkr` and
+        over the steps in contact, F_el from :mod:`cohesive.physics.jkr` and
         F_dis = 2 A E* a d(delta)/dt with LAMMPS's half-step velocity:
         checks the parameter mapping [-].
     separated : bool
@@ -176,7 +176,7 @@ def run_collision(r, rho, E, nu, gamma, A, v0, *, steps_per_hertz_time=2000, pha
         Relative approach speed [m/s], > 0.
     steps_per_hertz_time : float
         dt = t_H / steps_per_hertz_time, t_H the Hertz contact time
-        (:func:`cohesive.hertz.contact_time`).
+        (:func:`cohesive.physics.hertz.contact_time`).
     phase : float
         Where contact starts within a step, in [0, 1): the initial gap is
         (n + phase) v0 dt.  The event errors depend on it (first order in

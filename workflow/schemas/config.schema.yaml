@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   Config of the cohesive pipeline (designs -> soft-sphere runs -> closures ->
   figures).  Orders of numbers (low < high) are checked in code
-  (cohesive.pipeline.check_config) because JSON schema cannot compare two values.
+  (cohesive.study.pipeline.check_config) because JSON schema cannot compare two values.
 type: object
 additionalProperties: false
 required: [simulation, studies, closures]

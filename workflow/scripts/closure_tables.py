@@ -1,5 +1,5 @@
 """closures.csv (parameters) and closure_metrics.csv (fit quality, fitted ranges)."""
-from cohesive import pipeline, tables
+from cohesive.study import pipeline, tables
 from cohesive.closures import Closure
 
 pipeline.setup_logging(snakemake.log[0])

@@ -1,7 +1,7 @@
 """Combine a study's chunks into points.parquet and points.csv."""
 import logging
 
-from cohesive import pipeline
+from cohesive.study import pipeline
 
 pipeline.setup_logging(snakemake.log[0])
 df = pipeline.combine(snakemake.input)

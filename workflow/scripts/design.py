@@ -1,8 +1,8 @@
 """Design points of one study."""
 import logging
 
-from cohesive import pipeline
-from cohesive.designs import Study
+from cohesive.study import pipeline
+from cohesive.study.designs import Study
 
 pipeline.setup_logging(snakemake.log[0])
 st = Study.from_config(snakemake.wildcards.study, snakemake.params.study)

@@ -1,7 +1,7 @@
 """Fit one closure to one study."""
 import pandas as pd
 
-from cohesive import pipeline
+from cohesive.study import pipeline
 from cohesive.closures import ClosureSpec
 from cohesive.closures.fit import fit
 

@@ -3,7 +3,7 @@ import logging
 
 import pandas as pd
 
-from cohesive import pipeline, tables
+from cohesive.study import pipeline, tables
 from cohesive.closures import Closure
 
 pipeline.setup_logging(snakemake.log[0])

@@ -1,7 +1,7 @@
 """Parity plots of every closure of one study."""
 import pandas as pd
 
-from cohesive import figures, pipeline
+from cohesive.study import figures, pipeline
 from cohesive.closures import Closure
 
 pipeline.setup_logging(snakemake.log[0])

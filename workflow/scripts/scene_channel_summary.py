@@ -1,7 +1,7 @@
 """Channel scene: efficiency table (95 % CIs over seeds), Fig. 14."""
 import numpy as np
 
-from cohesive import pipeline
+from cohesive.study import pipeline
 from cohesive.scenes import figures, workflow
 
 pipeline.setup_logging(snakemake.log[0])

@@ -1,5 +1,5 @@
 """Clouds scene: every seed of one (provider, gamma)."""
-from cohesive import pipeline
+from cohesive.study import pipeline
 from cohesive.scenes import workflow
 
 pipeline.setup_logging(snakemake.log[0])

@@ -1,5 +1,5 @@
 """Clouds scene: efficiency table (95 % CIs over seeds), Figs. 11-13."""
-from cohesive import pipeline
+from cohesive.study import pipeline
 from cohesive.scenes import figures, workflow
 
 pipeline.setup_logging(snakemake.log[0])

@@ -1,5 +1,5 @@
 """Pair scene: table, agglomeration thresholds, Figs. 8-9."""
-from cohesive import pipeline
+from cohesive.study import pipeline
 from cohesive.scenes import figures, workflow
 
 pipeline.setup_logging(snakemake.log[0])

@@ -1,7 +1,7 @@
 """The paper's Figs. 3-5, PNG and CSV each."""
 import pandas as pd
 
-from cohesive import figures, pipeline
+from cohesive.study import figures, pipeline
 
 pipeline.setup_logging(snakemake.log[0])
 grid = pd.read_parquet(snakemake.input[0])

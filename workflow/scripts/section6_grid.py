@@ -1,7 +1,7 @@
 """Simulate the paper's Section 6 grid for Figs. 3-5."""
 import numpy as np
 
-from cohesive import designs, pipeline, simulation
+from cohesive.study import designs, pipeline, simulation
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(snakemake.threads)

@@ -4,7 +4,7 @@ import sys
 
 import pandas as pd
 
-from cohesive import pipeline, simulation
+from cohesive.study import pipeline, simulation
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(snakemake.threads)

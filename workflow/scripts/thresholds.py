@@ -1,7 +1,7 @@
 """Sticking thresholds v_stick for the first impulse points of a study."""
 import pandas as pd
 
-from cohesive import pipeline, simulation
+from cohesive.study import pipeline, simulation
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(snakemake.threads)

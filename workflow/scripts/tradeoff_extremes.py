@@ -1,7 +1,7 @@
 """Extremes stress study: Pi over many decades beyond the paper's ranges."""
 import logging
 
-from cohesive import pipeline, tradeoffs
+from cohesive.study import pipeline, tradeoffs
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(snakemake.threads)

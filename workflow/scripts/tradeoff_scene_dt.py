@@ -1,7 +1,7 @@
 """Scene time step: collision counts and efficiency against dt."""
 import logging
 
-from cohesive import pipeline, tradeoffs
+from cohesive.study import pipeline, tradeoffs
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(snakemake.threads)

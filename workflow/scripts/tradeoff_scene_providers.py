@@ -3,7 +3,7 @@ import logging
 
 import pandas as pd
 
-from cohesive import pipeline, tradeoffs
+from cohesive.study import pipeline, tradeoffs
 
 pipeline.setup_logging(snakemake.log[0])
 i = snakemake.input

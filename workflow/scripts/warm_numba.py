@@ -3,7 +3,7 @@ import json
 import logging
 import time
 
-from cohesive import pipeline, simulation
+from cohesive.study import pipeline, simulation
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(snakemake.threads)

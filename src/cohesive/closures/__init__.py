@@ -6,7 +6,7 @@ functions :func:`cohesive.closures.kernel.evaluate` and
 :func:`cohesive.closures.kernel.in_range`.  Fitting lives in
 :mod:`cohesive.closures.fit`; declarations in :mod:`cohesive.closures.spec`.
 """
-from .model import Closure, ClosureRangeError, ClosureRangeWarning
-from .spec import ClosureConfigError, ClosureSpec
+from cohesive.closures.model import Closure, ClosureRangeError, ClosureRangeWarning
+from cohesive.closures.spec import ClosureConfigError, ClosureSpec
 
 __all__ = ["Closure", "ClosureRangeError", "ClosureRangeWarning", "ClosureSpec", "ClosureConfigError"]

@@ -23,9 +23,9 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
-from . import forms, quantities
-from .model import Closure
-from .spec import ClosureSpec
+from cohesive.closures import forms, quantities
+from cohesive.closures.model import Closure
+from cohesive.closures.spec import ClosureSpec
 
 log = logging.getLogger(__name__)
 DIM = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")

@@ -2,7 +2,7 @@
 
 Scene kernels call :func:`evaluate` and :func:`in_range` inside ``@njit`` code.
 The inputs are recomputed here from (R*, m*, E*, gamma, A, v0) because numba
-cannot call the numpy functions of :mod:`cohesive.groups`;
+cannot call the numpy functions of :mod:`cohesive.physics.groups`;
 ``tests/test_closures.py`` checks that both give the same values.
 
 Layout (version 1)
@@ -21,9 +21,9 @@ import math
 import numpy as np
 from numba import njit
 
-from ..hertz import max_overlap
-from ..scaling import adhesion_parameter, damping_parameter, viscoelastic_kappa
-from .model import LAYOUT_VERSION  # noqa: F401  (re-exported: the layout this kernel reads)
+from cohesive.physics.hertz import max_overlap
+from cohesive.physics.scaling import adhesion_parameter, damping_parameter, viscoelastic_kappa
+from cohesive.closures.model import LAYOUT_VERSION  # noqa: F401  (re-exported: the layout this kernel reads)
 
 
 @njit(cache=True)

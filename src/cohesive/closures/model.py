@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import forms, quantities
+from cohesive.closures import forms, quantities
 
 SCHEMA_ID = "cohesive.closure/1"
 #: version of the flat-array layout read by :mod:`cohesive.closures.kernel`

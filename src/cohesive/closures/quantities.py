@@ -37,9 +37,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import groups
-from ..hertz import max_overlap
-from ..scaling import adhesion_parameter, damping_parameter, viscoelastic_kappa
+from cohesive.physics import groups
+from cohesive.physics.hertz import max_overlap
+from cohesive.physics.scaling import adhesion_parameter, damping_parameter, viscoelastic_kappa
 
 INPUTS = ("Pi1", "Pi2", "Pi3", "X", "Y", "g", "beta", "kappa", "Pi1Pi3")
 INPUT_CODES = {n: i for i, n in enumerate(INPUTS)}

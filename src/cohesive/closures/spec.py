@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from . import forms, quantities
+from cohesive.closures import forms, quantities
 
 FIT_SPACES = ("log", "relative")
 POINT_SETS = ("impulse", "restitution", "all")

@@ -10,10 +10,10 @@ contact      Coulomb tangential impulse, friction-load and regime codes
 
 The derivation is in docs/hardsphere.md.
 """
-from .agglomerate import agglomerate, agglomerate_kernel, merge, merge_kernel
-from .contact import AGGLOMERATED, FRICTION_LOADS, REBOUND_SLIDE, REBOUND_STICK, friction_load_code
-from .pair import collide_pair, collide_pair_kernel
-from .wall import collide_wall, collide_wall_kernel
+from cohesive.hardsphere.agglomerate import agglomerate, agglomerate_kernel, merge, merge_kernel
+from cohesive.hardsphere.contact import AGGLOMERATED, FRICTION_LOADS, REBOUND_SLIDE, REBOUND_STICK, friction_load_code
+from cohesive.hardsphere.pair import collide_pair, collide_pair_kernel
+from cohesive.hardsphere.wall import collide_wall, collide_wall_kernel
 
 __all__ = [
     "AGGLOMERATED",

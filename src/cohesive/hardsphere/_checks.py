@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from ..validation import InputError, check_interval, check_nonnegative
+from cohesive.physics.validation import InputError, check_interval, check_nonnegative
 
 
 def vector3(name: str, value) -> np.ndarray:

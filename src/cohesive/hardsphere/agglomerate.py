@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .vectors import cross, dot, norm
+from cohesive.hardsphere.vectors import cross, dot, norm
 
 _TWO_FIFTHS = 0.4
 
@@ -138,8 +138,8 @@ def merge_kernel(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2):
 # Python wrappers
 # --------------------------------------------------------------------------
 def _checked_pair(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2):
-    from ._checks import check_distinct, vector3
-    from ..validation import check_positive
+    from cohesive.hardsphere._checks import check_distinct, vector3
+    from cohesive.physics.validation import check_positive
 
     args = (
         vector3("x1", x1), vector3("v1", v1), vector3("w1", w1), check_positive("r1", r1), check_positive("m1", m1),
@@ -168,7 +168,7 @@ def agglomerate(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2):
 
     Raises
     ------
-    cohesive.validation.InputError
+    cohesive.physics.validation.InputError
         On a non-finite vector, non-positive radius or mass, or x1 == x2.
     """
     xc, vc, w, _, _ = agglomerate_kernel(*_checked_pair(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2))

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .vectors import norm
+from cohesive.hardsphere.vectors import norm
 
 #: friction-load codes passed into kernels.  "net": N is the net normal
 #: impulse the contact transmits (default); "paper": N as printed in the

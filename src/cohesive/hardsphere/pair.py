@@ -21,11 +21,11 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..validation import InputError, check_positive
-from . import _checks
-from .agglomerate import agglomerate_kernel
-from .contact import AGGLOMERATED, REBOUND_SLIDE, REBOUND_STICK, friction_load_code, tangential_impulse
-from .vectors import cross, dot, norm
+from cohesive.physics.validation import InputError, check_positive
+from cohesive.hardsphere import _checks
+from cohesive.hardsphere.agglomerate import agglomerate_kernel
+from cohesive.hardsphere.contact import AGGLOMERATED, REBOUND_SLIDE, REBOUND_STICK, friction_load_code, tangential_impulse
+from cohesive.hardsphere.vectors import cross, dot, norm
 
 _FIVE_HALVES = 2.5
 
@@ -97,7 +97,7 @@ def check_pair_input(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2, e_m, f, J_c):
 
     Raises
     ------
-    cohesive.validation.InputError
+    cohesive.physics.validation.InputError
         Naming the parameter and its allowed range.
     """
     x1, v1, w1 = _checks.vector3("x1", x1), _checks.vector3("v1", v1), _checks.vector3("w1", w1)
@@ -159,7 +159,7 @@ def collide_pair(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2, e_m, f, J_c, *, frictio
 
     Raises
     ------
-    cohesive.validation.InputError
+    cohesive.physics.validation.InputError
         On a pair that is not approaching, non-finite vectors, non-positive
         r or m, e_m outside [0, 1], f < 0, NaN J_c, or a superelastic J_c.
     """

@@ -26,10 +26,10 @@ import math
 import numpy as np
 from numba import njit
 
-from ..validation import InputError, check_positive
-from . import _checks
-from .contact import AGGLOMERATED, REBOUND_SLIDE, REBOUND_STICK, friction_load_code, tangential_impulse
-from .vectors import cross, dot
+from cohesive.physics.validation import InputError, check_positive
+from cohesive.hardsphere import _checks
+from cohesive.hardsphere.contact import AGGLOMERATED, REBOUND_SLIDE, REBOUND_STICK, friction_load_code, tangential_impulse
+from cohesive.hardsphere.vectors import cross, dot
 
 _FIVE_HALVES = 2.5
 
@@ -94,7 +94,7 @@ def check_wall_input(v, w, r, m, n_wall, e_m, f, J_c_comp, J_c_rec):
 
     Raises
     ------
-    cohesive.validation.InputError
+    cohesive.physics.validation.InputError
         Naming the parameter and its allowed range.
     """
     v, w = _checks.vector3("v", v), _checks.vector3("w", w)
@@ -156,7 +156,7 @@ def collide_wall(v, w, r, m, n_wall, e_m, f, J_c_comp=0.0, J_c_rec=0.0, *, frict
 
     Raises
     ------
-    cohesive.validation.InputError
+    cohesive.physics.validation.InputError
         On a particle that is not approaching, non-finite vectors, a zero
         normal, non-positive r or m, e_m outside [0, 1], f < 0, NaN or
         infinite J_c_comp, or a superelastic combination of impulses.

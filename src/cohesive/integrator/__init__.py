@@ -3,7 +3,7 @@
 See :mod:`cohesive.integrator.kernels` for the formulation and
 :mod:`cohesive.integrator.api` for the Python entry points.
 """
-from .api import (
+from cohesive.integrator.api import (
     DEFAULT_RTOL,
     DEFAULT_STEPS_PER_HERTZ_TIME,
     EXTRA_KEYS,
@@ -14,7 +14,7 @@ from .api import (
     collide_batch,
     status_message,
 )
-from .kernels import METHODS, STATUS_MESSAGES, collide_kernel, collide_scaled
+from cohesive.integrator.kernels import METHODS, STATUS_MESSAGES, collide_kernel, collide_scaled
 
 __all__ = [
     "CollisionResult",

@@ -13,10 +13,10 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .. import jkr
-from ..validation import InputError, check_array, check_nonnegative, check_positive
-from . import kernels
-from .kernels import METHODS, STATUS_MESSAGES, STATUS_STUCK, collide_kernel
+from cohesive.physics import jkr
+from cohesive.physics.validation import InputError, check_array, check_nonnegative, check_positive
+from cohesive.integrator import kernels
+from cohesive.integrator.kernels import METHODS, STATUS_MESSAGES, STATUS_STUCK, collide_kernel
 
 #: default relative tolerance of the default method (see benchmarks/: gives
 #: <= 1e-8 relative error in J_c and e)

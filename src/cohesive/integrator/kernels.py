@@ -1,7 +1,7 @@
 """Numba kernels of the soft-sphere collision integrator.
 
 The collision is integrated in the Hertz-scaled variables of
-:mod:`cohesive.scaling`: overlap in delta_H, velocity in v0, time in
+:mod:`cohesive.physics.scaling`: overlap in delta_H, velocity in v0, time in
 delta_H/v0, force in F_H, impulse in m* v0, and x = sqrt(a/a_H).  Two
 parameters remain: the adhesion g and the damping beta.
 
@@ -9,7 +9,7 @@ Formulations
 ------------
 ``default``: a change of independent variable, dt = (d delta/dx) ds, so that
 dx/ds = w (= d delta/dt / v0).  With the polynomial JKR relations of
-:mod:`cohesive.jkr` the equations of motion become
+:mod:`cohesive.physics.jkr` the equations of motion become
 
     dx/ds = w
     dw/ds = -(5/4) [F_el(x) S(x) + beta F_el'(x) w],  S(x) = d delta/dx = 4x^3 - g
@@ -40,16 +40,16 @@ import math
 import numpy as np
 from numba import njit
 
-from .. import hertz, jkr, scaling
-from ._tableau import B as _B
-from ._tableau import E3 as _E3
-from ._tableau import E5 as _E5
-from ._tableau import A_COL as _A_COL
-from ._tableau import A_PTR as _A_PTR
-from ._tableau import A_VAL as _A_VAL
-from ._tableau import B_COL as _B_COL
-from ._tableau import E_COL as _E_COL
-from ._tableau import N_STAGES
+from cohesive.physics import hertz, jkr, scaling
+from cohesive.integrator._tableau import B as _B
+from cohesive.integrator._tableau import E3 as _E3
+from cohesive.integrator._tableau import E5 as _E5
+from cohesive.integrator._tableau import A_COL as _A_COL
+from cohesive.integrator._tableau import A_PTR as _A_PTR
+from cohesive.integrator._tableau import A_VAL as _A_VAL
+from cohesive.integrator._tableau import B_COL as _B_COL
+from cohesive.integrator._tableau import E_COL as _E_COL
+from cohesive.integrator._tableau import N_STAGES
 
 METHOD_DEFAULT = 0
 METHOD_RK4 = 1
@@ -458,11 +458,11 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
     Parameters
     ----------
     g, beta : float
-        Adhesion and damping parameters (:mod:`cohesive.scaling`) [-].
+        Adhesion and damping parameters (:mod:`cohesive.physics.scaling`) [-].
     method : int
         METHOD_DEFAULT, METHOD_RK4 or METHOD_PAPER.
     law, brk : int
-        Dissipation law and break-point codes (:mod:`cohesive.jkr`).
+        Dissipation law and break-point codes (:mod:`cohesive.physics.jkr`).
     rtol : float
         Relative tolerance of the default method [-].
     steps_per_hertz_time : float

@@ -1,9 +1,9 @@
 """An independent reference: scipy's ``solve_ivp`` on the equations in time.
 
 Integrates m* delta'' = -F_el(a) - F_dis in *dimensional* time with the
-contact radius from :func:`cohesive.jkr.contact_radius` (Newton on the
+contact radius from :func:`cohesive.physics.jkr.contact_radius` (Newton on the
 dimensional quartic) and the dissipation from
-:func:`cohesive.jkr.dissipative_force`, i.e. through code paths that the
+:func:`cohesive.physics.jkr.dissipative_force`, i.e. through code paths that the
 default method does not use.  Slow (pure Python right-hand side): for tests
 and benchmarks only.
 """
@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 from scipy.integrate import solve_ivp
 
-from .. import hertz, jkr
-from ..validation import InputError
+from cohesive.physics import hertz, jkr
+from cohesive.physics.validation import InputError
 
 
 @dataclass(frozen=True)

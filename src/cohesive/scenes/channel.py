@@ -14,10 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import InputError
-from .common import Material, Outcome
-from .placement import random_spheres
-from .system import ChannelFluid, Domain, ParticleSystem
+from cohesive.physics.validation import InputError
+from cohesive.scenes.common import Material, Outcome
+from cohesive.scenes.placement import random_spheres
+from cohesive.scenes.system import ChannelFluid, Domain, ParticleSystem
 
 
 @dataclass(frozen=True)
@@ -122,7 +122,7 @@ class ChannelScene:
 
 def spun_up_flow(scene: ChannelScene):
     """Nodal velocity [m/s] after the particle-free spin-up, and the last G [m/s^2]."""
-    from .fluid import spin_up
+    from cohesive.scenes.fluid import spin_up
 
     f = scene.fluid
     u = np.zeros(f.n_cells + 1)

@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import InputError
-from .common import Material, Outcome
-from .placement import random_spheres
-from .system import Domain, ParticleSystem
+from cohesive.physics.validation import InputError
+from cohesive.scenes.common import Material, Outcome
+from cohesive.scenes.placement import random_spheres
+from cohesive.scenes.system import Domain, ParticleSystem
 
 
 @dataclass(frozen=True)

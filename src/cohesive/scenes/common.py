@@ -7,11 +7,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
-from ..properties import effective_modulus, sphere_mass
-from ..validation import InputError, check_poisson, check_positive, check_nonnegative
-from ..providers import PRINTED, load_closure, make_provider
-from .outcome import FIXED, collision_outcome
-from .system import CollisionModel
+from cohesive.physics.properties import effective_modulus, sphere_mass
+from cohesive.physics.validation import InputError, check_poisson, check_positive, check_nonnegative
+from cohesive.providers import PRINTED, load_closure, make_provider
+from cohesive.scenes.outcome import FIXED, collision_outcome
+from cohesive.scenes.system import CollisionModel
 
 
 @dataclass(frozen=True)

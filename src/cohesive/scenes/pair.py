@@ -12,9 +12,9 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
-from ..validation import InputError
-from .common import Material, Outcome
-from .system import Domain, ParticleSystem
+from cohesive.physics.validation import InputError
+from cohesive.scenes.common import Material, Outcome
+from cohesive.scenes.system import Domain, ParticleSystem
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..validation import InputError
+from cohesive.physics.validation import InputError
 
 
 @njit(cache=True)

@@ -12,11 +12,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..properties import sphere_mass
-from ..validation import InputError, check_nonnegative, check_positive
-from . import engine
-from .fluid import spin_up
-from .outcome import FIXED
+from cohesive.physics.properties import sphere_mass
+from cohesive.physics.validation import InputError, check_nonnegative, check_positive
+from cohesive.scenes import engine
+from cohesive.scenes.fluid import spin_up
+from cohesive.scenes.outcome import FIXED
 
 _EMPTY_WALLS = np.zeros((0, 3))
 

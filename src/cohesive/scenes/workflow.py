@@ -13,18 +13,18 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .. import pipeline as P
-from .channel import ChannelScene, run_channel, spun_up_flow
-from .clouds import CloudsScene, run_clouds
-from .common import Material, Outcome, closure_files, mean_ci, seed_list
-from .fluid import poiseuille, startup_constant_flux
-from .pair import PairScene, agglomeration_threshold, pair_table
+from cohesive.study import pipeline as P
+from cohesive.scenes.channel import ChannelScene, run_channel, spun_up_flow
+from cohesive.scenes.clouds import CloudsScene, run_clouds
+from cohesive.scenes.common import Material, Outcome, closure_files, mean_ci, seed_list
+from cohesive.scenes.fluid import poiseuille, startup_constant_flux
+from cohesive.scenes.pair import PairScene, agglomeration_threshold, pair_table
 
 log = logging.getLogger(__name__)
 SCENES = ("pair", "clouds", "channel")
 #: the sources whose edits rerun the scenes
 SCENE_SOURCES = ("scenes/*.py", "hardsphere/*.py", "providers.py", "integrator/*.py", "closures/*.py",
-                 "jkr.py", "properties.py", "validation.py")
+                 "physics/jkr.py", "physics/properties.py", "physics/validation.py")
 
 
 # ------------------------------------------------------------------ config
@@ -48,7 +48,7 @@ def scene_providers(cfg, scene):
 
 
 def friction_load(cfg):
-    from ..hardsphere import friction_load_code
+    from cohesive.hardsphere import friction_load_code
 
     return friction_load_code(cfg.get("friction_load", "net"))
 

@@ -1,7 +1,7 @@
 """Running design tables through the soft-sphere integrator (its code hash reruns these jobs).
 
-Kept apart from :mod:`cohesive.pipeline` so that editing workflow plumbing does
-not invalidate every simulation: :data:`cohesive.pipeline.SIMULATION_SOURCES`
+Kept apart from :mod:`cohesive.study.pipeline` so that editing workflow plumbing does
+not invalidate every simulation: :data:`cohesive.study.pipeline.SIMULATION_SOURCES`
 lists this module, the integrator and what it imports.
 """
 from __future__ import annotations
@@ -11,7 +11,7 @@ import logging
 import numpy as np
 import pandas as pd
 
-from .designs import add_groups
+from cohesive.study.designs import add_groups
 
 log = logging.getLogger(__name__)
 DIM = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
@@ -26,7 +26,7 @@ def simulate(points: pd.DataFrame, options: dict, threads: int | None = None, pr
     plus ``J_eff`` = m* (e_m - e) v0 [kg m/s], ``ok`` (status 0 or 1) and
     ``status_message`` (the integrator's text for the status code).
     """
-    from .integrator import collide_batch, status_message
+    from cohesive.integrator import collide_batch, status_message
 
     out = collide_batch(*(points[k].to_numpy(float) for k in DIM), partner=True, threads=threads,
                        progress=progress, **options)
@@ -59,7 +59,7 @@ def sticking_thresholds(points: pd.DataFrame, options: dict, threads=None, *, br
     "always_stuck" likewise above) and ``status`` = 0 where bracketed (so the
     generic fit selection can use it).
     """
-    from .integrator import collide_batch
+    from cohesive.integrator import collide_batch
 
     dims = [points[k].to_numpy(float) for k in ("R_eff", "m_eff", "E_eff", "gamma", "A")]
 
@@ -98,7 +98,7 @@ def sticking_thresholds(points: pd.DataFrame, options: dict, threads=None, *, br
 
 def warm_up(options: dict) -> dict:
     """Run two tiny collisions (gamma > 0 with partner, and a stuck one) so numba compiles and caches."""
-    from .integrator import collide_batch
+    from cohesive.integrator import collide_batch
 
     out = collide_batch([0.01, 0.01], [0.01, 0.01], [1e9, 1e9], [0.1, 5.0], [1e-5, 1e-5], [0.01, 1e-4],
                         partner=True, **options)

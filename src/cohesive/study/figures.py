@@ -8,9 +8,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from .closures.model import Closure  # noqa: E402
-from .closures.quantities import SCALE_LABELS  # noqa: E402
-from .pipeline import atomic_write  # noqa: E402
+from cohesive.closures.model import Closure  # noqa: E402
+from cohesive.closures.quantities import SCALE_LABELS  # noqa: E402
+from cohesive.study.pipeline import atomic_write  # noqa: E402
 
 # ------------------------------------------------------------------ parity
 def parity_plot(table: pd.DataFrame, closure: Closure, png) -> None:

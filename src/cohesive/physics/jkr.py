@@ -4,7 +4,7 @@ One place for every JKR formula.  Two forms of each relation are given:
 
 * dimensional (R* [m], E* [Pa], gamma [J/m^2] per surface, a [m], delta [m],
   forces [N]) for users, tests and the hard-sphere model;
-* scaled, in the variables of :mod:`cohesive.scaling`: x = sqrt(a/a_H),
+* scaled, in the variables of :mod:`cohesive.physics.scaling`: x = sqrt(a/a_H),
   overlap in delta_H, forces in F_H, adhesion parameter g.  In x every
   relation is a polynomial, which is what the integrator uses::
 

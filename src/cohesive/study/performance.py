@@ -13,10 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .groups import from_impulse_groups
-from .integrator import collide_batch
-from .integrator.reference import collide_reference
-from .properties import identical_pair
+from cohesive.physics.groups import from_impulse_groups
+from cohesive.integrator import collide_batch
+from cohesive.integrator.reference import collide_reference
+from cohesive.physics.properties import identical_pair
 
 INPUTS = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .validation import check_poisson, check_positive
+from cohesive.physics.validation import check_poisson, check_positive
 
 
 @dataclass(frozen=True)

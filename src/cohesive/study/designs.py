@@ -16,10 +16,10 @@ a study fixes them once (``mapping`` in the config):
 
 * impulse points: R* [m], v0 [m/s], gamma [J/m^2] fixed; then
   A = R*/(v0 Pi1), m* = Pi2 gamma A^2, E* = Pi3 gamma/(v0 A)
-  (:func:`cohesive.groups.from_impulse_groups`);
+  (:func:`cohesive.physics.groups.from_impulse_groups`);
 * restitution points: R* [m], m* [kg], A [s] fixed, gamma = 0; then
   v0 = Y R*/A, E* = X m*/(R* A^2)
-  (:func:`cohesive.groups.from_restitution_groups`).
+  (:func:`cohesive.physics.groups.from_restitution_groups`).
 
 Every dimensionless output depends on the point only (Pi-invariance), so the
 choice does not change J_c/(v0 gamma A^2), e, e_m, t_col/A or a_max/R*;
@@ -33,8 +33,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
-from . import groups, scaling
-from .properties import identical_pair
+from cohesive.physics import groups, scaling
+from cohesive.physics.properties import identical_pair
 
 SAMPLERS = ("sobol", "lhs", "grid")
 IMPULSE_INPUTS = ("Pi1", "Pi2", "Pi3")
@@ -143,7 +143,7 @@ class Study:
             (0..n-1), ``design`` ("impulse" or "restitution"), R_eff [m],
             m_eff [kg], E_eff [Pa], gamma [J/m^2], A [s], v0 [m/s], the
             groups Pi1, Pi2, Pi3, X, Y (Pi2, Pi3 = inf where gamma = 0) and
-            the integrator parameters g, beta (:mod:`cohesive.scaling`).
+            the integrator parameters g, beta (:mod:`cohesive.physics.scaling`).
         """
         parts = []
         if self.impulse is not None:

@@ -15,9 +15,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .groups import from_impulse_groups
-from .integrator import collide_batch
-from .performance import MethodSetting, measure
+from cohesive.physics.groups import from_impulse_groups
+from cohesive.integrator import collide_batch
+from cohesive.study.performance import MethodSetting, measure
 
 #: the Eq. 34 box as printed (SPEC section 6)
 PAPER_BOX = {"Pi1": (1.67e5, 1.167e6), "Pi2": (5.4e12, 2.76e13), "Pi3": (162.0, 1620.0)}
@@ -135,7 +135,7 @@ def extremes_study(df: pd.DataFrame, rtol: float = 1e-10, reference_rtol: float 
         max_rel_err_e, max_steps, mean_steps, max_evals``, plus an ``all`` row;
         ``status_agreement`` with the reference.
     """
-    from .integrator import status_message
+    from cohesive.integrator import status_message
 
     args = [df[k].to_numpy(dtype=float) for k in INPUTS]
     o = options or {}
@@ -177,7 +177,7 @@ def learning_curve(points: pd.DataFrame, specs, sizes, seed: int, holdout: float
     """
     from dataclasses import replace
 
-    from .closures.fit import fit, select
+    from cohesive.closures.fit import fit, select
 
     rows = []
     for spec in specs:
@@ -238,9 +238,9 @@ def scene_dt_study(cfg: dict, spec: dict) -> pd.DataFrame:
     """
     import time
 
-    from .scenes import workflow as SW
-    from .scenes.channel import run_channel, spun_up_flow
-    from .scenes.clouds import run_clouds
+    from cohesive.scenes import workflow as SW
+    from cohesive.scenes.channel import run_channel, spun_up_flow
+    from cohesive.scenes.clouds import run_clouds
 
     oc = SW.outcome(cfg, spec["provider"])
     rows = []

@@ -16,16 +16,16 @@ from pathlib import Path
 
 import pandas as pd
 
-from .closures.spec import ClosureConfigError, ClosureSpec
-from .designs import DesignError, Study
+from cohesive.closures.spec import ClosureConfigError, ClosureSpec
+from cohesive.study.designs import DesignError, Study
 
 log = logging.getLogger(__name__)
 DIM = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 #: integrator options passed through from ``config['integrator']``
 INTEGRATOR_OPTIONS = ("method", "dissipation", "break_point", "rtol", "steps_per_hertz_time")
 #: the sources whose edits must rerun the simulations
-SIMULATION_SOURCES = ("integrator*.py", "integrator/**/*.py", "jkr.py", "scaling.py", "hertz.py", "groups.py",
-                      "validation.py", "properties.py", "designs.py", "simulation.py")
+SIMULATION_SOURCES = ("integrator*.py", "integrator/**/*.py", "physics/jkr.py", "physics/scaling.py", "physics/hertz.py", "physics/groups.py",
+                      "physics/validation.py", "physics/properties.py", "study/designs.py", "study/simulation.py")
 
 
 class ConfigError(ValueError):
@@ -34,7 +34,7 @@ class ConfigError(ValueError):
 
 # --------------------------------------------------------------------- config
 #: the workflow's config schema (in a source checkout)
-SCHEMA = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+SCHEMA = Path(__file__).resolve().parents[3] / "workflow" / "schemas" / "config.schema.yaml"
 
 
 def validate_config(config: dict, schema=SCHEMA) -> None:

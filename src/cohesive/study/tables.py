@@ -4,9 +4,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .closures.fit import select
-from .closures.model import Closure
-from .closures.spec import ClosureSpec
+from cohesive.closures.fit import select
+from cohesive.closures.model import Closure
+from cohesive.closures.spec import ClosureSpec
 
 DIM = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 

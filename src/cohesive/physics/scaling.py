@@ -2,7 +2,7 @@
 
 Lengths (overlap) are measured in delta_H, contact radii in a_H =
 sqrt(R* delta_H), forces in F_H, time in delta_H/v0, velocities in v0 and
-impulses in m* v0 (see :mod:`cohesive.hertz`).  Then m* delta'' = -F becomes
+impulses in m* v0 (see :mod:`cohesive.physics.hertz`).  Then m* delta'' = -F becomes
 
     w' = -(5/4) F/F_H,         (because F_H delta_H = (5/4) m* v0^2)
 
@@ -13,7 +13,7 @@ and the whole collision depends on two numbers only:
 * damping   beta = A v0/delta_H                                   [-]
 
 With x = sqrt(a/a_H) the JKR relations become polynomials in x
-(:mod:`cohesive.jkr`, "scaled" functions).  This is why nanoparticles and
+(:mod:`cohesive.physics.jkr`, "scaled" functions).  This is why nanoparticles and
 boulders are equally well conditioned, and it is the reason for
 Pi-invariance: the three Pi groups of the paper enter only through (g, beta)
 and the normalisation of the outputs.
@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 from numba import vectorize
 
-from . import hertz
+from cohesive.physics import hertz
 
 #: F_H delta_H / (m* v0^2)
 ENERGY_RATIO = 1.25
