@@ -23,7 +23,7 @@ from cohesive.scenes.pair import PairScene, agglomeration_threshold, pair_table
 log = logging.getLogger(__name__)
 SCENES = ("pair", "clouds", "channel")
 #: the sources whose edits rerun the scenes
-SCENE_SOURCES = ("scenes/*.py", "hardsphere/*.py", "providers.py", "integrator/*.py", "closures/*.py",
+SCENE_SOURCES = ("scenes/**/*.py", "hardsphere/*.py", "providers.py", "integrator/*.py", "closures/*.py",
                  "physics/jkr.py", "physics/properties.py", "physics/validation.py")
 
 

@@ -1,0 +1,141 @@
+"""Collision processing of the scene engine (shared by the engine and the brute-force reference).
+
+Collisions are processed by :mod:`cohesive.hardsphere` kernels with the
+(e_m, J_c) of :func:`cohesive.scenes.outcome.collision_outcome`;
+agglomerating pairs are merged into one sphere of the summed volume at the
+centre of mass (slot min(i, j) survives).  Every collision is appended to
+the record (:func:`record`, columns ``RF_*`` / ``RI_*``).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from cohesive.hardsphere import AGGLOMERATED, collide_pair_kernel, collide_wall_kernel, merge_kernel
+from cohesive.scenes.engine.events import min_image
+from cohesive.scenes.engine.layout import (
+    MF_A, MF_ESTAR, MF_EWALL, MF_F, MF_FWALL, MF_GAMMA, MI_FLOAD, MI_KIND, N_RF, N_RI,
+    RF_EM, RF_JC, RF_T, RF_VN, RI_AGG, RI_I, RI_J,
+)
+from cohesive.scenes.outcome import collision_outcome
+
+
+@njit(cache=True)
+def record(rec_f, rec_i, n_rec, t, vn, e_m, J_c, i, j, agg):
+    """Append one collision to the record (grown by doubling); returns (rec_f, rec_i, n_rec)."""
+    if n_rec == rec_f.shape[0]:
+        cap = max(2 * rec_f.shape[0], 1024)
+        nf = np.empty((cap, N_RF))
+        ni = np.empty((cap, N_RI), dtype=np.int64)
+        nf[:n_rec] = rec_f[:n_rec]
+        ni[:n_rec] = rec_i[:n_rec]
+        rec_f = nf
+        rec_i = ni
+    rec_f[n_rec, RF_T] = t
+    rec_f[n_rec, RF_VN] = vn
+    rec_f[n_rec, RF_EM] = e_m
+    rec_f[n_rec, RF_JC] = J_c
+    rec_i[n_rec, RI_I] = i
+    rec_i[n_rec, RI_J] = j
+    rec_i[n_rec, RI_AGG] = agg
+    return rec_f, rec_i, n_rec + 1
+
+
+@njit(cache=True)
+def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf, mati, ip, fp):
+    """Collide spheres i and j at time t of the step (state updated in place).
+
+    Returns
+    -------
+    vn, e_m, J_c : float
+        Normal approach speed [m/s], restitution [-], cohesive impulse [kg m/s].
+    dead : int
+        Index of the slot removed by a merge, -1 for a rebound, -2 if the
+        provider failed (NaN outcome; nothing changed).
+    """
+    a = min(i, j)
+    b = max(i, j)
+    d = np.empty(3)
+    dv = np.empty(3)
+    for k in range(3):
+        dv[k] = vel[a, k] - vel[b, k]
+        d[k] = min_image(x0[a, k] - x0[b, k], hi[k] - lo[k], periodic[k]) + dv[k] * t
+    dist = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+    vn = -(d[0] * dv[0] + d[1] * dv[1] + d[2] * dv[2]) / dist
+    xa = np.empty(3)
+    xb = np.empty(3)
+    for k in range(3):
+        xa[k] = x0[a, k] + vel[a, k] * t
+        xb[k] = xa[k] - d[k]
+    ra = rad[a]
+    rb = rad[b]
+    ma = mass[a]
+    mb = mass[b]
+    R_eff = ra * rb / (ra + rb)
+    m_eff = ma * mb / (ma + mb)
+    e_m, J_c, J_cc, J_cr = collision_outcome(
+        mati[MI_KIND], ip, fp, R_eff, m_eff, matf[MF_ESTAR], matf[MF_GAMMA], matf[MF_A], vn
+    )
+    if e_m != e_m:
+        return vn, e_m, J_c, -2  # the provider failed: state untouched
+    va = vel[a].copy()
+    vb = vel[b].copy()
+    wa = omg[a].copy()
+    wb = omg[b].copy()
+    # a pair that overlaps (a merged sphere grown into a neighbour) gets no
+    # tangential impulse: with lever arms r_a + r_b > |d| friction would not
+    # conserve angular momentum
+    f = matf[MF_F] if dist >= (ra + rb) * (1.0 - 1e-9) else 0.0
+    va_n, wa_n, vb_n, wb_n, regime = collide_pair_kernel(
+        xa, va, wa, ra, ma, xb, vb, wb, rb, mb, e_m, f, J_c, mati[MI_FLOAD]
+    )
+    if regime == AGGLOMERATED:
+        xc, vc, wc, rc, mc = merge_kernel(xa, va, wa, ra, ma, xb, vb, wb, rb, mb)
+        for k in range(3):
+            vel[a, k] = vc[k]
+            omg[a, k] = wc[k]
+            x0[a, k] = xc[k] - vc[k] * t
+            vel[b, k] = 0.0
+            omg[b, k] = 0.0
+        rad[a] = rc
+        mass[a] = mc
+        alive[b] = False
+        return vn, e_m, J_c, b
+    for k in range(3):
+        vel[a, k] = va_n[k]
+        vel[b, k] = vb_n[k]
+        omg[a, k] = wa_n[k]
+        omg[b, k] = wb_n[k]
+        x0[a, k] = xa[k] - va_n[k] * t
+        x0[b, k] = xb[k] - vb_n[k] * t
+    return vn, e_m, J_c, -1
+
+
+@njit(cache=True)
+def process_wall(i, wall, t, x0, vel, omg, rad, mass, matf, mati):
+    """Standard hard-sphere wall collision of sphere i at time t (in place).
+
+    Returns the normal approach speed [m/s].
+    """
+    ax = int(wall[0])
+    s = wall[2]
+    n = np.zeros(3)
+    n[ax] = -s  # from the particle into the wall
+    xi = np.empty(3)
+    for k in range(3):
+        xi[k] = x0[i, k] + vel[i, k] * t
+    v = vel[i].copy()
+    w = omg[i].copy()
+    vn = v[ax] * n[ax]
+    v_n, w_n, regime = collide_wall_kernel(
+        v, w, rad[i], mass[i], n, matf[MF_EWALL], matf[MF_FWALL], 0.0, 0.0, mati[MI_FLOAD]
+    )
+    for k in range(3):
+        vel[i, k] = v_n[k]
+        omg[i, k] = w_n[k]
+        x0[i, k] = xi[k] - v_n[k] * t
+    return vn
+
+
