@@ -32,8 +32,8 @@ import numpy as np
 
 from cohesive.scenes.channel import ChannelScene, run_channel, spun_up_flow
 from cohesive.scenes.clouds import CloudsScene, initial_state, run_clouds
-from cohesive.scenes.common import Outcome
-from cohesive.scenes.system import Domain, ParticleSystem
+from cohesive.providers import FixedOutcome, make_provider
+from cohesive.scenes.system import CollisionModel, Domain, ParticleSystem
 
 DIRECT = {"kind": "direct", "impulse": "paper"}
 
@@ -47,12 +47,13 @@ def timed(fn):
 def warm_up():
     sc = CloudsScene(n_per_cloud=50, size=(0.1, 0.1, 0.1), gap=0.02, t_end=2.0, t_efficiency=1.0,
                      snapshots=(), dt=0.1)
-    run_clouds(sc, Outcome.from_config("direct", DIRECT), 0.37, 0)
-    run_clouds(sc, Outcome.fixed(0.9, 0.0), 0.37, 0)
+    run_clouds(sc, make_provider(DIRECT, name="direct"), 0.37, 0)
+    run_clouds(sc, FixedOutcome(0.9, 0.0, name="fixed"), 0.37, 0)
     ch = ChannelScene(n_particles=20, t_end=5.0, spin_up=5.0, n_cells=16)
-    run_channel(ch, Outcome.from_config("direct", DIRECT), 0.0, 0)
+    run_channel(ch, make_provider(DIRECT, name="direct"), 0.0, 0)
     pos, vel = initial_state(sc, 0)
-    s = ParticleSystem(pos, vel, 5e-3, 1000.0, Domain(), Outcome.fixed(0.9, 0.0).model(sc.material, 0.0, 0.05))
+    s = ParticleSystem(pos, vel, 5e-3, 1000.0, Domain(),
+                       CollisionModel.for_material(FixedOutcome(0.9, 0.0), sc.material, 0.0, 0.05))
     s.run_reference(1.0, 0.1)
 
 
@@ -87,8 +88,8 @@ def bench_dt(dt, outcome):
 def bench_reference(n_per_cloud, t_end):
     """Engine vs brute force on the same reduced clouds (constant outcome)."""
     sc = CloudsScene(n_per_cloud=n_per_cloud, t_end=t_end, t_efficiency=t_end, snapshots=())
-    oc = Outcome.fixed(0.9, 0.9 * 0.5 * sc.material.mass * 0.05)
-    model = oc.model(sc.material, 0.37, sc.friction)
+    oc = FixedOutcome(0.9, 0.9 * 0.5 * sc.material.mass * 0.05, name="fixed")
+    model = CollisionModel.for_material(oc, sc.material, 0.37, sc.friction)
     pos, vel = initial_state(sc, 1000)
     a = ParticleSystem(pos.copy(), vel.copy(), sc.material.radius, sc.material.density, Domain(), model)
     b = ParticleSystem(pos.copy(), vel.copy(), sc.material.radius, sc.material.density, Domain(), model)
@@ -109,8 +110,8 @@ def main(argv=None):
     t0 = time.perf_counter()
     warm_up()
     print(f"warm-up (compilation or cache load): {time.perf_counter() - t0:.1f} s", flush=True)
-    direct = Outcome.from_config("direct", DIRECT)
-    fixed = Outcome.fixed(0.9, 0.9 * 0.5 * CloudsScene().material.mass * 0.05)
+    direct = make_provider(DIRECT, name="direct")
+    fixed = FixedOutcome(0.9, 0.9 * 0.5 * CloudsScene().material.mass * 0.05, name="fixed")
     rows = []
     rows.append(bench_clouds(direct, 0.37))
     rows.append(bench_clouds(direct, 0.092))

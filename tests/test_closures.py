@@ -209,3 +209,32 @@ def test_stuck_points_excluded_from_j_fits():
                                                "bootstrap": 0}), df)
     assert c.metrics["n"] == 54 and not tab.loc[:9, "used"].any()
     assert "not separated (status != 0)" in c.metadata["dropped"]
+
+
+def test_two_input_support_is_tighter_than_the_box(fitted):
+    """A Pi-box design covers only part of its (g, beta) box; the occupancy grid of the
+    fitted points marks the rest out of range in the Python and the kernel form (issue 11 item 6)."""
+    from cohesive.physics.hertz import max_overlap
+
+    c = next(c for c, _ in fitted if c.inputs == ("g", "beta"))
+    occ = np.array([[ch == "1" for ch in r] for r in c.support])
+    assert occ.shape == (len(c.support),) * 2 and 0.2 < occ.mean() < 0.9, c.support
+    i, j = np.argwhere(~occ)[0]
+    (_, glo, ghi), (_, blo, bhi) = c.validity
+    b = occ.shape[0]
+    g = math.exp(math.log(glo) + (i + 0.5) / b * math.log(ghi / glo))
+    beta = math.exp(math.log(blo) + (j + 0.5) / b * math.log(bhi / blo))
+    # (R*, m*, E*, v0) fixed: g ~ sqrt(gamma) and beta ~ A
+    R, m, E, v0 = 1e-3, 1e-5, 1e9, 0.1
+    dH = float(max_overlap(R, m, E, v0))
+    gamma = (g / (math.sqrt(4 * math.pi / E) * R**0.25 * dH**-0.75)) ** 2
+    args = (R, m, E, gamma, beta * dH / v0, v0)
+    x = c.input_matrix(*args)
+    np.testing.assert_allclose(x[0], [g, beta], rtol=1e-9)
+    assert c.out_of_range(x)[0]
+    ia, fa = c.kernel_arrays()
+    assert not kernel.in_range(ia, fa, *args)
+    with pytest.raises(ClosureRangeError):
+        c.predict(*args, on_out_of_range="error")
+    # a fitted point's cell is occupied (both forms)
+    assert c.out_of_range(np.array([[glo, blo]]))[0] == (not occ[0, 0])

@@ -2,9 +2,11 @@
 step-size independence, reproducibility (docs/scenes.md, section 6)."""
 import numpy as np
 import pytest
+from hardsphere_reference import angular_momentum, sphere_mass
 
 from cohesive.scenes.clouds import CloudsScene, initial_state, run_clouds
-from cohesive.scenes.common import Material, Outcome
+from cohesive.providers import FixedOutcome
+from cohesive.scenes.common import Material
 from cohesive.scenes.engine import contact_time
 from cohesive.scenes.placement import random_spheres
 from cohesive.scenes.system import CollisionModel, Domain, ParticleSystem
@@ -12,7 +14,7 @@ from cohesive.physics.validation import InputError
 
 R = 0.01
 RHO = 1000.0
-MASS = 4.0 / 3.0 * np.pi * RHO * R**3
+MASS = sphere_mass(R, RHO)
 
 
 def gas(seed, n=60, L=0.3, speed=0.1, converge=0.0):
@@ -31,13 +33,6 @@ def pair_of_systems(pos, vel, domain, model, radius=R):
     a = ParticleSystem(pos.copy(), vel.copy(), radius, RHO, domain, model)
     b = ParticleSystem(pos.copy(), vel.copy(), radius, RHO, domain, model)
     return a, b
-
-
-def angular_momentum(s):
-    a = s.alive
-    m = s.mass[a]
-    L = np.cross(s.pos[a], m[:, None] * s.vel[a]).sum(axis=0)
-    return L + (0.4 * m[:, None] * s.radius[a, None] ** 2 * s.omega[a]).sum(axis=0)
 
 
 @pytest.mark.parametrize(
@@ -143,7 +138,7 @@ def test_contact_time_roots():
 
 
 def small_clouds(n=400, gap=0.05):
-    mat = Material(radius=5e-3)
+    mat = Material()
     return CloudsScene(material=mat, n_per_cloud=n, size=(0.2, 0.15, 0.15), speed=0.05, gap=gap,
                        t_end=6.0, t_efficiency=5.0, snapshots=(3.0,), dt=0.1)
 
@@ -152,11 +147,12 @@ def test_clouds_conserve_momentum_mass_and_angular_momentum():
     sc = small_clouds()
     m_star = 0.5 * sc.material.mass
     # J_c = e_m m* (0.05 m/s): the slower collisions agglomerate
-    oc = Outcome.fixed(0.9, 0.9 * m_star * 0.05)
+    oc = FixedOutcome(0.9, 0.9 * m_star * 0.05)
     pos, vel = initial_state(sc, 7)
     s = ParticleSystem(pos, vel, sc.material.radius, sc.material.density, Domain(),
-                       oc.model(sc.material, 0.37, 0.05))
-    p0, M0, L0 = s.momentum(), s.total_mass(), angular_momentum(s)
+                       CollisionModel.for_material(oc, sc.material, 0.37, 0.05))
+    p0, M0 = s.momentum(), s.total_mass()
+    L0 = angular_momentum(np.zeros(3), *(q[s.alive] for q in (s.pos, s.vel, s.omega, s.radius, s.mass)))
     s.run(sc.t_end, sc.dt)
     rec = s.record
     assert rec.agglomerated.sum() > 10 and (~rec.agglomerated).sum() > 10
@@ -164,33 +160,34 @@ def test_clouds_conserve_momentum_mass_and_angular_momentum():
     assert np.abs(s.momentum() - p0).max() < 1e-13 * scale
     assert abs(s.total_mass() - M0) < 1e-13 * M0
     L_scale = M0 * sc.speed * 0.5
-    assert np.abs(angular_momentum(s) - L0).max() < 1e-12 * L_scale
+    L1 = angular_momentum(np.zeros(3), *(q[s.alive] for q in (s.pos, s.vel, s.omega, s.radius, s.mass)))
+    assert np.abs(L1 - L0).max() < 1e-12 * L_scale
 
 
 def test_elastic_frictionless_clouds_conserve_kinetic_energy():
     sc = small_clouds()
-    oc = Outcome.fixed(1.0, 0.0)
+    oc = FixedOutcome(1.0, 0.0)
     pos, vel = initial_state(sc, 8)
     s = ParticleSystem(pos, vel, sc.material.radius, sc.material.density, Domain(),
-                       oc.model(sc.material, 0.0, 0.0))
+                       CollisionModel.for_material(oc, sc.material, 0.0, 0.0))
     ke0 = s.kinetic_energy()
     s.run(sc.t_end, sc.dt)
     assert len(s.record) > 100
     assert abs(s.kinetic_energy() / ke0 - 1.0) < 1e-12
     # and with friction or e_m < 1 energy is lost (the check can fail)
     s2 = ParticleSystem(pos, vel, sc.material.radius, sc.material.density, Domain(),
-                        Outcome.fixed(0.9, 0.0).model(sc.material, 0.0, 0.05))
+                        CollisionModel.for_material(FixedOutcome(0.9, 0.0), sc.material, 0.0, 0.05))
     s2.run(sc.t_end, sc.dt)
     assert s2.kinetic_energy() < 0.999 * ke0
 
 
 def test_seed_reproduces_its_run_exactly():
     sc = small_clouds(n=300)
-    oc = Outcome.fixed(0.9, 0.9 * 0.5 * sc.material.mass * 0.05)
+    oc = FixedOutcome(0.9, 0.9 * 0.5 * sc.material.mass * 0.05)
     a = run_clouds(sc, oc, 0.37, 11)
     b = run_clouds(sc, oc, 0.37, 11)
     c = run_clouds(sc, oc, 0.37, 12)
-    for k in ("t", "i", "j", "vn", "e_m", "J_c", "agglomerated"):
+    for k in ("t", "i", "j", "vn", "e_m", "J_c", "agglomerated", "in_range"):
         np.testing.assert_array_equal(getattr(a["record"], k), getattr(b["record"], k))
     np.testing.assert_array_equal(a["snapshots"][3.0][0], b["snapshots"][3.0][0])
     assert len(c["record"]) != len(a["record"]) or not np.array_equal(c["record"].t, a["record"].t)

@@ -7,7 +7,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from cohesive.scenes import engine
-from cohesive.scenes.fluid import bulk_velocity, poiseuille, spin_up, startup_constant_flux, startup_eigenvalues
+from cohesive.scenes.fluid import (
+    bulk_velocity, channel_step, poiseuille, spin_up, startup_constant_flux, startup_eigenvalues, unit_forcing_response,
+)
 from cohesive.scenes.system import ChannelFluid
 
 H, NU, U = 0.64, 1e-5, 0.015625
@@ -128,3 +130,17 @@ def test_drag_reaction_balances_particle_momentum():
     fl, u, pos, vel, rad, mass = drag_setup(0.0, 0.1)
     v, src = kick(fl, u, pos, vel, rad, mass, 10.0, 5)
     assert src.sum() == pytest.approx(-mass[0] * (v[-1] - v[0]), rel=1e-12)
+
+
+def test_uniform_source_is_absorbed_by_the_pressure_gradient():
+    """At a fixed flow rate a uniform body force only changes G."""
+    nf, dt, H = 32, 1.0, 0.64
+    e = unit_forcing_response(nf, H, 1e-5, dt)
+    u1 = np.linspace(0, 1, nf + 1) * (1 - np.linspace(0, 1, nf + 1)) * 0.09
+    u2 = u1.copy()
+    vol = 1.0 * 0.2 * 0.3 * H / nf
+    src = np.full(nf + 1, 1e-7 * vol * dt)  # 1e-7 m/s^2 everywhere
+    G1 = channel_step(u1, np.zeros(nf + 1), e, H, 1e-5, 1.0, 0.015, 0.2, 0.3, dt)
+    G2 = channel_step(u2, src, e, H, 1e-5, 1.0, 0.015, 0.2, 0.3, dt)
+    np.testing.assert_allclose(u2, u1, rtol=0, atol=1e-15)
+    assert G2 == pytest.approx(G1 - 1e-7, rel=1e-9)

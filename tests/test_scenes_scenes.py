@@ -7,8 +7,8 @@ import pytest
 
 from cohesive.scenes import workflow
 from cohesive.scenes.channel import ChannelScene, run_channel, spun_up_flow
-from cohesive.scenes.common import Material, Outcome, mean_ci
-from cohesive.scenes.fluid import channel_step, unit_forcing_response
+from cohesive.providers import FixedOutcome, make_provider
+from cohesive.scenes.common import Material, mean_ci
 from cohesive.scenes.pair import PairScene, agglomeration_threshold, pair_table, run_pair
 
 MAT = Material()
@@ -17,7 +17,7 @@ MAT = Material()
 def test_head_on_pair_without_cohesion_rebounds_with_e_m():
     sc = PairScene(gammas=(0.0,), n_speeds=5)
     for U in sc.speeds():
-        r = run_pair(sc, Outcome.fixed(0.8, 0.0), 0.0, U, 0.0)
+        r = run_pair(sc, FixedOutcome(0.8, 0.0), 0.0, U, 0.0)
         assert r["U_end"] == pytest.approx(0.8 * U, rel=1e-12)
         assert r["omega_end"] < 1e-9 * U / MAT.radius
         assert not r["agglomerated"]
@@ -26,9 +26,9 @@ def test_head_on_pair_without_cohesion_rebounds_with_e_m():
 
 def test_oblique_pair_spins_up_by_friction():
     sc = PairScene(friction=0.15)
-    r0 = run_pair(sc, Outcome.fixed(0.9, 0.0), 0.0, 0.1, 0.5)
+    r0 = run_pair(sc, FixedOutcome(0.9, 0.0), 0.0, 0.1, 0.5)
     assert r0["omega_end"] > 0.1 * 0.1 / MAT.radius
-    r_frictionless = run_pair(PairScene(friction=0.0), Outcome.fixed(0.9, 0.0), 0.0, 0.1, 0.5)
+    r_frictionless = run_pair(PairScene(friction=0.0), FixedOutcome(0.9, 0.0), 0.0, 0.1, 0.5)
     assert r_frictionless["omega_end"] < 1e-9
     # oblique: the normal approach speed is 2 U cos(asin b)
     assert r0["vn"] == pytest.approx(2 * 0.1 * np.sqrt(1 - 0.25), rel=1e-9)
@@ -38,7 +38,7 @@ def test_threshold_of_a_constant_impulse():
     """J_c >= e_m m* 2U agglomerates: U* = J_c/(2 e_m m*)."""
     m_star = 0.5 * MAT.mass
     J_c = 0.9 * m_star * 2 * 0.047
-    oc = Outcome.fixed(0.9, J_c)
+    oc = FixedOutcome(0.9, J_c)
     sc = PairScene(gammas=(0.37,), n_speeds=21)
     assert agglomeration_threshold(sc, oc, 0.37) == pytest.approx(0.047, rel=1e-8)
     df = pair_table(sc, [oc])
@@ -50,27 +50,13 @@ def test_threshold_of_a_constant_impulse():
 
 
 def test_direct_provider_threshold_is_consistent_with_the_table():
-    oc = Outcome.from_config("direct", {"kind": "direct", "impulse": "paper"})
+    oc = make_provider(name="direct", config={"kind": "direct", "impulse": "paper"})
     sc = PairScene(gammas=(0.37,), n_speeds=9, impact_parameters=(0.0,))
     U = agglomeration_threshold(sc, oc, 0.37)
     assert 1e-3 < U < 0.2
     below = run_pair(sc, oc, 0.37, 0.99 * U, 0.0)
     above = run_pair(sc, oc, 0.37, 1.01 * U, 0.0)
     assert below["agglomerated"] and not above["agglomerated"]
-
-
-def test_uniform_source_is_absorbed_by_the_pressure_gradient():
-    """At a fixed flow rate a uniform body force only changes G."""
-    nf, dt, H = 32, 1.0, 0.64
-    e = unit_forcing_response(nf, H, 1e-5, dt)
-    u1 = np.linspace(0, 1, nf + 1) * (1 - np.linspace(0, 1, nf + 1)) * 0.09
-    u2 = u1.copy()
-    vol = 1.0 * 0.2 * 0.3 * H / nf
-    src = np.full(nf + 1, 1e-7 * vol * dt)  # 1e-7 m/s^2 everywhere
-    G1 = channel_step(u1, np.zeros(nf + 1), e, H, 1e-5, 1.0, 0.015, 0.2, 0.3, dt)
-    G2 = channel_step(u2, src, e, H, 1e-5, 1.0, 0.015, 0.2, 0.3, dt)
-    np.testing.assert_allclose(u2, u1, rtol=0, atol=1e-15)
-    assert G2 == pytest.approx(G1 - 1e-7, rel=1e-9)
 
 
 def small_channel(**kw):
@@ -82,7 +68,7 @@ def small_channel(**kw):
 def test_channel_run_keeps_particles_inside_and_mass():
     sc = small_channel()
     u0, _ = spun_up_flow(sc)
-    oc = Outcome.fixed(0.9, 0.0)
+    oc = FixedOutcome(0.9, 0.0)
     out = run_channel(sc, oc, 0.0, 3, u0=u0)
     s = out["summary"]
     assert s["collisions"] > 0
@@ -100,8 +86,8 @@ def test_channel_run_keeps_particles_inside_and_mass():
 def test_two_way_coupling_feeds_the_drag_back():
     sc = small_channel(two_way=True, t_end=50.0)
     u0, _ = spun_up_flow(sc)
-    out = run_channel(sc, Outcome.fixed(0.9, 0.0), 0.0, 3, u0=u0)
-    one = run_channel(small_channel(t_end=50.0), Outcome.fixed(0.9, 0.0), 0.0, 3, u0=u0)
+    out = run_channel(sc, FixedOutcome(0.9, 0.0), 0.0, 3, u0=u0)
+    one = run_channel(small_channel(t_end=50.0), FixedOutcome(0.9, 0.0), 0.0, 3, u0=u0)
     assert np.abs(out["u"] - one["u"]).max() > 1e-9
     # the flow rate is still held
     assert np.mean(0.5 * (out["u"][1:] + out["u"][:-1])) == pytest.approx(sc.bulk_velocity, rel=1e-12)
@@ -119,7 +105,8 @@ def test_mean_ci_covers_and_shrinks():
 
 def test_efficiency_table_from_run_files(tmp_path):
     runs = [{"efficiency": e, "mean_e_m_first": 0.9, "collisions": 10, "particles_end": 5, "wall_time": 1.0,
-             "agglomerations_at_t_eff": int(10 * e), "collisions_at_t_eff": 10} for e in (0.2, 0.4, 0.3)]
+             "agglomerations_at_t_eff": int(10 * e), "collisions_at_t_eff": 10, "out_of_range": k}
+            for e, k in ((0.2, 0), (0.4, 3), (0.3, 6))]
     p = tmp_path / "a.json"
     p.write_text(json.dumps({"provider": "x", "gamma": 0.1, "runs": runs}))
     t = workflow.efficiency_table([p])
@@ -127,53 +114,16 @@ def test_efficiency_table_from_run_files(tmp_path):
     assert t.loc[0, "seeds"] == 3
     assert 0.0 <= t.loc[0, "ci_low"] < 0.3 < t.loc[0, "ci_high"] <= 1.0
     assert t.loc[0, "pooled_efficiency"] == pytest.approx(0.3)
-
-
-def test_closure_outcome_matches_the_closure_objects():
-    from cohesive.scenes.common import load_closure
-
-    oc = Outcome.from_config("paper", {"kind": "closure", "e_m": "printed:eq37_printed",
-                                       "impulse": "printed:eq34_reading_B"})
-    em_c = load_closure("printed:eq37_printed", ("e_m",))
-    jc_c = load_closure("printed:eq34_reading_B", ("J_c",))
-    R, m, E, A = 2.5e-3, 0.5 * MAT.mass, MAT.E_eff, 1e-6
-    for v0, g in ((0.01, 0.37), (0.1, 0.185), (0.5, 0.092)):
-        e_m, J_c, J_comp, J_rec = oc.evaluate(R, m, E, g, A, v0)
-        ref_e = em_c.predict(R, m, E, g, A, v0, on_out_of_range="ignore")
-        ref_j = jc_c.predict(R, m, E, g, A, v0, on_out_of_range="ignore")
-        assert e_m == pytest.approx(min(1.0, ref_e), rel=1e-12)
-        assert J_c == pytest.approx(ref_j, rel=1e-12) and J_rec == J_c and J_comp == 0.0
-    # no cohesion without surface energy; e_m never above 1 (Eq. 37 exceeds 1 at small Y)
-    assert oc.evaluate(R, m, E, 0.0, A, 0.1)[1] == 0.0
-    assert oc.evaluate(R, m, E, 0.37, A, 1e-7)[0] == 1.0
-
-
-def test_closure_sticking_speed_gives_infinite_impulse(tmp_path):
-    from cohesive.closures.model import Closure
-
-    # v_stick = C R*/A = 0.02 m/s for R* = 2.5 mm, A = 1 us
-    vs = Closure(name="vs", target="v_stick", form="power", scale="R_over_A", inputs=("Pi1Pi3", "Pi2"),
-                 parameters=(("C", 8e-6), ("a", 0.0), ("b", 0.0)),
-                 validity=(("Pi1Pi3", 0.0, 1e30), ("Pi2", 0.0, 1e30)))
-    path = tmp_path / "vs.json"
-    vs.save(path)
-    oc = Outcome.from_config("p", {"kind": "closure", "e_m": "printed:eq37_printed",
-                                   "impulse": "printed:eq34_reading_B", "v_stick": str(path)})
-    R, m, E, A = 2.5e-3, 0.5 * MAT.mass, MAT.E_eff, 1e-6
-    assert oc.evaluate(R, m, E, 0.37, A, 0.019)[1] == np.inf
-    assert np.isfinite(oc.evaluate(R, m, E, 0.37, A, 0.021)[1])
-    from cohesive.scenes.common import closure_files
-
-    assert closure_files({"kind": "closure", "e_m": "printed:eq37_printed", "impulse": "a.json"}) == ["a.json"]
+    assert t.loc[0, "out_of_range_fraction"] == pytest.approx(9 / 30)
 
 
 def test_printed_reading_b_threshold_near_the_papers():
     """The paper reports agglomeration near U_init = 0.047 m/s; Eq. 34 reading B
     with Eq. 37 gives ~0.040 m/s, reading A an order of magnitude less."""
     sc = PairScene(gammas=(0.37,))
-    b = Outcome.from_config("b", {"kind": "closure", "e_m": "printed:eq37_printed",
+    b = make_provider(name="b", config={"kind": "closure", "e_m": "printed:eq37_printed",
                                   "impulse": "printed:eq34_reading_B"})
-    a = Outcome.from_config("a", {"kind": "closure", "e_m": "printed:eq37_printed",
+    a = make_provider(name="a", config={"kind": "closure", "e_m": "printed:eq37_printed",
                                   "impulse": "printed:eq34_reading_A"})
     Ub = agglomeration_threshold(sc, b, 0.37)
     Ua = agglomeration_threshold(sc, a, 0.37)
@@ -183,10 +133,55 @@ def test_printed_reading_b_threshold_near_the_papers():
 
 def test_oblique_threshold_scales_with_the_normal_speed():
     m_star = 0.5 * MAT.mass
-    oc = Outcome.fixed(0.9, 0.9 * m_star * 0.05)  # sticks for v0 <= 0.05 m/s
+    oc = FixedOutcome(0.9, 0.9 * m_star * 0.05)  # sticks for v0 <= 0.05 m/s
     sc = PairScene(gammas=(0.37,))
     assert agglomeration_threshold(sc, oc, 0.37, 0.0) == pytest.approx(0.025, rel=1e-8)
     assert agglomeration_threshold(sc, oc, 0.37, 0.5) == pytest.approx(0.025 / np.sqrt(0.75), rel=1e-8)
     df = pair_table(PairScene(gammas=(0.37,), n_speeds=31), [oc])
     obl = df[df.impact_parameter == 0.5]
     np.testing.assert_array_equal(obl.agglomerated.to_numpy(), obl.U_init.to_numpy() <= 0.025 / np.sqrt(0.75))
+
+
+# ---------------------------------------------------------------- closures out of range in the scenes
+PAPER = {"kind": "paper", "e_m": "printed:eq37_printed", "impulse": "printed:eq34_reading_B"}
+WIDE = {"Pi1": (1e-30, 1e30), "Pi2": (1e-30, 1e30), "Pi3": (1e-30, 1e30), "X": (1e-30, 1e30), "Y": (1e-30, 1e30)}
+
+
+def _widened(name):
+    """The printed closure with a validity box that covers everything."""
+    from dataclasses import replace
+
+    from cohesive.closures.printed import printed_closure
+
+    c = printed_closure(name)
+    return replace(c, validity=tuple((n, *WIDE[n]) for n, _, _ in c.validity))
+
+
+def test_scenes_record_and_report_collisions_outside_the_fitted_range():
+    """The paper's Section 8 particles lie far outside the printed Eq. 34/37 boxes (issue 11 item 6)."""
+    from cohesive.closures import ClosureRangeWarning
+    from cohesive.providers import ClosureProvider
+
+    sc = PairScene(gammas=(0.37,), n_speeds=3, impact_parameters=(0.0,))
+    with pytest.warns(ClosureRangeWarning, match="outside its closures' fitted region"):
+        df = pair_table(sc, [make_provider(PAPER, name="paper")])
+    np.testing.assert_array_equal(df.out_of_range_fraction, 1.0)
+    inside = ClosureProvider(e_m=_widened("eq37_printed"), impulse=_widened("eq34_reading_B"), name="wide")
+    df_in = pair_table(sc, [inside])
+    np.testing.assert_array_equal(df_in.out_of_range_fraction, 0.0)
+    # same closures, same numbers: only the flag differs
+    np.testing.assert_array_equal(df_in.e_m, df.e_m)
+    assert (pair_table(sc, [FixedOutcome(0.9, 0.0, name="f")]).out_of_range_fraction == 0.0).all()
+    run = run_channel(small_channel(), make_provider({**PAPER, "on_out_of_range": "ignore"}, name="paper"), 0.037, 3)
+    s = run["summary"]
+    assert s["collisions"] > 0 and s["out_of_range"] == s["collisions"] and s["out_of_range_fraction"] == 1.0
+    assert run["record"].in_range[run["record"].j < 0].all()  # walls are no provider's business
+
+
+def test_scenes_refuse_closures_outside_the_fitted_range():
+    from cohesive.closures import ClosureRangeError
+
+    sc = PairScene(gammas=(0.37,), n_speeds=3, impact_parameters=(0.0,))
+    with pytest.raises(ClosureRangeError, match="'strict'"):
+        pair_table(sc, [make_provider({**PAPER, "on_out_of_range": "error"}, name="strict")])
+

@@ -45,10 +45,13 @@ properties:
       A: {$ref: "#/$defs/nonnegative"}
   providers:
     description: >
-      named collision-outcome providers.  kind closure: {e_m, impulse, v_stick (optional)}, each a
-      closure JSON path (results/closures/<study>/<closure>.json, declared as a rule input) or
-      printed:<name> (eq34_reading_A, eq34_reading_B, eq37_printed); kind fixed: constant e_m [-],
-      J_c [kg m/s]; every other mapping goes to cohesive.providers.make_provider (kind none | direct).
+      named collision-outcome providers, each a cohesive.providers.make_provider mapping.  kind
+      closure | paper | consistent: {e_m, impulse, v_stick (optional)}, each a closure JSON path
+      (results/closures/<study>/<closure>.json, declared as a rule input) or printed:<name>
+      (eq34_reading_A, eq34_reading_B, eq37_printed), and on_out_of_range: warn (default; the
+      scene tables' out_of_range_fraction column counts the collisions outside the closures'
+      fitted region) | error (a run stops at the first such collision) | ignore; kind fixed:
+      constant e_m [-], J_c [kg m/s]; kind none | direct: the soft-sphere integrator.
     type: object
     minProperties: 1
     additionalProperties:
@@ -60,6 +63,7 @@ properties:
         impulse: {type: string}
         v_stick: {type: string}
         J_c: {type: number}
+        on_out_of_range: {enum: [warn, error, ignore]}
   pair:
     type: object
     additionalProperties: false

@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
-from cohesive.closures import forms, quantities
+from cohesive.closures import forms, quantities, support
 from cohesive.closures.model import Closure
 from cohesive.closures.spec import ClosureSpec
 
@@ -266,6 +266,8 @@ def fit(spec: ClosureSpec, df: pd.DataFrame, study: str = "", metadata: dict | N
     m["cv_max_rel"] = float(np.max(np.abs((cv - ys) / ys)))
 
     validity = tuple((nm, float(xs[:, j].min()), float(xs[:, j].max())) for j, nm in enumerate(spec.inputs))
+    occupied = (support.occupancy(xs, [v[1] for v in validity], [v[2] for v in validity])
+                if len(spec.inputs) == 2 else ())
     meta = {"study": study, "fit_space": spec.fit_space, "points": spec.points,
             "where": {k: [lo, hi] for k, lo, hi in spec.where},
             "uncertainty": dict(zip(names, map(float, unc))), **info, **(metadata or {})}
@@ -274,6 +276,7 @@ def fit(spec: ClosureSpec, df: pd.DataFrame, study: str = "", metadata: dict | N
         parameters=tuple(zip(names, map(float, p_hat))), validity=validity,
         poly_terms=tuple(tuple(int(q) for q in t) for t in poly[0]) if poly else (),
         poly_mu=tuple(map(float, poly[1])) if poly else (), poly_s=tuple(map(float, poly[2])) if poly else (),
+        support=occupied,
         stderr=dict(zip(names, map(float, se))),
         ci95={k: [float(a), float(b)] for k, a, b in zip(names, ci[0], ci[1])},
         metrics=m, metadata=meta,

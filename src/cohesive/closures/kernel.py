@@ -5,10 +5,15 @@ The inputs are recomputed here from (R*, m*, E*, gamma, A, v0) because numba
 cannot call the numpy functions of :mod:`cohesive.physics.groups`;
 ``tests/test_closures.py`` checks that both give the same values.
 
-Layout (version 1)
+Layout (version 2)
 ------------------
-iarr = [1, form, scale, n_in, code_1..code_n_in, n_par, n_terms, q_11..q_(n_terms)(n_in)]
+iarr = [2, form, scale, n_in, code_1..code_n_in, n_par, n_terms, q_11..q_(n_terms)(n_in),
+        n_bins, occ_11..occ_(n_bins)(n_bins)]
 farr = [param_1..param_n_par, lo_1..lo_n_in, hi_1..hi_n_in, mu_1..mu_n_in, s_1..s_n_in]
+
+n_bins = 0: no support grid (the validity box alone); otherwise the
+occupancy of the two-input support grid, row-major
+(:mod:`cohesive.closures.support`).
 
 Codes are those of :mod:`cohesive.closures.forms` (form),
 :mod:`cohesive.closures.quantities` (inputs, scale).  Units: R [m], m [kg],
@@ -115,14 +120,34 @@ def evaluate(iarr, farr, R, m, E, gamma, A, v0):
 
 
 @njit(cache=True)
+def _cell(x, lo, hi, bins):
+    """Support-grid cell of x along one axis (log grid over [lo, hi], clamped)."""
+    u = (math.log(x) - math.log(lo)) / (math.log(hi) - math.log(lo)) * bins
+    c = int(math.floor(u)) if u == u else 0
+    return min(max(c, 0), bins - 1)
+
+
+@njit(cache=True)
 def in_range(iarr, farr, R, m, E, gamma, A, v0):
-    """True if every input lies inside the closure's fitted validity range."""
+    """True if the inputs lie inside the closure's fitted region.
+
+    Inside the validity box (relative tolerance 1e-12) and, where the
+    closure has a support grid, in an occupied cell.
+    """
     n_in = iarr[3]
     n_par = iarr[4 + n_in]
+    n_terms = iarr[5 + n_in]
+    ob = 6 + n_in + n_terms * n_in  # position of n_bins
+    bins = iarr[ob]
+    flat = 0  # row-major support cell (two-input closures)
     for i in range(n_in):
         x = input_value(iarr[4 + i], R, m, E, gamma, A, v0)
         lo = farr[n_par + i]
         hi = farr[n_par + n_in + i]
         if not (x >= lo * (1.0 - 1e-12) and x <= hi * (1.0 + 1e-12)):
             return False
+        if bins > 0:
+            flat = flat * bins + _cell(x, lo, hi, bins)
+    if bins > 0:
+        return iarr[ob + 1 + flat] != 0
     return True

@@ -5,6 +5,8 @@ JSON (``results/closures/<study>/<closure>.json``, ``"schema": "cohesive.closure
     name, target, form, scale, inputs, unit
     parameters  {name: value}          stderr {name: value}   ci95 {name: [lo, hi]}
     validity    {input: [min, max]}    (the fitted range)
+    support     {"grid": "log_occupancy", "rows": [..]}   (two-input closures: occupied cells
+                                        of the fitted points, :mod:`cohesive.closures.support`)
     poly        {"terms": [[q..]..], "mu": [..], "s": [..]}   (form "poly" only)
     metrics     {n, r2, rms_rel, max_rel, cv_rms_rel, ...}
     metadata    {study, fit_space, points, where, ...}
@@ -20,11 +22,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from cohesive.closures import forms, quantities
+from cohesive.closures import forms, quantities, support as _support
 
 SCHEMA_ID = "cohesive.closure/1"
 #: version of the flat-array layout read by :mod:`cohesive.closures.kernel`
-LAYOUT_VERSION = 1
+LAYOUT_VERSION = 2
 OUT_OF_RANGE = ("warn", "error", "ignore")
 
 
@@ -53,6 +55,9 @@ class Closure:
     parameters : tuple of (str, float)
     validity : tuple of (str, float, float)
         (input, min, max) of the fitted data.
+    support : tuple of str
+        Occupancy grid of the fitted points over the log validity box (two
+        inputs only; :mod:`cohesive.closures.support`); () for none.
     poly_terms, poly_mu, poly_s : tuple
         Polynomial exponents and log-input centring ("poly" form only).
     stderr, ci95, metrics, metadata : dict
@@ -69,6 +74,7 @@ class Closure:
     poly_terms: tuple = ()
     poly_mu: tuple = ()
     poly_s: tuple = ()
+    support: tuple = ()
     stderr: dict = field(default_factory=dict, compare=False, hash=False)
     ci95: dict = field(default_factory=dict, compare=False, hash=False)
     metrics: dict = field(default_factory=dict, compare=False, hash=False)
@@ -86,6 +92,10 @@ class Closure:
                 raise ValueError(f"input {n!r} is unknown; allowed: {quantities.INPUTS}")
         if [v[0] for v in self.validity] != list(self.inputs):
             raise ValueError("validity must list the inputs in order")
+        if self.support:
+            b = len(self.support)
+            if len(self.inputs) != 2 or any(len(r) != b or set(r) - {"0", "1"} for r in self.support):
+                raise ValueError("support must be a square grid of '0'/'1' rows for a two-input closure")
 
     # ------------------------------------------------------------------ io
     @property
@@ -110,6 +120,8 @@ class Closure:
         }
         if self.form == "poly":
             d["poly"] = {"terms": [list(t) for t in self.poly_terms], "mu": list(self.poly_mu), "s": list(self.poly_s)}
+        if self.support:
+            d["support"] = {"grid": _support.GRID, "rows": list(self.support)}
         return d
 
     @classmethod
@@ -125,6 +137,7 @@ class Closure:
             poly_terms=tuple(tuple(int(q) for q in t) for t in poly.get("terms", ())),
             poly_mu=tuple(float(v) for v in poly.get("mu", ())),
             poly_s=tuple(float(v) for v in poly.get("s", ())),
+            support=tuple(d.get("support", {}).get("rows", ())),
             stderr=d.get("stderr", {}), ci95=d.get("ci95", {}),
             metrics=d.get("metrics", {}), metadata=d.get("metadata", {}),
         )
@@ -161,10 +174,17 @@ class Closure:
                               mu=np.array(self.poly_mu), s=np.array(self.poly_s))
 
     def out_of_range(self, x: np.ndarray) -> np.ndarray:
-        """Boolean mask of rows of ``x`` outside the validity range (same tolerance as the kernel)."""
-        lo = np.array([v[1] for v in self.validity]) * (1.0 - 1e-12)
-        hi = np.array([v[2] for v in self.validity]) * (1.0 + 1e-12)
-        return ~np.all((x >= lo) & (x <= hi), axis=1)
+        """Boolean mask of rows of ``x`` outside the fitted region (same test as the kernel).
+
+        Outside the validity box (relative tolerance 1e-12), or in an empty
+        cell of the support grid where the closure has one.
+        """
+        lo = np.array([v[1] for v in self.validity])
+        hi = np.array([v[2] for v in self.validity])
+        out = ~np.all((x >= lo * (1.0 - 1e-12)) & (x <= hi * (1.0 + 1e-12)), axis=1)
+        if self.support:
+            out |= ~_support.inside(x, lo, hi, self.support)
+        return out
 
     def predict(self, R_eff, m_eff, E_eff, gamma, A, v0, on_out_of_range: str = "warn"):
         """The target in SI units (J_c, J_eff [kg m/s], t_col [s], a_max [m], v_stick [m/s], e, e_m [-]).
@@ -210,6 +230,7 @@ class Closure:
         iarr = [LAYOUT_VERSION, forms.FORM_CODES[self.form], quantities.SCALE_CODES[self.scale], n_in]
         iarr += [quantities.INPUT_CODES[n] for n in self.inputs]
         iarr += [len(self.parameters), terms.shape[0]] + terms.ravel().tolist()
+        iarr += [len(self.support)] + _support.as_flags(self.support)
         mu = list(self.poly_mu) if self.form == "poly" else [0.0] * n_in
         s = list(self.poly_s) if self.form == "poly" else [1.0] * n_in
         farr = list(self.values) + [v[1] for v in self.validity] + [v[2] for v in self.validity] + mu + s

@@ -2,12 +2,12 @@
 
 Modules
 -------
-engine     numba kernels: cell lists, per-step event queue, merges, walls, drag
+engine     numba kernels (package): cell lists, per-step event queue, merges, walls, drag;
+           the collision outcome comes from cohesive.providers
 fluid      1-D fixed-flow-rate channel flow and its analytic start-up series
-outcome    (e_m, J_c) per collision: constant, closures, cohesion providers
 placement  seeded non-overlapping random sphere placement
 system     frozen Domain / CollisionModel / ChannelFluid, ParticleSystem, CollisionRecord
-common     Material, Outcome (named providers), confidence intervals
+common     Material (a Particle and its A), confidence intervals, seeds
 pair, clouds, channel   the three scenes
 workflow, figures       glue for workflow/rules/scenes.smk
 """

@@ -15,9 +15,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from cohesive.physics.validation import InputError
-from cohesive.scenes.common import Material, Outcome
+from cohesive.providers import Provider
+from cohesive.scenes.common import Material
 from cohesive.scenes.placement import random_spheres
-from cohesive.scenes.system import ChannelFluid, Domain, ParticleSystem
+from cohesive.scenes.system import ChannelFluid, CollisionModel, Domain, ParticleSystem
 
 
 @dataclass(frozen=True)
@@ -141,7 +142,7 @@ def initial_state(scene: ChannelScene, u, seed):
     return pos, vel
 
 
-def run_channel(scene: ChannelScene, outcome: Outcome, gamma, seed, u0=None):
+def run_channel(scene: ChannelScene, provider: Provider, gamma, seed, u0=None):
     """One channel run: spin-up (or the given u0), insertion, t_end seconds.
 
     Returns
@@ -153,8 +154,9 @@ def run_channel(scene: ChannelScene, outcome: Outcome, gamma, seed, u0=None):
     if u0 is None:
         u0, _ = spun_up_flow(scene)
     pos, vel = initial_state(scene, u0, seed)
-    model = outcome.model(scene.material, gamma, scene.friction, e_wall=scene.wall_restitution,
-                          f_wall=scene.wall_friction, friction_load=scene.friction_load)
+    model = CollisionModel.for_material(provider, scene.material, gamma, scene.friction,
+                                        e_wall=scene.wall_restitution, f_wall=scene.wall_friction,
+                                        friction_load=scene.friction_load)
     sys_ = ParticleSystem(pos, vel, scene.material.radius, scene.material.density, scene.domain, model,
                           fluid=scene.fluid, gravity=scene.gravity, u=u0.copy())
     m0 = sys_.total_mass()
@@ -165,10 +167,12 @@ def run_channel(scene: ChannelScene, outcome: Outcome, gamma, seed, u0=None):
     pp = rec.particle_mask()
     summary = {
         "gamma": float(gamma),
-        "provider": outcome.name,
+        "provider": provider.name,
         "seed": int(seed),
         "efficiency": rec.efficiency(),
         "collisions": int(pp.sum()),
+        "out_of_range": rec.out_of_range_count(),
+        "out_of_range_fraction": rec.out_of_range_fraction(),
         "agglomerations": int(rec.agglomerated[pp].sum()),
         "wall_collisions": int((rec.j < 0).sum()),
         "mean_vn": float(rec.vn[pp].mean()) if pp.any() else float("nan"),

@@ -14,9 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from cohesive.physics.validation import InputError
-from cohesive.scenes.common import Material, Outcome
+from cohesive.providers import Provider
+from cohesive.scenes.common import Material
 from cohesive.scenes.placement import random_spheres
-from cohesive.scenes.system import Domain, ParticleSystem
+from cohesive.scenes.system import CollisionModel, Domain, ParticleSystem
 
 
 @dataclass(frozen=True)
@@ -105,7 +106,7 @@ def initial_state(scene: CloudsScene, seed):
     return pos, vel
 
 
-def run_clouds(scene: CloudsScene, outcome: Outcome, gamma, seed):
+def run_clouds(scene: CloudsScene, provider: Provider, gamma, seed):
     """One clouds run.
 
     Returns
@@ -116,7 +117,8 @@ def run_clouds(scene: CloudsScene, outcome: Outcome, gamma, seed):
         (CollisionRecord), ``snapshots`` {time: (positions, radii)}.
     """
     pos, vel = initial_state(scene, seed)
-    model = outcome.model(scene.material, gamma, scene.friction, friction_load=scene.friction_load)
+    model = CollisionModel.for_material(provider, scene.material, gamma, scene.friction,
+                                        friction_load=scene.friction_load)
     sys_ = ParticleSystem(pos, vel, scene.material.radius, scene.material.density, Domain(), model)
     p0 = sys_.momentum()
     m0 = sys_.total_mass()
@@ -136,12 +138,14 @@ def run_clouds(scene: CloudsScene, outcome: Outcome, gamma, seed):
     p_scale = m0 * scene.speed
     summary = {
         "gamma": float(gamma),
-        "provider": outcome.name,
+        "provider": provider.name,
         "seed": int(seed),
         "efficiency": rec.efficiency(scene.t_efficiency),
         "collisions_at_t_eff": int(rec.particle_mask(scene.t_efficiency).sum()),
         "agglomerations_at_t_eff": int((rec.agglomerated & rec.particle_mask(scene.t_efficiency)).sum()),
         "collisions": int(pp.sum()),
+        "out_of_range": rec.out_of_range_count(),
+        "out_of_range_fraction": rec.out_of_range_fraction(),
         "mean_e_m_first": float(first.mean()) if first.size else float("nan"),
         "n_first": int(first.size),
         "mean_vn_first": float(rec.vn[pp][: scene.n_first].mean()) if first.size else float("nan"),

@@ -1,4 +1,4 @@
-"""Shared pieces of the scenes: material, collision-outcome choice, statistics."""
+"""Shared pieces of the scenes: the material of the particles, statistics."""
 from __future__ import annotations
 
 import math
@@ -7,121 +7,64 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
-from cohesive.physics.properties import effective_modulus, sphere_mass
-from cohesive.physics.validation import InputError, check_poisson, check_positive, check_nonnegative
-from cohesive.providers import PRINTED, load_closure, make_provider
-from cohesive.scenes.outcome import FIXED, collision_outcome
-from cohesive.scenes.system import CollisionModel
+from cohesive.physics.properties import Particle, pair_properties
+from cohesive.physics.validation import InputError, check_nonnegative
+
+#: the paper's Section 8 particles: r = 5 mm, rho = 1000 kg/m^3, E = 7 GPa, nu = 0.25
+SECTION8_PARTICLE = Particle(radius=5e-3, density=1000.0, youngs_modulus=7e9, poisson_ratio=0.25)
 
 
 @dataclass(frozen=True)
 class Material:
-    """Particle material of a scene (all particles alike).
+    """Particle material of a scene (all particles alike): a particle and its dissipation constant.
 
     Attributes
     ----------
-    radius : float
-        Radius of a primary particle [m].
-    density : float
-        Density [kg/m^3].
-    youngs_modulus : float
-        E [Pa].
-    poisson_ratio : float
-        nu [-].
+    particle : cohesive.physics.properties.Particle
+        Radius [m], density [kg/m^3], E [Pa], nu [-] of a primary particle.
     A : float
         Viscoelastic dissipation constant [s].
     """
 
-    radius: float = 5e-3
-    density: float = 1000.0
-    youngs_modulus: float = 7e9
-    poisson_ratio: float = 0.25
+    particle: Particle = SECTION8_PARTICLE
     A: float = 1e-6
 
     def __post_init__(self):
-        check_positive("radius", self.radius)
-        check_positive("density", self.density)
-        check_positive("youngs_modulus", self.youngs_modulus)
-        check_poisson("poisson_ratio", self.poisson_ratio)
+        if not isinstance(self.particle, Particle):
+            raise InputError(f"particle = {self.particle!r} is not a cohesive.physics.properties.Particle")
         check_nonnegative("A", self.A)
 
     @classmethod
     def from_config(cls, cfg):
-        return cls(**{k: float(v) for k, v in cfg.items()})
+        """From ``scenes.material``: {radius, density, youngs_modulus, poisson_ratio, A} (defaults: Section 8)."""
+        c = {k: float(v) for k, v in cfg.items()}
+        A = c.pop("A", cls.A)
+        fields = ("radius", "density", "youngs_modulus", "poisson_ratio")
+        unknown = sorted(set(c) - set(fields))
+        if unknown:
+            raise InputError(f"scenes.material: unknown key(s) {unknown}; allowed: {sorted(fields) + ['A']}")
+        p = SECTION8_PARTICLE
+        return cls(Particle(**{k: c.get(k, getattr(p, k)) for k in fields}), A)
 
     @property
-    def E_eff(self):
-        """E* of a particle pair [Pa] (E/(2(1 - nu^2)))."""
-        return effective_modulus(self.youngs_modulus, self.poisson_ratio, self.youngs_modulus, self.poisson_ratio)
+    def radius(self):
+        """Radius of a primary particle [m]."""
+        return self.particle.radius
+
+    @property
+    def density(self):
+        """Density [kg/m^3]."""
+        return self.particle.density
 
     @property
     def mass(self):
         """Mass of a primary particle [kg]."""
-        return sphere_mass(self.radius, self.density)
+        return self.particle.mass
 
-
-def closure_files(spec):
-    """The JSON files a closure provider reads (its rule inputs)."""
-    if spec.get("kind") not in ("closure", "paper", "consistent"):
-        return []
-    return [str(spec[k]) for k in ("e_m", "impulse", "v_stick") if spec.get(k) and not str(spec[k]).startswith(PRINTED)]
-
-
-@dataclass(frozen=True)
-class Outcome:
-    """The collision-outcome choice: a provider name and its kernel arrays.
-
-    Attributes
-    ----------
-    name : str
-        Provider name (``"fixed"`` for constant e_m, J_c).
-    kind : int
-        Kernel code.
-    iparams, fparams : tuple
-        Kernel parameters.
-    """
-
-    name: str
-    kind: int
-    iparams: tuple = ()
-    fparams: tuple = ()
-
-    @classmethod
-    def fixed(cls, e_m, J_c=0.0):
-        """Constant e_m [-] and J_c [kg m/s] (tests; not a provider)."""
-        return cls("fixed", FIXED, (), (float(e_m), float(J_c)))
-
-    @classmethod
-    def from_config(cls, name, spec):
-        """A named provider from its :func:`cohesive.providers.make_provider` mapping.
-
-        ``spec`` = ``{"kind": "fixed", "e_m": 1.0, "J_c": 0.0}`` is the
-        constant outcome; every other mapping goes to ``make_provider``.
-        """
-        spec = dict(spec)
-        if spec.get("kind") == "fixed":
-            return cls(name, FIXED, (), (float(spec.get("e_m", 1.0)), float(spec.get("J_c", 0.0))))
-        kind, ip, fp = make_provider(spec).kernel_arrays()
-        return cls(name, int(kind), tuple(int(v) for v in ip), tuple(float(v) for v in fp))
-
-    def model(self, material: Material, gamma, friction, e_wall=1.0, f_wall=0.0, friction_load=0):
-        """The :class:`CollisionModel` of this outcome for a material and gamma [J/m^2]."""
-        return CollisionModel(
-            kind=self.kind, iparams=self.iparams, fparams=self.fparams, E_eff=material.E_eff,
-            gamma=float(gamma), A=material.A, friction=float(friction), e_wall=float(e_wall),
-            f_wall=float(f_wall), friction_load=int(friction_load),
-        )
-
-    def evaluate(self, R_eff, m_eff, E_eff, gamma, A, v0):
-        """(e_m, J_c, J_c_comp, J_c_rec) of one collision, from Python."""
-        ip = np.array(self.iparams, dtype=np.int64).reshape(-1)
-        fp = np.array(self.fparams, dtype=float).reshape(-1)
-        if ip.size == 0:
-            ip = np.zeros(1, dtype=np.int64)
-        if fp.size == 0:
-            fp = np.zeros(1)
-        return collision_outcome(self.kind, ip, fp, float(R_eff), float(m_eff), float(E_eff),
-                                 float(gamma), float(A), float(v0))
+    @property
+    def E_eff(self):
+        """E* of a particle pair [Pa] (E/(2(1 - nu^2)))."""
+        return pair_properties(self.particle, self.particle).E_eff
 
 
 def mean_ci(values, level=0.95):

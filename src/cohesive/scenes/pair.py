@@ -13,8 +13,9 @@ import pandas as pd
 from scipy.optimize import brentq
 
 from cohesive.physics.validation import InputError
-from cohesive.scenes.common import Material, Outcome
-from cohesive.scenes.system import Domain, ParticleSystem
+from cohesive.providers import Provider, provider_outcome
+from cohesive.scenes.common import Material
+from cohesive.scenes.system import CollisionModel, Domain, ParticleSystem
 
 
 @dataclass(frozen=True)
@@ -71,12 +72,13 @@ class PairScene:
         return np.geomspace(self.U_min, self.U_max, self.n_speeds)
 
 
-def run_pair(scene: PairScene, outcome: Outcome, gamma, U, b):
+def run_pair(scene: PairScene, provider: Provider, gamma, U, b):
     """One pair collision through the engine.
 
     Returns a dict: U_end [m/s] and omega_end [rad/s] of particle 1 (of the
-    agglomerate if merged), agglomerated, the recorded vn, e_m, J_c, and the
-    momentum / angular-momentum balance.
+    agglomerate if merged), agglomerated, the recorded vn, e_m, J_c, the
+    momentum balance and out_of_range_fraction (1 if the collision's inputs
+    lie outside the provider's fitted region, else 0).
     """
     mat = scene.material
     r = mat.radius
@@ -85,7 +87,7 @@ def run_pair(scene: PairScene, outcome: Outcome, gamma, U, b):
     dx = np.sqrt(sep**2 - offset**2)
     pos = np.array([[-0.5 * dx, 0.0, 0.0], [0.5 * dx, offset, 0.0]])
     vel = np.array([[U, 0.0, 0.0], [-U, 0.0, 0.0]])
-    model = outcome.model(mat, gamma, scene.friction, friction_load=scene.friction_load)
+    model = CollisionModel.for_material(provider, mat, gamma, scene.friction, friction_load=scene.friction_load)
     sys_ = ParticleSystem(pos, vel, r, mat.density, Domain(), model)
     # contact when the x-distance has closed to sqrt((2r)^2 - offset^2)
     t_contact = (dx - np.sqrt((2 * r) ** 2 - offset**2)) / (2.0 * U)
@@ -105,24 +107,25 @@ def run_pair(scene: PairScene, outcome: Outcome, gamma, U, b):
         "e_m": float(rec.e_m[0]),
         "J_c": float(rec.J_c[0]),
         "momentum_error": float(np.linalg.norm(sys_.momentum())),
+        "out_of_range_fraction": rec.out_of_range_fraction(),
     }
 
 
-def pair_table(scene: PairScene, outcomes):
+def pair_table(scene: PairScene, providers):
     """The pair-scene table: one row per (gamma, provider, impact parameter, U_init)."""
     rows = []
-    for oc in outcomes:
+    for oc in providers:
         for g in scene.gammas:
             for b in scene.impact_parameters:
                 for U in scene.speeds():
                     res = run_pair(scene, oc, g, U, b)
                     rows.append({"gamma": g, "provider": oc.name, "impact_parameter": b, "U_init": U, **res})
     cols = ["gamma", "provider", "impact_parameter", "U_init", "U_end", "omega_end", "agglomerated",
-            "vn", "e_m", "J_c", "momentum_error"]
+            "vn", "e_m", "J_c", "momentum_error", "out_of_range_fraction"]
     return pd.DataFrame(rows)[cols]
 
 
-def agglomeration_threshold(scene: PairScene, outcome: Outcome, gamma, b=0.0):
+def agglomeration_threshold(scene: PairScene, provider: Provider, gamma, b=0.0):
     """Largest U_init [m/s] in [U_min, U_max] that agglomerates.
 
     Agglomeration iff J_c >= e_m m* v0 (Eq. 12) with the normal approach
@@ -130,7 +133,8 @@ def agglomeration_threshold(scene: PairScene, outcome: Outcome, gamma, b=0.0):
     (0: head-on).  Returns
     nan if no speed in the range agglomerates, U_max if all do; otherwise the
     root of J_c - e_m m* v0 bracketed on the scene's grid and refined by
-    Brent's method.
+    Brent's method.  The provider's numba form is evaluated (no range
+    check: the pair table reports out_of_range_fraction for the same speeds).
     """
     mat = scene.material
     R = 0.5 * mat.radius
@@ -138,9 +142,10 @@ def agglomeration_threshold(scene: PairScene, outcome: Outcome, gamma, b=0.0):
     E = mat.E_eff
 
     c = 2.0 * np.sqrt(1.0 - b * b)
+    kind, ip, fp = provider.kernel_arrays()
 
     def margin(U):
-        e_m, J_c, _, _ = outcome.evaluate(R, m, E, gamma, mat.A, c * U)
+        e_m, J_c, _, _ = provider_outcome(kind, ip, fp, R, m, E, float(gamma), mat.A, float(c * U))
         return J_c - e_m * m * c * U if np.isfinite(J_c) else 1.0
 
     grid = np.geomspace(scene.U_min, scene.U_max, 4 * scene.n_speeds)

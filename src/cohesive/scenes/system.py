@@ -8,17 +8,17 @@ The kernels are in :mod:`cohesive.scenes.engine`; see docs/scenes.md.
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from cohesive.closures import ClosureRangeError, ClosureRangeWarning
 from cohesive.physics.properties import sphere_mass
 from cohesive.physics.validation import InputError, check_nonnegative, check_positive
+from cohesive.providers import FixedOutcome, Provider
 from cohesive.scenes import engine
 from cohesive.scenes.fluid import spin_up
-from cohesive.scenes.outcome import FIXED
-
-_EMPTY_WALLS = np.zeros((0, 3))
 
 
 @dataclass(frozen=True)
@@ -71,10 +71,10 @@ class CollisionModel:
 
     Attributes
     ----------
-    kind : int
-        Outcome code: ``outcome.FIXED`` or a :mod:`cohesive.providers` code.
-    iparams, fparams : tuple
-        Provider parameters (``FIXED``: fparams = (e_m, J_c [kg m/s])).
+    provider : cohesive.providers.Provider
+        The particle-particle collision outcome (its ``on_out_of_range``:
+        ``error`` stops a run at the first collision outside the fitted
+        region, ``warn`` warns after the run, ``ignore`` only records).
     E_eff : float
         E* of a particle pair of the (single) material [Pa].
     gamma : float
@@ -91,9 +91,7 @@ class CollisionModel:
         Safety cap on events within one step (inelastic collapse guard).
     """
 
-    kind: int
-    iparams: tuple = ()
-    fparams: tuple = ()
+    provider: Provider
     E_eff: float = 1.0
     gamma: float = 0.0
     A: float = 0.0
@@ -111,17 +109,23 @@ class CollisionModel:
         check_nonnegative("f_wall", self.f_wall)
         if not 0.0 <= self.e_wall <= 1.0:
             raise InputError(f"e_wall = {self.e_wall}; allowed 0 <= e_wall <= 1")
-        if self.kind == FIXED:
-            e_m, J_c = self.fparams
-            if not 0.0 <= e_m <= 1.0:
-                raise InputError(f"fixed e_m = {e_m}; allowed 0 <= e_m <= 1")
+        if not isinstance(self.provider, Provider):
+            raise InputError(f"provider = {self.provider!r} is not a cohesive.providers provider")
 
     @classmethod
     def fixed(cls, e_m, J_c=0.0, **kw):
         """Constant e_m [-] and J_c [kg m/s] at every contact."""
-        return cls(kind=FIXED, fparams=(float(e_m), float(J_c)), **kw)
+        return cls(provider=FixedOutcome(e_m, J_c, name="fixed"), **kw)
+
+    @classmethod
+    def for_material(cls, provider, material, gamma, friction, e_wall=1.0, f_wall=0.0, friction_load=0):
+        """The model of ``provider`` for a scene material (E*, A) and gamma [J/m^2]."""
+        return cls(provider=provider, E_eff=material.E_eff, gamma=float(gamma), A=material.A,
+                   friction=float(friction), e_wall=float(e_wall), f_wall=float(f_wall),
+                   friction_load=int(friction_load))
 
     def arrays(self, gravity=(0.0, 0.0, 0.0)):
+        """(matf, mati, iparams, fparams) of :func:`cohesive.scenes.engine.advance`."""
         matf = np.zeros(engine.N_MATF)
         matf[engine.MF_ESTAR] = self.E_eff
         matf[engine.MF_GAMMA] = self.gamma
@@ -131,15 +135,14 @@ class CollisionModel:
         matf[engine.MF_FWALL] = self.f_wall
         matf[engine.MF_GX:engine.MF_GZ + 1] = gravity
         mati = np.zeros(engine.N_MATI, dtype=np.int64)
-        mati[engine.MI_KIND] = self.kind
+        kind, ip, fp = self.provider.kernel_arrays()
+        mati[engine.MI_KIND] = kind
         mati[engine.MI_FLOAD] = self.friction_load
         mati[engine.MI_MAXEV] = self.max_events_per_step
-        ip = np.array(self.iparams, dtype=np.int64).reshape(-1)
-        fp = np.array(self.fparams, dtype=float).reshape(-1)
-        if ip.size == 0:
-            ip = np.zeros(1, dtype=np.int64)
-        if fp.size == 0:
-            fp = np.zeros(1)
+        mati[engine.MI_REFUSE] = 1 if self.provider.on_out_of_range == "error" else 0
+        # numba needs non-empty arrays of a fixed dtype
+        ip = np.asarray(ip, dtype=np.int64) if len(ip) else np.zeros(1, dtype=np.int64)
+        fp = np.asarray(fp, dtype=np.float64) if len(fp) else np.zeros(1)
         return matf, mati, ip, fp
 
 
@@ -215,6 +218,9 @@ class CollisionRecord:
     J_c : ndarray
         Cohesive impulse [kg m/s] (inf: stuck soft-sphere contact).
     agglomerated : ndarray of bool
+    in_range : ndarray of bool
+        The provider's inputs lay inside its fitted region (always True for
+        walls and for the fixed, none and direct kinds).
     """
 
     t: np.ndarray
@@ -224,6 +230,7 @@ class CollisionRecord:
     e_m: np.ndarray
     J_c: np.ndarray
     agglomerated: np.ndarray
+    in_range: np.ndarray
 
     @classmethod
     def from_arrays(cls, rec_f, rec_i, n):
@@ -235,6 +242,7 @@ class CollisionRecord:
             e_m=rec_f[:n, engine.RF_EM].copy(),
             J_c=rec_f[:n, engine.RF_JC].copy(),
             agglomerated=rec_i[:n, engine.RI_AGG].astype(bool),
+            in_range=rec_i[:n, engine.RI_INRANGE].astype(bool),
         )
 
     def __len__(self):
@@ -250,11 +258,20 @@ class CollisionRecord:
         n = int(m.sum())
         return float(self.agglomerated[m].sum()) / n if n else float("nan")
 
+    def out_of_range_count(self, t_max=np.inf):
+        """Particle-particle collisions up to t_max whose provider inputs lay outside its fitted region."""
+        return int((~self.in_range & self.particle_mask(t_max)).sum())
+
+    def out_of_range_fraction(self, t_max=np.inf):
+        """Share of the particle-particle collisions up to t_max outside the fitted region (0 if none)."""
+        n = int(self.particle_mask(t_max).sum())
+        return self.out_of_range_count(t_max) / n if n else 0.0
+
     def as_columns(self):
         """dict of the columns (for a DataFrame)."""
         return {
             "t": self.t, "i": self.i, "j": self.j, "vn": self.vn, "e_m": self.e_m,
-            "J_c": self.J_c, "agglomerated": self.agglomerated,
+            "J_c": self.J_c, "agglomerated": self.agglomerated, "in_range": self.in_range,
         }
 
 
@@ -343,6 +360,7 @@ class ParticleSystem:
         h = span / nsteps
         lo, hi, per, walls = self._dom
         matf, mati, ip, fp = self._mod
+        n0 = self._n_rec
         out = engine.advance(
             self.pos, self.vel, self.omega, self.radius, self.mass, self.alive, self.cnt,
             lo, hi, per, walls, matf, mati, ip, fp, self.u, self._fl,
@@ -352,6 +370,18 @@ class ParticleSystem:
         self.n_events += int(nev)
         self.t = t_end
         self._raise_status(t_end)
+        self._warn_range(n0)
+
+    def _warn_range(self, n0):
+        """ClosureRangeWarning for the collisions since row n0 outside the fitted region (policy "warn")."""
+        if self.model.provider.on_out_of_range != "warn":
+            return
+        ri = self._rec_i[n0:self._n_rec]
+        pp = ri[:, engine.RI_J] >= 0
+        bad = int((ri[pp, engine.RI_INRANGE] == 0).sum())
+        if bad:
+            warnings.warn(f"provider {self.model.provider.name!r}: {bad} of {int(pp.sum())} collisions up to "
+                          f"t = {self.t:g} s outside its closures' fitted region", ClosureRangeWarning, stacklevel=3)
 
     def _raise_status(self, t_end):
         if self.status == engine.STATUS_EVENT_CAP:
@@ -361,6 +391,9 @@ class ParticleSystem:
                              "along every periodic axis")
         if self.status == engine.STATUS_PROVIDER_FAILED:
             raise RuntimeError(f"the collision provider failed (NaN outcome) in a step before t = {t_end} s")
+        if self.status == engine.STATUS_OUT_OF_RANGE:
+            raise ClosureRangeError(f"provider {self.model.provider.name!r} (on_out_of_range: error): a collision "
+                                    f"in a step before t = {t_end} s lies outside its closures' fitted region")
 
     def run_reference(self, t_end, dt):
         """Advance with the O(N^2) brute-force reference (no fluid, no gravity)."""

@@ -16,14 +16,14 @@ import pandas as pd
 from cohesive.study import pipeline as P
 from cohesive.scenes.channel import ChannelScene, run_channel, spun_up_flow
 from cohesive.scenes.clouds import CloudsScene, run_clouds
-from cohesive.scenes.common import Material, Outcome, closure_files, mean_ci, seed_list
+from cohesive.providers import closure_files, make_provider
+from cohesive.scenes.common import Material, mean_ci, seed_list
 from cohesive.scenes.fluid import poiseuille, startup_constant_flux
 from cohesive.scenes.pair import PairScene, agglomeration_threshold, pair_table
 
 log = logging.getLogger(__name__)
-SCENES = ("pair", "clouds", "channel")
 #: the sources whose edits rerun the scenes
-SCENE_SOURCES = ("scenes/**/*.py", "hardsphere/*.py", "providers.py", "integrator/*.py", "closures/*.py",
+SCENE_SOURCES = ("scenes/**/*.py", "hardsphere/*.py", "providers/*.py", "integrator/*.py", "closures/*.py",
                  "physics/jkr.py", "physics/properties.py", "physics/validation.py")
 
 
@@ -37,9 +37,9 @@ def provider_files(cfg, name):
     return closure_files(cfg["providers"][name])
 
 
-def outcome(cfg, name) -> Outcome:
-    """The named provider of ``scenes.providers``."""
-    return Outcome.from_config(name, cfg["providers"][name])
+def provider(cfg, name):
+    """The named provider of ``scenes.providers`` (:func:`cohesive.providers.make_provider`)."""
+    return make_provider(cfg["providers"][name], name=name)
 
 
 def scene_providers(cfg, scene):
@@ -90,7 +90,7 @@ def save_npz(path, **arrays):
 # -------------------------------------------------------------------- pair
 def run_pair_scene(cfg, table_path, threshold_path):
     scene = pair_scene(cfg)
-    ocs = [outcome(cfg, n) for n in scene_providers(cfg, "pair")]
+    ocs = [provider(cfg, n) for n in scene_providers(cfg, "pair")]
     df = pair_table(scene, ocs)
     P.write_table(df, table_path)
     rows = []
@@ -111,23 +111,23 @@ def record_arrays(prefix, rec):
     return {f"{prefix}_{k}": np.asarray(v) for k, v in rec.as_columns().items()}
 
 
-def run_clouds_ensemble(cfg, provider, gi, json_path, npz_path):
+def run_clouds_ensemble(cfg, name, gi, json_path, npz_path):
     """All seeds of one (provider, gamma) of the clouds scene."""
     scene = clouds_scene(cfg)
-    oc = outcome(cfg, provider)
+    oc = provider(cfg, name)
     g = gammas(cfg, "clouds")[int(gi)]
     summaries = []
     arrays = {}
     for seed in seed_list(cfg["clouds"]):
         out = run_clouds(scene, oc, g, seed)
         s = out["summary"]
-        log.info("clouds %s gamma %g seed %d: %s", provider, g, seed, s)
+        log.info("clouds %s gamma %g seed %d: %s", name, g, seed, s)
         summaries.append(s)
         arrays.update(record_arrays(f"s{seed}", out["record"]))
         for ts, (x, r) in out["snapshots"].items():
             arrays[f"s{seed}_snap{ts:g}_pos"] = x
             arrays[f"s{seed}_snap{ts:g}_radius"] = r
-    write_json({"provider": provider, "gamma": g, "runs": summaries}, json_path)
+    write_json({"provider": name, "gamma": g, "runs": summaries}, json_path)
     save_npz(npz_path, **arrays)
 
 
@@ -148,6 +148,9 @@ def efficiency_table(run_jsons, n_first_col="mean_e_m_first200"):
             row.update({n_first_col: em, "e_m_ci_low": em_lo, "e_m_ci_high": em_hi})
         for key in ("collisions", "particles_end", "wall_time"):
             row[f"mean_{key}"] = float(np.mean([r[key] for r in runs]))
+        # share of all the ensemble's particle-particle collisions outside the provider's fitted region
+        n_coll = sum(r["collisions"] for r in runs)
+        row["out_of_range_fraction"] = sum(r.get("out_of_range", 0) for r in runs) / n_coll if n_coll else 0.0
         row["pooled_efficiency"] = (
             sum(r.get("agglomerations_at_t_eff", r.get("agglomerations", 0)) for r in runs)
             / max(1, sum(r.get("collisions_at_t_eff", r["collisions"]) for r in runs))
@@ -177,9 +180,9 @@ def run_channel_flow(cfg, npz_path, check_path):
     log.info("channel flow: %s", check.iloc[0].to_dict())
 
 
-def run_channel_ensemble(cfg, provider, gi, flow_npz, json_path, npz_path):
+def run_channel_ensemble(cfg, name, gi, flow_npz, json_path, npz_path):
     scene = channel_scene(cfg)
-    oc = outcome(cfg, provider)
+    oc = provider(cfg, name)
     g = gammas(cfg, "channel")[int(gi)]
     u0 = np.load(flow_npz)["u"]
     summaries = []
@@ -187,11 +190,11 @@ def run_channel_ensemble(cfg, provider, gi, flow_npz, json_path, npz_path):
     for seed in seed_list(cfg["channel"]):
         out = run_channel(scene, oc, g, seed, u0=u0)
         s = out["summary"]
-        log.info("channel %s gamma %g seed %d: %s", provider, g, seed, s)
+        log.info("channel %s gamma %g seed %d: %s", name, g, seed, s)
         summaries.append(s)
         arrays.update(record_arrays(f"s{seed}", out["record"]))
         arrays[f"s{seed}_u_end"] = out["u"]
-    write_json({"provider": provider, "gamma": g, "runs": summaries}, json_path)
+    write_json({"provider": name, "gamma": g, "runs": summaries}, json_path)
     save_npz(npz_path, **arrays)
 
 

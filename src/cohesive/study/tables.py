@@ -5,27 +5,10 @@ import numpy as np
 import pandas as pd
 
 from cohesive.closures.fit import select
-from cohesive.closures.model import Closure
+from cohesive.closures.printed import paper_closures
 from cohesive.closures.spec import ClosureSpec
 
 DIM = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
-
-#: Eq. 34 (both exponent readings) and Eq. 37 as printed, with their printed ranges
-PRINTED_RANGES_34 = (("Pi1", 1.67e5, 1.167e6), ("Pi2", 5.4e12, 2.76e13), ("Pi3", 162.0, 1620.0))
-PRINTED_RANGES_37 = (("X", 0.005, 0.05), ("Y", 1e-6, 1.9e-5))
-
-
-def paper_closures() -> list:
-    """The paper's printed fits as :class:`Closure` objects (validity = printed ranges)."""
-    def eq34(name, p1, p2):
-        return Closure(name=name, target="J_c", form="power", scale="paper", inputs=("Pi1", "Pi2", "Pi3"),
-                       parameters=(("C", 269.5), ("p_Pi1", p1), ("p_Pi2", p2), ("p_Pi3", -0.2529)),
-                       validity=PRINTED_RANGES_34, metadata={"source": "Kosinski & Hoffmann 2011, Eq. 34"})
-    eq37 = Closure(name="eq37_printed", target="e_m", form="exp", scale="none", inputs=("X", "Y"),
-                   parameters=(("C", 0.8957), ("k", -0.7206), ("p", -0.007465)), validity=PRINTED_RANGES_37,
-                   metadata={"source": "Kosinski & Hoffmann 2011, Eq. 37"})
-    return [eq34("eq34_reading_A", 0.6172, 0.3706), eq34("eq34_reading_B", 0.3706, 0.6172), eq37]
-
 
 def _errors(y, pred):
     rel = (pred - y) / y

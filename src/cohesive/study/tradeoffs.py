@@ -15,12 +15,13 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from cohesive.closures.printed import PRINTED_RANGES_34
 from cohesive.physics.groups import from_impulse_groups
 from cohesive.integrator import collide_batch
 from cohesive.study.performance import MethodSetting, measure
 
 #: the Eq. 34 box as printed (SPEC section 6)
-PAPER_BOX = {"Pi1": (1.67e5, 1.167e6), "Pi2": (5.4e12, 2.76e13), "Pi3": (162.0, 1620.0)}
+PAPER_BOX = {name: (lo, hi) for name, lo, hi in PRINTED_RANGES_34}
 INPUTS = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 
 
@@ -242,7 +243,7 @@ def scene_dt_study(cfg: dict, spec: dict) -> pd.DataFrame:
     from cohesive.scenes.channel import run_channel, spun_up_flow
     from cohesive.scenes.clouds import run_clouds
 
-    oc = SW.outcome(cfg, spec["provider"])
+    oc = SW.provider(cfg, spec["provider"])
     rows = []
     for scene in ("clouds", "channel"):
         c = {k: v for k, v in cfg.items()}

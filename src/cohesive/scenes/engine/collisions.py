@@ -1,7 +1,8 @@
 """Collision processing of the scene engine (shared by the engine and the brute-force reference).
 
 Collisions are processed by :mod:`cohesive.hardsphere` kernels with the
-(e_m, J_c) of :func:`cohesive.scenes.outcome.collision_outcome`;
+(e_m, J_c) of the configured provider (:func:`cohesive.providers.provider_outcome`,
+whose :func:`cohesive.providers.provider_in_range` flag is recorded too);
 agglomerating pairs are merged into one sphere of the summed volume at the
 centre of mass (slot min(i, j) survives).  Every collision is appended to
 the record (:func:`record`, columns ``RF_*`` / ``RI_*``).
@@ -15,15 +16,15 @@ from numba import njit
 
 from cohesive.hardsphere import AGGLOMERATED, collide_pair_kernel, collide_wall_kernel, merge_kernel
 from cohesive.scenes.engine.events import min_image
+from cohesive.providers.kernel import provider_in_range, provider_outcome
 from cohesive.scenes.engine.layout import (
-    MF_A, MF_ESTAR, MF_EWALL, MF_F, MF_FWALL, MF_GAMMA, MI_FLOAD, MI_KIND, N_RF, N_RI,
-    RF_EM, RF_JC, RF_T, RF_VN, RI_AGG, RI_I, RI_J,
+    MF_A, MF_ESTAR, MF_EWALL, MF_F, MF_FWALL, MF_GAMMA, MI_FLOAD, MI_KIND, MI_REFUSE, N_RF, N_RI,
+    RF_EM, RF_JC, RF_T, RF_VN, RI_AGG, RI_I, RI_INRANGE, RI_J,
 )
-from cohesive.scenes.outcome import collision_outcome
 
 
 @njit(cache=True)
-def record(rec_f, rec_i, n_rec, t, vn, e_m, J_c, i, j, agg):
+def record(rec_f, rec_i, n_rec, t, vn, e_m, J_c, i, j, agg, inside):
     """Append one collision to the record (grown by doubling); returns (rec_f, rec_i, n_rec)."""
     if n_rec == rec_f.shape[0]:
         cap = max(2 * rec_f.shape[0], 1024)
@@ -40,6 +41,7 @@ def record(rec_f, rec_i, n_rec, t, vn, e_m, J_c, i, j, agg):
     rec_i[n_rec, RI_I] = i
     rec_i[n_rec, RI_J] = j
     rec_i[n_rec, RI_AGG] = agg
+    rec_i[n_rec, RI_INRANGE] = inside
     return rec_f, rec_i, n_rec + 1
 
 
@@ -51,9 +53,12 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
     -------
     vn, e_m, J_c : float
         Normal approach speed [m/s], restitution [-], cohesive impulse [kg m/s].
+    inside : int
+        1 if the provider's inputs lie in its fitted region, else 0.
     dead : int
         Index of the slot removed by a merge, -1 for a rebound, -2 if the
-        provider failed (NaN outcome; nothing changed).
+        provider failed (NaN outcome), -3 if it was out of range and the
+        model refuses (mati[MI_REFUSE]); with -2 and -3 nothing changed.
     """
     a = min(i, j)
     b = max(i, j)
@@ -75,11 +80,15 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
     mb = mass[b]
     R_eff = ra * rb / (ra + rb)
     m_eff = ma * mb / (ma + mb)
-    e_m, J_c, J_cc, J_cr = collision_outcome(
-        mati[MI_KIND], ip, fp, R_eff, m_eff, matf[MF_ESTAR], matf[MF_GAMMA], matf[MF_A], vn
-    )
+    E = matf[MF_ESTAR]
+    gamma = matf[MF_GAMMA]
+    A = matf[MF_A]
+    inside = 1 if provider_in_range(mati[MI_KIND], ip, fp, R_eff, m_eff, E, gamma, A, vn) else 0
+    if inside == 0 and mati[MI_REFUSE] != 0:
+        return vn, math.nan, math.nan, inside, -3  # refused: state untouched
+    e_m, J_c, J_cc, J_cr = provider_outcome(mati[MI_KIND], ip, fp, R_eff, m_eff, E, gamma, A, vn)
     if e_m != e_m:
-        return vn, e_m, J_c, -2  # the provider failed: state untouched
+        return vn, e_m, J_c, inside, -2  # the provider failed: state untouched
     va = vel[a].copy()
     vb = vel[b].copy()
     wa = omg[a].copy()
@@ -102,7 +111,7 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         rad[a] = rc
         mass[a] = mc
         alive[b] = False
-        return vn, e_m, J_c, b
+        return vn, e_m, J_c, inside, b
     for k in range(3):
         vel[a, k] = va_n[k]
         vel[b, k] = vb_n[k]
@@ -110,7 +119,7 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         omg[b, k] = wb_n[k]
         x0[a, k] = xa[k] - va_n[k] * t
         x0[b, k] = xb[k] - vb_n[k] * t
-    return vn, e_m, J_c, -1
+    return vn, e_m, J_c, inside, -1
 
 
 @njit(cache=True)

@@ -28,7 +28,7 @@ from cohesive.scenes.engine.coupling import first_half, second_half
 from cohesive.scenes.engine.events import predict
 from cohesive.scenes.engine.layout import (
     FL_H, FL_NU, FL_ON, MF_EWALL, MF_GX, MF_GY, MF_GZ, MI_MAXEV,
-    STATUS_EVENT_CAP, STATUS_OK, STATUS_PROVIDER_FAILED, STATUS_STEP_TOO_LARGE,
+    STATUS_EVENT_CAP, STATUS_OK, STATUS_OUT_OF_RANGE, STATUS_PROVIDER_FAILED, STATUS_STEP_TOO_LARGE,
 )
 from cohesive.scenes.fluid import unit_forcing_response
 
@@ -109,16 +109,20 @@ def pair_event(i, p, t, tstep, dt, pos, vel, omg, rad, mass, alive, cnt, lo, hi,
         The record with the collision appended.
     vmax, rmax : float
         Updated bounds [m/s], [m].
-    ok : bool
-        False if the provider failed (nothing changed, nothing recorded).
+    status : int
+        STATUS_OK; STATUS_PROVIDER_FAILED if the provider failed,
+        STATUS_OUT_OF_RANGE if it was out of range and the model refuses
+        (in both cases nothing changed, nothing recorded).
     """
-    vn, e_m, J_c, dead = process_pair(i, p, t, pos, vel, omg, rad, mass, alive,
-                                      lo, hi, periodic, matf, mati, ip, fp)
+    vn, e_m, J_c, inside, dead = process_pair(i, p, t, pos, vel, omg, rad, mass, alive,
+                                              lo, hi, periodic, matf, mati, ip, fp)
     if dead == -2:
-        return rec_f, rec_i, n_rec, vmax, rmax, False
+        return rec_f, rec_i, n_rec, vmax, rmax, STATUS_PROVIDER_FAILED
+    if dead == -3:
+        return rec_f, rec_i, n_rec, vmax, rmax, STATUS_OUT_OF_RANGE
     a = min(i, p)
     b = max(i, p)
-    rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, e_m, J_c, a, b, 1 if dead >= 0 else 0)
+    rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, e_m, J_c, a, b, 1 if dead >= 0 else 0, inside)
     cnt[a] += 1
     cnt[b] += 1
     rebin(a, pos, glo, gw, gn, periodic, head, nxt, prv, cell_of)
@@ -136,7 +140,7 @@ def pair_event(i, p, t, tstep, dt, pos, vel, omg, rad, mass, alive, cnt, lo, hi,
                   rmax, vmax, ev_t, ev_p, ev_c, tree, M)
     repredict(a, t, dt, pos, vel, rad, cnt, lo, hi, periodic, walls, head, nxt, glo, gw, gn,
               rmax, vmax, ev_t, ev_p, ev_c, tree, M)
-    return rec_f, rec_i, n_rec, vmax, rmax, True
+    return rec_f, rec_i, n_rec, vmax, rmax, STATUS_OK
 
 
 @njit(cache=True)
@@ -149,7 +153,7 @@ def wall_event(i, w, t, tstep, dt, pos, vel, omg, rad, mass, cnt, lo, hi, period
     """
     n = pos.shape[0]
     vn = process_wall(i, walls[w], t, pos, vel, omg, rad, mass, matf, mati)
-    rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, matf[MF_EWALL], 0.0, i, -1 - w, 0)
+    rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, matf[MF_EWALL], 0.0, i, -1 - w, 0, 1)
     cnt[i] += 1
     rebin(i, pos, glo, gw, gn, periodic, head, nxt, prv, cell_of)
     vmax = max(vmax, speed(vel, i))
@@ -169,7 +173,7 @@ def event_loop(tstep, dt, pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic
     rec_f, rec_i, n_rec
         The record.
     status : int
-        STATUS_OK, STATUS_EVENT_CAP or STATUS_PROVIDER_FAILED.
+        STATUS_OK, STATUS_EVENT_CAP, STATUS_PROVIDER_FAILED or STATUS_OUT_OF_RANGE.
     n_step_events : int
         Events popped (collisions and stale re-predictions).
     t_flight : float
@@ -193,12 +197,12 @@ def event_loop(tstep, dt, pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic
                 repredict(i, t, dt, pos, vel, rad, cnt, lo, hi, periodic, walls, head, nxt, glo, gw, gn,
                           rmax, vmax, ev_t, ev_p, ev_c, tree, M)
                 continue
-            rec_f, rec_i, n_rec, vmax, rmax, ok = pair_event(
+            rec_f, rec_i, n_rec, vmax, rmax, st = pair_event(
                 i, p, t, tstep, dt, pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls,
                 matf, mati, ip, fp, head, nxt, prv, cell_of, glo, gw, gn, rmax, vmax,
                 ev_t, ev_p, ev_c, tree, M, rec_f, rec_i, n_rec)
-            if not ok:
-                return rec_f, rec_i, n_rec, STATUS_PROVIDER_FAILED, n_step_events, t
+            if st != STATUS_OK:
+                return rec_f, rec_i, n_rec, st, n_step_events, t
         else:
             rec_f, rec_i, n_rec, vmax = wall_event(
                 i, p - n, t, tstep, dt, pos, vel, omg, rad, mass, cnt, lo, hi, periodic, walls,
@@ -245,7 +249,7 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
     matf, mati : ndarray
         Model vectors (see the ``MF_*`` / ``MI_*`` indices of :mod:`.layout`).
     ip, fp : ndarray
-        Parameters of the collision outcome (``collision_outcome``).
+        Provider parameters of ``model.provider.kernel_arrays()`` (:func:`cohesive.providers.provider_outcome`).
     u : ndarray, shape (nf + 1,)
         Fluid velocity at the nodes [m/s] (updated when the fluid is on).
     fluid : ndarray, shape (N_FLUID,)
@@ -262,7 +266,9 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
         The (possibly reallocated) record and its length.
     status : int
         STATUS_OK; STATUS_EVENT_CAP if a step exceeded the event cap;
-        STATUS_PROVIDER_FAILED if the provider returned NaN; in both cases
+        STATUS_PROVIDER_FAILED if the provider returned NaN;
+        STATUS_OUT_OF_RANGE if a collision was outside the provider's fitted
+        region and mati[MI_REFUSE] is set; in these cases
         the run stops at that event's time (positions advanced to it, the
         event not processed, the second drag half-kick not applied);
         STATUS_STEP_TOO_LARGE if 2 r_max + 2 v_max dt >= L/2 along a

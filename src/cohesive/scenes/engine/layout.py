@@ -10,9 +10,10 @@ from __future__ import annotations
 # A [s], friction [-], wall restitution [-], wall friction [-], gravity [m/s^2]
 MF_ESTAR, MF_GAMMA, MF_A, MF_F, MF_EWALL, MF_FWALL, MF_GX, MF_GY, MF_GZ = range(9)
 N_MATF = 9
-# indices of the integer model vector ``mati``: provider kind, friction load, event cap
-MI_KIND, MI_FLOAD, MI_MAXEV = range(3)
-N_MATI = 3
+# indices of the integer model vector ``mati``: provider kind, friction load, event cap,
+# refuse (1: stop at the first collision outside the provider's fitted region)
+MI_KIND, MI_FLOAD, MI_MAXEV, MI_REFUSE = range(4)
+N_MATI = 4
 # indices of the fluid parameter vector ``fluid``
 FL_ON, FL_H, FL_NU, FL_RHO, FL_UBULK, FL_TWOWAY, FL_LX, FL_LZ = range(8)
 N_FLUID = 8
@@ -20,11 +21,13 @@ N_FLUID = 8
 # record columns: float (time [s], normal speed [m/s], e_m [-], J_c [kg m/s])
 RF_T, RF_VN, RF_EM, RF_JC = range(4)
 N_RF = 4
-# record columns: int (slot i, slot j or -1 - wall, agglomerated flag)
-RI_I, RI_J, RI_AGG = range(3)
-N_RI = 3
+# record columns: int (slot i, slot j or -1 - wall, agglomerated flag,
+# provider inputs inside its fitted region: 1 / 0; walls 1)
+RI_I, RI_J, RI_AGG, RI_INRANGE = range(4)
+N_RI = 4
 
 STATUS_OK = 0
 STATUS_EVENT_CAP = 1
 STATUS_PROVIDER_FAILED = 2
 STATUS_STEP_TOO_LARGE = 3
+STATUS_OUT_OF_RANGE = 4

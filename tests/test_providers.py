@@ -1,5 +1,6 @@
-"""Cohesion providers and the hard-sphere model fed by the soft-sphere
-integrator (the `direct` provider).
+"""Cohesion providers (cohesive.providers): every kind, both forms, the range
+flag, and the hard-sphere model fed by the soft-sphere integrator (the
+`direct` provider).
 
 Tolerances: the providers pass the integrator's numbers through, so the
 comparisons with :func:`cohesive.integrator.collide` are exact (same kernel,
@@ -12,6 +13,7 @@ import math
 
 import numpy as np
 import pytest
+from hardsphere_reference import sphere_mass
 from numba import njit
 
 from cohesive.hardsphere import AGGLOMERATED, collide_pair, collide_pair_kernel, collide_wall
@@ -58,7 +60,7 @@ def test_direct_paper_passes_the_integrator_through(v0):
 
 
 def _pair_state(U):
-    m = 4.0 / 3.0 * math.pi * RHO * R_P**3
+    m = sphere_mass(R_P, RHO)
     return dict(x1=[0, 0, 0], v1=[U, 0.3 * U, 0], w1=[0, 0, 5.0], r1=R_P, m1=m,
                 x2=[2 * R_P, 0, 0], v2=[-U, 0, 0], w2=[0, 0, 0], r2=R_P, m2=m)
 
@@ -78,7 +80,7 @@ def test_consistent_identity_pair(v0):
 @pytest.mark.parametrize("v0", SPEEDS)
 def test_consistent_identity_wall(v0):
     # wall: m* = m, R* = r; J_eff enters as a recovery impulse
-    m = 4.0 / 3.0 * math.pi * RHO * R_P**3
+    m = sphere_mass(R_P, RHO)
     args = (R_P, m, 1.0 / (2 * (1 - 0.25**2) / 7e9), GAMMA, A, v0)
     ref = collide(*args)
     e_m, _, Jc, Jr = DirectIntegrator(impulse="consistent").outcome(*args)
@@ -126,7 +128,7 @@ def _scene_like_kernel(kind, ip, fp, R, m, E, gamma, A, U, x1, x2, w, r, mass, f
 
 
 def test_kernel_form_composes_with_the_operators():
-    m = 4.0 / 3.0 * math.pi * RHO * R_P**3
+    m = sphere_mass(R_P, RHO)
     kind, ip, fp = DirectIntegrator(impulse="consistent").kernel_arrays()
     v1, _, v2, _, regime = _scene_like_kernel(kind, ip, fp, PAIR.R_eff, PAIR.m_eff, PAIR.E_eff, GAMMA, A, 0.05,
                                               np.zeros(3), np.array([2 * R_P, 0, 0]), np.zeros(3), R_P, m, 0.15)
@@ -216,3 +218,67 @@ def test_closure_provider_kernel_form_equals_python_form():
     py = prov.outcome(*_args(0.07))
     nb = provider_outcome(kind, ip, fp, PAIR.R_eff, PAIR.m_eff, PAIR.E_eff, GAMMA, A, 0.07)
     assert tuple(float(v) for v in py) == nb
+
+
+# ---------------------------------------------------------------- fixed kind, sticking, range flag
+def test_fixed_kind_and_none_with_restitution_are_one_mechanism():
+    from cohesive.providers import KIND_FIXED, FixedOutcome
+
+    k1, ip1, fp1 = FixedOutcome(0.8, 0.0).kernel_arrays()
+    k2, ip2, fp2 = NoCohesion(restitution=0.8).kernel_arrays()
+    assert k1 == k2 == KIND_FIXED and np.array_equal(fp1, fp2)
+    assert provider_outcome(k1, ip1, fp1, *_args(0.1)) == (0.8, 0.0, 0.0, 0.0)
+    assert FixedOutcome(0.5, 2e-6).outcome(*_args(0.1))[3] == 2e-6  # J_c acts on recovery
+    assert make_provider({"kind": "fixed", "e_m": 0.5, "J_c": 2e-6}, name="f") == FixedOutcome(0.5, 2e-6)
+    with pytest.raises(InputError, match="e_m"):
+        FixedOutcome(1.2)
+
+
+def test_closure_sticking_speed_gives_infinite_impulse(tmp_path):
+    from cohesive.closures.model import Closure
+    from cohesive.providers import closure_files
+
+    # v_stick = C R*/A = 0.02 m/s for R* = 2.5 mm, A = 1 us
+    vs = Closure(name="vs", target="v_stick", form="power", scale="R_over_A", inputs=("Pi1Pi3", "Pi2"),
+                 parameters=(("C", 8e-6), ("a", 0.0), ("b", 0.0)),
+                 validity=(("Pi1Pi3", 0.0, 1e30), ("Pi2", 0.0, 1e30)))
+    path = tmp_path / "vs.json"
+    vs.save(path)
+    spec = {"kind": "closure", "e_m": "printed:eq37_printed", "impulse": "printed:eq34_reading_B",
+            "v_stick": str(path)}
+    kind, ip, fp = make_provider(spec).kernel_arrays()
+    assert provider_outcome(kind, ip, fp, *_args(0.019))[1] == np.inf
+    assert np.isfinite(provider_outcome(kind, ip, fp, *_args(0.021))[1])
+    # e_m never above 1 (Eq. 37 exceeds 1 at small Y)
+    assert provider_outcome(kind, ip, fp, *_args(1e-7))[0] == 1.0
+    assert closure_files(spec) == [str(path)]
+
+
+def test_in_range_flag_of_the_kernel_form():
+    from dataclasses import replace
+
+    from cohesive.providers import provider_in_range
+    from cohesive.providers.kernel import in_range_batch
+
+    paper = make_provider({"kind": "paper", "e_m": "printed:eq37_printed", "impulse": "printed:eq34_reading_B"})
+    kind, ip, fp = paper.kernel_arrays()
+    # the Section 8 particles: outside Eq. 37's (X, Y) box already
+    assert not provider_in_range(kind, ip, fp, *_args(0.05))
+    for k in (DirectIntegrator(), NoCohesion(), NoCohesion(restitution=0.5)):
+        assert provider_in_range(*k.kernel_arrays(), *_args(0.05))
+    # widen the boxes one closure at a time: e_m always counts, the impulse only for gamma > 0
+    wide_e = replace(paper.e_m, validity=tuple((n, 0.0, 1e30) for n, _, _ in paper.e_m.validity))
+    wide_j = replace(paper.impulse, validity=tuple((n, 0.0, 1e30) for n, _, _ in paper.impulse.validity))
+    half = replace(paper, e_m=wide_e)
+    assert not provider_in_range(*half.kernel_arrays(), *_args(0.05))
+    assert provider_in_range(*half.kernel_arrays(), *_args(0.05, 0.0))
+    both = replace(half, impulse=wide_j)
+    assert provider_in_range(*both.kernel_arrays(), *_args(0.05))
+    # the batch form agrees with the Python form's mask
+    v0 = np.geomspace(1e-3, 1.0, 7)
+    flags = np.empty(v0.size, dtype=bool)
+    flat = [np.full(v0.size, float(q)) for q in _args(0.0)[:5]] + [v0]
+    in_range_batch(kind, ip, fp, *flat, flags)
+    x = paper.e_m.input_matrix(*flat)
+    np.testing.assert_array_equal(flags, ~paper.e_m.out_of_range(x) & ~paper.impulse.out_of_range(
+        paper.impulse.input_matrix(*flat)))

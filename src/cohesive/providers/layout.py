@@ -1,0 +1,48 @@
+"""Layout of the providers' kernel arrays: kind codes and named indices (the only place that knows a position).
+
+A provider's numba form is ``(kind, iparams, fparams)``;
+:func:`cohesive.providers.kernel.provider_outcome` dispatches on ``kind``
+and the kind's own kernel reads its parameters through the indices below.
+The outcome is the tuple (e_m, J_c, J_c_comp, J_c_rec), indexed by
+``OUT_*`` wherever it is stored in an array.
+"""
+from __future__ import annotations
+
+#: provider kind codes (a new kind takes the next free code)
+KIND_NONE = 0
+KIND_DIRECT = 1
+KIND_CLOSURE = 2
+KIND_FIXED = 3
+PROVIDER_KINDS = {"none": KIND_NONE, "direct": KIND_DIRECT, "closure": KIND_CLOSURE, "fixed": KIND_FIXED}
+
+#: fields of the outcome tuple / columns of a batch of outcomes
+OUT_E_M, OUT_J_C, OUT_J_C_COMP, OUT_J_C_REC = range(4)
+N_OUT = 4
+
+# kinds none and direct (the soft-sphere integrator): iparams / fparams
+IP_METHOD, IP_LAW, IP_BREAK, IP_MAX_STEPS, IP_IMPULSE = range(5)
+N_IP_INTEGRATOR = 5
+FP_RTOL, FP_STEPS = range(2)
+N_FP_INTEGRATOR = 2
+
+# kind fixed: fparams = [e_m [-], J_c [kg m/s]]
+FP_FIXED_E_M, FP_FIXED_J_C = range(2)
+N_FP_FIXED = 2
+
+# kind closure: iparams starts with a header of segment lengths, then the
+# closures' own kernel arrays (cohesive.closures.Closure.kernel_arrays) one
+# after the other: e_m, impulse, v_stick (length 0: no sticking closure)
+CL_E_M, CL_IMPULSE, CL_V_STICK = range(3)
+N_CL = 3
+#: iparams[IP_CL_NI + k] = length of closure k's int array, iparams[IP_CL_NF + k] of its float array
+IP_CL_NI = 0
+IP_CL_NF = N_CL
+CL_HEADER = 2 * N_CL
+
+#: which impulse a ``direct`` provider returns (iparams[IP_IMPULSE])
+IMPULSE_PAPER = 0
+IMPULSE_CONSISTENT = 1
+IMPULSES = {"paper": IMPULSE_PAPER, "consistent": IMPULSE_CONSISTENT}
+
+#: what happens outside a closure's fitted range (Python form and scenes)
+OUT_OF_RANGE = ("warn", "error", "ignore")
