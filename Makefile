@@ -24,11 +24,16 @@ results: install
 benchmark: install
 	$(PY) benchmarks/bench_collision.py
 
-test: install install-peer
-	$(PY) -m pytest -n 2 -q
+# The suite includes the SLURM end-to-end test (tests/test_slurm.py): where Slurm
+# is installed and we are root it must pass (COHESIVE_REQUIRE_SLURM=1); only
+# where it cannot be installed does it skip, with the reason.
+REQUIRE_SLURM = $$(command -v sbatch >/dev/null 2>&1 && [ "$$(id -u)" = 0 ] && echo 1 || echo 0)
 
-# The SLURM end-to-end test (marker `slurm`, ~4 min): a real one-node cluster
+test: install install-peer install-slurm
+	COHESIVE_REQUIRE_SLURM=$(REQUIRE_SLURM) $(PY) -m pytest -n 2 -q
+
+# The SLURM end-to-end test alone (marker `slurm`, ~4 min): a real one-node cluster
 # on this machine runs config/test.yaml through profiles/slurm and must give
-# the tables of a local run.  Kept out of `make test` (docs/scale-out.md).
+# the tables of a local run (docs/scale-out.md).
 test-slurm: install-slurm
 	COHESIVE_REQUIRE_SLURM=1 $(PY) -m pytest -m slurm -q -s tests/test_slurm.py

@@ -26,9 +26,9 @@ if not workflow.config_settings.configfiles:
 
 validate(config, str(ROOT / "workflow" / "schemas" / "config.schema.yaml"))
 
-from cohesive.study import pipeline as _pipeline  # noqa: E402
+from cohesive.study import snakefile as _snakefile  # noqa: E402
 
-_pipeline.check_config(config)
+_snakefile.check_config(config)
 
 ALL_TARGETS = []
 
@@ -42,3 +42,14 @@ rule all:
 for _smk in sorted((ROOT / "workflow" / "rules").glob("*.smk")):
 
     include: str(_smk)
+
+
+# Every rule that runs a script declares the library code it imports as `input: code=code(...)`
+# (workflow/rules/00_common.smk), for its own script: otherwise editing that code would not rerun it.
+for _rule in workflow.rules:
+    if _rule.script:
+        _script = Path(_rule.script).name
+        _declared = sorted(str(f) for f in getattr(_rule.input, "code", []))
+        if _declared != sorted(code(_script)):
+            raise WorkflowError(f"rule {_rule.name}: input code= must be code({_script!r}), the library files "
+                                f"its script imports (workflow/rules/00_common.smk)")

@@ -75,6 +75,41 @@ def test_poly_picks_true_degree_and_recovers_function():
     assert tab["used"].sum() == 400
 
 
+def test_degree_choice_and_reported_cv_use_the_same_folds(monkeypatch):
+    """Issue 11 item 9: the poly degree is chosen on sklearn KFold folds, and the reported
+    cv_rms_rel refits on exactly those folds (it used a different, numpy-permutation split)."""
+    import sklearn.model_selection as ms
+
+    from cohesive.closures import fit as F
+
+    df = design(n=120)
+    with np.errstate(divide="ignore", invalid="ignore"):  # g = 0 on the gamma = 0 rows, not used
+        lg, lb = np.log(df.g), np.log(df.beta)
+        df["J_c"] = np.exp(0.3 + 0.9 * lg - 0.1 * lb + 0.05 * lg * lb) * df.m_eff * df.v0 * (1 + 0.01 * np.sin(lg))
+    chosen, reported = [], []
+    real_cvs, real_refit = ms.cross_val_score, F._refit
+
+    def spy_cvs(model, X, y, cv, **kw):
+        chosen.append([tuple(np.sort(tr)) for tr, _ in (cv.split(X) if hasattr(cv, "split") else cv)])
+        return real_cvs(model, X, y, cv=cv, **kw)
+
+    def spy_refit(spec, x, y, p_hat, poly, rows=None):
+        if rows is not None:
+            reported.append(tuple(np.sort(rows)))
+        return real_refit(spec, x, y, p_hat, poly, rows)
+
+    monkeypatch.setattr(ms, "cross_val_score", spy_cvs)
+    monkeypatch.setattr(F, "_refit", spy_refit)
+    spec = ClosureSpec.from_config("q", {"target": "J_c", "form": "poly", "scale": "momentum", "inputs": ["g", "beta"],
+                                         "degrees": [1, 2], "bootstrap": 0, "cv_folds": 4, "seed": 5})
+    c, _ = fit(spec, df)
+    n = c.metrics["n"]
+    assert len(chosen) == 2 and all(f == chosen[0] for f in chosen)  # one split for every degree
+    assert sorted(reported) == sorted(chosen[0]) and len(reported) == 4
+    assert chosen[0] == [tuple(np.sort(tr)) for tr, _ in
+                         ms.KFold(4, shuffle=True, random_state=5).split(np.arange(n))]
+
+
 def test_series_recovers_c1_synthetic():
     df = design()
     k = df.kappa

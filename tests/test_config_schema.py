@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from cohesive.study.pipeline import validate_config
+from cohesive.study.snakefile import validate_config
 
 ROOT = Path(__file__).resolve().parents[1]
 GOOD = yaml.safe_load(open(ROOT / "config" / "test.yaml"))

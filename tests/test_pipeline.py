@@ -1,56 +1,11 @@
-"""Pipeline plumbing: atomic writes, code hashes, canonical params, chunking."""
-import os
-import time
-
+"""Pipeline plumbing: canonical params, chunking, benchmark summaries (atomic writes: test_atomic.py)."""
 import pandas as pd
-import pytest
 
-from cohesive.study import pipeline
-
-
-def test_atomic_write_failure_leaves_old_file(tmp_path):
-    p = tmp_path / "t.csv"
-    pipeline.write_table(pd.DataFrame({"a": [1, 2]}), p)
-
-    def broken(tmp):
-        with open(tmp, "w") as fh:
-            fh.write("a\n1\n")  # partial content, then the job dies
-        raise KeyboardInterrupt
-
-    with pytest.raises(KeyboardInterrupt):
-        pipeline.atomic_write(p, broken)
-    assert pd.read_csv(p)["a"].tolist() == [1, 2]
-    assert [f.name for f in tmp_path.iterdir()] == ["t.csv"]
-
-
-def test_code_hash_tracks_content_not_mtime(tmp_path):
-    (tmp_path / "integrator").mkdir()
-    f = tmp_path / "integrator" / "kernels.py"
-    f.write_text("x = 1\n")
-    (tmp_path / "jkr.py").write_text("y = 2\n")
-    h0 = pipeline.code_hash(tmp_path)
-    t = time.time() + 100
-    os.utime(f, (t, t))
-    assert pipeline.code_hash(tmp_path) == h0
-    f.write_text("x = 2\n")
-    assert pipeline.code_hash(tmp_path) != h0
-    (tmp_path / "figures.py").write_text("z = 3\n")  # not a simulation source
-    f.write_text("x = 1\n")
-    assert pipeline.code_hash(tmp_path) == h0
-
-
-def test_real_simulation_sources_are_found():
-    from pathlib import Path
-    import cohesive
-
-    src = Path(cohesive.__file__).parent
-    files = {p.relative_to(src).as_posix() for pat in pipeline.SIMULATION_SOURCES for p in src.glob(pat)}
-    assert {"physics/jkr.py", "physics/scaling.py", "study/designs.py", "study/simulation.py"} <= files
-    assert any(f.startswith("integrator") for f in files)
+from cohesive.study import pipeline, snakefile
 
 
 def test_canonical_sorts_keys():
-    a = pipeline.canonical({"b": 1, "a": {"d": [1, {"z": 0, "y": 1}], "c": 2}})
+    a = snakefile.canonical({"b": 1, "a": {"d": [1, {"z": 0, "y": 1}], "c": 2}})
     assert repr(a) == repr({"a": {"c": 2, "d": [1, {"y": 1, "z": 0}]}, "b": 1})
 
 
@@ -58,8 +13,8 @@ def test_chunks_cover_all_points_once():
     cfg = {"simulation": {"chunk_size": 7},
            "studies": {"s": {"impulse": {"size": 20, "ranges": {"Pi1": [1e5, 1e6], "Pi2": [1e12, 1e13],
                                                                 "Pi3": [100, 1000]}}}}}
-    n = pipeline.n_chunks(cfg, "s")
-    design = pipeline.study(cfg, "s").table()
+    n = snakefile.n_chunks(cfg, "s")
+    design = snakefile.study(cfg, "s").table()
     parts = [pipeline.chunk_of(design, i, 7) for i in range(n)]
     assert n == 3 and [len(p) for p in parts] == [7, 7, 6]
     assert pd.concat(parts)["point"].tolist() == list(range(20))

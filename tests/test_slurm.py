@@ -6,9 +6,18 @@ slurm-wlm and munge); then config/test.yaml runs twice from scratch, once with
 and once with ``--profile profiles/default`` (local, 2 cores), side by side,
 and every table, fit and chunk of the two runs must be identical.
 
-Skipped, with the reason, when sbatch or the plugin is missing or the cluster
-does not come up; with COHESIVE_REQUIRE_SLURM=1 (CI lanes that install Slurm)
-those are failures instead, so a broken install cannot pass as a skip.
+While the SLURM run keeps the node busy, a second start.sh (what a second
+pytest-xdist worker or a second checkout does) must keep the running cluster,
+and its stop.sh must leave it running for this run (tools/slurm/env.sh: the
+lock and the leases; a busy node used to be taken for a half-started cluster
+and restarted, which killed the daemons under the running jobs).
+
+Part of ``make test``.  Skipped, with the reason, when sbatch or the plugin is
+missing or the cluster does not come up, or with COHESIVE_SLURM=0; with
+COHESIVE_REQUIRE_SLURM=1 (set by ``make test`` where Slurm is installed and
+the user is root) those are failures instead, so a broken install cannot pass
+as a skip.  One test function, not several sharing a module fixture: under
+pytest-xdist each worker would otherwise start its own pair of runs.
 
     python -m pytest -m slurm -s tests/test_slurm.py     # -s prints the timings
 """
@@ -59,68 +68,109 @@ def _unavailable(reason):
     pytest.skip(reason)
 
 
-def _node_idle():
+def _node_up():
     r = subprocess.run(["sinfo", "-h", "-o", "%t"], capture_output=True, text=True)
-    return r.returncode == 0 and r.stdout.strip().startswith("idle")
+    return r.returncode == 0 and r.stdout.strip().startswith(("idle", "mix", "alloc", "comp"))
+
+
+def _script(path, holder, *args):
+    """tools/slurm/start.sh or stop.sh on behalf of ``holder`` (the pid that holds the lease)."""
+    env = dict(os.environ, COHESIVE_SLURM_HOLDER=str(holder))
+    return subprocess.run(["bash", str(path), *args], capture_output=True, text=True, timeout=420, env=env)
+
+
+def _daemon_pids():
+    run = Path(os.environ.get("COHESIVE_SLURM_DIR", "/tmp/cohesive-slurm"))
+    return {p.name: p.read_text().strip() for p in (run / "run" / "slurmctld.pid", run / "run" / "slurmd.pid",
+                                                    run / "munge" / "munged.pid") if p.exists()}
 
 
 @pytest.fixture(scope="module")
 def cluster():
-    """A SLURM cluster that sbatch can reach: an existing idle one, or ours (stopped afterwards)."""
+    """A SLURM cluster that sbatch can reach: ours (start.sh; a lease, released afterwards), or,
+    without root, an existing one."""
+    if os.environ.get("COHESIVE_SLURM") == "0":
+        pytest.skip("COHESIVE_SLURM=0")
     if shutil.which("sbatch") is None:
         _unavailable("sbatch not found: install Slurm (apt-get install slurm-wlm munge, or tools/slurm/start.sh --install)")
     if importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
         _unavailable("snakemake-executor-plugin-slurm not installed (pip install snakemake-executor-plugin-slurm)")
-    if _node_idle():
-        yield {"started": False, "seconds": 0.0}
-        return
     if os.geteuid() != 0:
-        _unavailable("no idle SLURM node, and starting the local one needs root")
+        if _node_up():
+            yield {"started": False, "seconds": 0.0}
+            return
+        _unavailable("no SLURM node up, and starting the local one needs root")
     t0 = time.perf_counter()
-    r = subprocess.run(["bash", str(START)], capture_output=True, text=True, timeout=180)
+    r = _script(START, os.getpid())
     seconds = time.perf_counter() - t0
     if r.returncode != 0:
         _unavailable(f"local SLURM cluster did not start (tools/slurm/start.sh exit {r.returncode}): "
                      f"{(r.stderr or r.stdout).strip()[-1500:]}")
-    print(f"\ncluster start: {seconds:.1f} s")
+    print(f"\ncluster start: {seconds:.1f} s ({r.stdout.strip()})")
     try:
         yield {"started": True, "seconds": seconds}
     finally:
-        subprocess.run(["bash", str(STOP)], capture_output=True, text=True, timeout=120)
+        print(_script(STOP, os.getpid()).stdout.strip())
 
 
 def _snakemake(workdir, profile, *extra):
+    """Start a run; its output goes to a file beside ``workdir`` (a pipe nobody reads would fill and block it)."""
     env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
     cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir),
            "--profile", str(ROOT / "profiles" / profile), "--configfile", str(CONFIG), *extra]
-    return subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    log = Path(f"{workdir}.log")
+    with open(log, "w") as fh:
+        proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=fh, stderr=subprocess.STDOUT)
+    proc.log = log
+    return proc
 
 
 def _finish(proc, name):
     try:
-        out, _ = proc.communicate(timeout=TIMEOUT)
+        proc.wait(timeout=TIMEOUT)
     except subprocess.TimeoutExpired:
         proc.kill()
-        out, _ = proc.communicate()
-        pytest.fail(f"{name} run exceeded {TIMEOUT} s:\n{out[-3000:]}")
+        proc.wait()
+        pytest.fail(f"{name} run exceeded {TIMEOUT} s:\n{proc.log.read_text()[-3000:]}")
+    out = proc.log.read_text()
     assert proc.returncode == 0, f"{name} run failed:\n{out[-5000:]}"
     return out
 
 
-@pytest.fixture(scope="module")
 def runs(cluster, tmp_path_factory):
     """The SLURM and the local run, started together (the SLURM one mostly waits on polls)."""
     wd_slurm, wd_local = tmp_path_factory.mktemp("slurm"), tmp_path_factory.mktemp("local")
     t0 = time.perf_counter()
     p_slurm = _snakemake(wd_slurm, "slurm")
     p_local = _snakemake(wd_local, "default")
+    second = _second_start_while_busy(p_slurm) if cluster["started"] else None
     out_local = _finish(p_local, "local")
     t_local = time.perf_counter() - t0
     out_slurm = _finish(p_slurm, "slurm")
     t_slurm = time.perf_counter() - t0
     print(f"\nlocal run: {t_local:.1f} s, slurm run: {t_slurm:.1f} s (concurrently; cluster start "
           f"{cluster['seconds']:.1f} s)")
-    return {"slurm": (wd_slurm, out_slurm), "local": (wd_local, out_local)}
+    return {"slurm": (wd_slurm, out_slurm), "local": (wd_local, out_local), "second_start": second}
+
+
+def _second_start_while_busy(p_slurm):
+    """Once a SLURM job runs, start.sh and stop.sh for another holder: the cluster must stay up."""
+    deadline = time.monotonic() + 600
+    while p_slurm.poll() is None and time.monotonic() < deadline:
+        if subprocess.run(["squeue", "-h", "-t", "R"], capture_output=True, text=True).stdout.strip():
+            break
+        time.sleep(1.0)
+    else:
+        return {"checked": False}
+    before = _daemon_pids()
+    other = subprocess.Popen(["sleep", "600"])  # a live holder that is not this process
+    try:
+        start = _script(START, other.pid)
+        stop = _script(STOP, other.pid)
+    finally:
+        other.kill()
+        other.wait()
+    return {"checked": True, "before": before, "after": _daemon_pids(), "start": start, "stop": stop}
 
 
 def _outputs(results):
@@ -141,7 +191,26 @@ def _threads(output, rule):
     return found
 
 
-def test_slurm_equals_local(runs):
+def test_slurm_end_to_end(cluster, tmp_path_factory):
+    """Both runs, then every check (one test: see the module docstring)."""
+    r = runs(cluster, tmp_path_factory)
+    check_second_start_kept_the_cluster(r)
+    check_slurm_equals_local(r)
+    check_jobs_went_through_slurm_grouped(r)
+    check_every_rule_logged(r)
+
+
+def check_second_start_kept_the_cluster(runs):
+    s = runs["second_start"]
+    if s is None:
+        return  # not our cluster: nothing to restart
+    assert s["checked"], "no SLURM job was seen running"
+    assert s["start"].returncode == 0 and "already up" in s["start"].stdout, s["start"].stdout + s["start"].stderr
+    assert s["stop"].returncode == 0 and "left running" in s["stop"].stdout, s["stop"].stdout + s["stop"].stderr
+    assert s["before"] and s["after"] == s["before"], (s["before"], s["after"])
+
+
+def check_slurm_equals_local(runs):
     a = _outputs(runs["slurm"][0] / "results")
     b = _outputs(runs["local"][0] / "results")
     assert a.keys() == b.keys()
@@ -164,7 +233,7 @@ def test_slurm_equals_local(runs):
     print(f"\n{len(a)} outputs compared, {len(a) - len(differ)} byte-identical, {len(differ)} equal in value")
 
 
-def test_jobs_went_through_slurm_grouped(runs):
+def check_jobs_went_through_slurm_grouped(runs):
     """Every rule ran on the cluster, and grouping turned the Snakemake jobs into 4 SLURM jobs
     (prep, sim, post, scenes)."""
     wd, out = runs["slurm"]
@@ -181,7 +250,7 @@ def test_jobs_went_through_slurm_grouped(runs):
     assert set(_threads(runs["local"][1], "simulate_chunk")) == {1}
 
 
-def test_every_rule_logged(runs):
+def check_every_rule_logged(runs):
     """A log file per rule and job (log: on every rule) in both runs, written by the jobs."""
     for name in ("slurm", "local"):
         logs = runs[name][0] / "results" / "logs"

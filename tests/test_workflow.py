@@ -1,8 +1,11 @@
 """End to end: config/test.yaml through Snakemake in temporary directories.
 
-Runs the workflow with --cores 2 and --cores 1 (identical tables), then
-deletes one chunk and checks that only that chunk (and what depends on it)
-is scheduled again; edits one closure and checks that only it is refitted.
+Runs the workflow (from a copy of the checkout, so that its sources can be
+edited) with --cores 2 and --cores 1 (identical tables), then deletes one
+chunk and checks that only that chunk (and what depends on it) is scheduled
+again; edits one closure and checks that only it is refitted; edits every
+library module and checks that each edit reruns every rule whose script
+imports it, and only those.
 """
 import os
 import re
@@ -43,20 +46,31 @@ def scheduled(dry_run_output):
     return jobs
 
 
+def copy_checkout(dest):
+    ignore = shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc")
+    for d in ("src", "workflow", "config", "profiles"):
+        shutil.copytree(ROOT / d, dest / d, ignore=ignore)
+    shutil.copy2(ROOT / "Snakefile", dest / "Snakefile")
+    return dest
+
+
 def test_workflow_end_to_end(tmp_path):
     """One test (not several sharing a fixture): under pytest-xdist a shared module fixture
     would run the whole workflow once per worker."""
+    repo = copy_checkout(tmp_path / "repo")
     a, b = tmp_path / "j2", tmp_path / "j1"
     a.mkdir()
     b.mkdir()
-    snakemake(a, "--cores", "2")
-    snakemake(b, "--cores", "1")
+    snakemake(a, "--cores", "2", root=repo)
+    snakemake(b, "--cores", "1", root=repo)
     check_tables(a)
     check_j1_equals_j2(a, b)
-    check_yaml_round_trip_is_not_an_edit(a, tmp_path)
-    check_editing_one_closure_refits_only_it(a, tmp_path)
-    check_resume_recomputes_only_the_missing_chunk(a, tmp_path)
-    check_integrator_edit_reruns_simulations(a, tmp_path)
+    check_yaml_round_trip_is_not_an_edit(a, tmp_path, repo)
+    check_editing_one_closure_refits_only_it(a, tmp_path, repo)
+    check_resume_recomputes_only_the_missing_chunk(a, tmp_path, repo)
+    check_every_module_edit_reruns_its_importers(a, repo)
+    check_tables_edit_reruns_only_the_tables(a, repo)
+    check_integrator_edit_reruns_simulations(a, repo)
 
 
 def check_tables(wd):
@@ -109,48 +123,112 @@ def check_j1_equals_j2(a, b):
                                   pd.read_csv(b / "results" / t).drop(columns="us_per_collision"))
 
 
-def check_resume_recomputes_only_the_missing_chunk(complete, tmp_path):
+def check_resume_recomputes_only_the_missing_chunk(complete, tmp_path, repo):
     """As after an interruption before the combine step: one chunk and the combined table missing."""
     wd = tmp_path / "copy"
     shutil.copytree(complete, wd, symlinks=True)  # copy2 keeps mtimes
-    assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n")
+    assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n", root=repo)
     chunks = sorted((wd / "results/tiny/chunks").glob("*.parquet"))
     assert len(chunks) >= 3
     before = {p.name: p.stat().st_mtime_ns for p in chunks}
     chunks[1].unlink()
     (wd / "results/tiny/points.parquet").unlink()
-    jobs = scheduled(snakemake(wd, "--cores", "2", "-n"))
+    jobs = scheduled(snakemake(wd, "--cores", "2", "-n", root=repo))
     assert jobs.get("simulate_chunk") == 1 and "design" not in jobs and "warm_numba" not in jobs, jobs
-    snakemake(wd, "--cores", "2", "results/tiny/points.parquet")  # the chunks' consumer is enough
+    snakemake(wd, "--cores", "2", "results/tiny/points.parquet", root=repo)  # the chunks' consumer is enough
     after = {p.name: p.stat().st_mtime_ns for p in (wd / "results/tiny/chunks").glob("*.parquet")}
     changed = [k for k in after if after[k] != before.get(k)]
     assert changed == [chunks[1].name]
 
 
-def check_yaml_round_trip_is_not_an_edit(wd, tmp_path):
+def check_yaml_round_trip_is_not_an_edit(wd, tmp_path, repo):
     p = tmp_path / "same.yaml"
     p.write_text(yaml.safe_dump(yaml.safe_load(open(CONFIG))))  # sorts the keys
-    assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n", configfile=p)
+    assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n", configfile=p, root=repo)
 
 
-def check_editing_one_closure_refits_only_it(wd, tmp_path):
+def check_editing_one_closure_refits_only_it(wd, tmp_path, repo):
     cfg = yaml.safe_load(open(CONFIG))
     cfg["closures"]["jc_power"]["bootstrap"] = 7
     p = tmp_path / "edited.yaml"
     p.write_text(yaml.safe_dump(cfg))
-    out = snakemake(wd, "--cores", "2", "-n", configfile=p)
+    out = snakemake(wd, "--cores", "2", "-n", configfile=p, root=repo)
     jobs = scheduled(out)
     assert jobs.get("fit_closure") == 1 and "simulate_chunk" not in jobs and "design" not in jobs, jobs
     assert "closure=jc_power" in out
 
 
-def check_integrator_edit_reruns_simulations(wd, tmp_path):
-    """A copy of the checkout runs against the complete workdir; editing its integrator reruns chunks."""
-    repo = tmp_path / "repo"
-    ignore = shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc")
-    for d in ("src", "workflow", "config"):
-        shutil.copytree(ROOT / d, repo / d, ignore=ignore)
-    shutil.copy2(ROOT / "Snakefile", repo / "Snakefile")
+def rule_scripts(repo):
+    """{rule: script name} of every rule that runs a script, read from the rule files."""
+    out = {}
+    for smk in (repo / "workflow" / "rules").glob("*.smk"):
+        for rule, script in re.findall(r"rule (\w+):.*?script:\s*\"\.\./scripts/(\w+\.py)\"", smk.read_text(), re.S):
+            out[rule] = script
+    return out
+
+
+def updated_library_inputs(dry_run_output):
+    """{rule: set of library modules named in "Updated input files"} from a dry run's job blocks."""
+    found = {}
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", dry_run_output):
+        m = re.match(r"(?:local)?rule (\w+):", block)
+        reason = re.search(r"^\s*reason: (.*)$", block, re.M)
+        if m and reason:
+            upd = re.search(r"Updated input files: ([^;]*)", reason.group(1))
+            files = upd.group(1).split(", ") if upd else []
+            mods = {".".join(Path(f.split("src/", 1)[1]).with_suffix("").parts).removesuffix(".__init__")
+                    for f in files if "src/cohesive/" in f}
+            found.setdefault(m.group(1), set()).update(mods)
+    return found
+
+
+def check_every_module_edit_reruns_its_importers(wd, repo):
+    """Edit every library module at once: each job's "Updated input files" must name exactly the
+    modules its script imports (import graph), i.e. an edit of any one module reruns every rule
+    whose script imports it and no other.  Restoring the content reruns nothing (checksums)."""
+    from cohesive.study import codedeps
+
+    scripts = rule_scripts(repo)
+    assert len(scripts) >= 20, scripts
+    modules = sorted((repo / "src" / "cohesive").rglob("*.py"))
+    original = {p: p.read_bytes() for p in modules}
+    try:
+        for p in modules:
+            p.write_bytes(original[p] + b"\n# edited\n")
+        updated = updated_library_inputs(snakemake(wd, "--cores", "2", "-n", root=repo))
+    finally:
+        for p in modules:
+            p.write_bytes(original[p])
+    expected = {rule: set(codedeps.script_modules(repo / "workflow" / "scripts" / s, repo / "src"))
+                for rule, s in scripts.items()}
+    for rule, mods in expected.items():
+        assert updated.get(rule) == mods, (rule, sorted(mods ^ updated.get(rule, set())))
+    # by hand: the cases of issue 11 item 1
+    importers = {m: {r for r, mods in expected.items() if m in mods} for m in {m for v in expected.values() for m in v}}
+    assert {"paper_comparison", "closure_tables"} <= importers["cohesive.study.tables"]
+    assert {"design", "simulate_chunk", "thresholds", "section6_grid", "fit_closure"} <= importers["cohesive.physics.scaling"]
+    assert {"simulate_chunk", "scene_pair", "tradeoff_integrator"} <= importers["cohesive.physics.hertz"]
+    assert {"tradeoff_integrator", "tradeoff_extremes"} <= importers["cohesive.study.tradeoffs_integrator"]
+    assert {"tradeoff_integrator", "tradeoff_extremes"} <= importers["cohesive.study.performance"]
+    assert "simulate_chunk" not in importers["cohesive.closures.forms"]
+    assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n", root=repo)
+
+
+def check_tables_edit_reruns_only_the_tables(wd, repo):
+    """One real edit (issue 11 item 1: editing tables.py did not rerun paper_comparison/closure_tables)."""
+    tables = repo / "src" / "cohesive" / "study" / "tables.py"
+    text = tables.read_text()
+    tables.write_text(text + "\n# edited\n")
+    try:
+        jobs = scheduled(snakemake(wd, "--cores", "2", "-n", root=repo))
+    finally:
+        tables.write_text(text)
+    assert jobs.get("paper_comparison") == 1 and jobs.get("closure_tables") == 1, jobs
+    assert not {"simulate_chunk", "fit_closure", "design", "section6_grid", "tradeoff_integrator"} & jobs.keys(), jobs
+
+
+def check_integrator_edit_reruns_simulations(wd, repo):
+    """Editing the integrator reruns the simulations (the repo copy is left edited: run last)."""
     assert "Nothing to be done" in snakemake(wd, "--cores", "2", "-n", root=repo)
     kernels = repo / "src" / "cohesive" / "integrator" / "kernels.py"
     kernels.write_text(kernels.read_text() + "\n# edited\n")

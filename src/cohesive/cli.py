@@ -9,9 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
-import tempfile
 
 import numpy as np
 
@@ -155,16 +153,9 @@ def read_batch(path):
 
 
 def _atomic_write_csv(df, path):
-    d = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".csv", dir=d)
-    os.close(fd)
-    try:
-        df.to_csv(tmp, index=False)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    from cohesive.atomic import atomic_write
+
+    atomic_write(path, lambda tmp: df.to_csv(tmp, index=False))
 
 
 def _batch(a) -> int:

@@ -3,8 +3,11 @@
 # for running the workflow with `snakemake --profile profiles/slurm` in tests.
 #
 #   sudo tools/slurm/start.sh [--install]     # --install: apt-get slurm-wlm munge first
-#   tools/slurm/stop.sh
+#   tools/slurm/stop.sh [--force]
 #
+# Idempotent and shared: a cluster that is already up (even busy) is kept, and
+# the caller (COHESIVE_SLURM_HOLDER, default its parent pid) gets a lease; stop.sh
+# stops the daemons when the last live holder leaves (env.sh).
 # The node is this host, with all its CPUs and the memory slurmd detects.  No
 # systemd and no cgroups are assumed (containers/sandboxes have neither), hence
 # proctrack/linuxproc and task/none; no accounting database, hence
@@ -27,13 +30,16 @@ done
 [[ $EUID -eq 0 ]] || { echo "start.sh: must run as root (the daemons run as root here)" >&2; exit 2; }
 
 node="$(hostname -s)"
-if alive "$CTLD_PID" && alive "$SLURMD_PID" && alive "$MUNGE_PID" \
-        && [[ "$(SLURM_CONF="$SLURM_CONF_FILE" sinfo -h -n "$node" -o %t 2>/dev/null)" == idle* ]]; then
-    echo "slurm cluster already up ($COHESIVE_SLURM_DIR)"
+take_lock
+mkdir -p "$SLURM_LEASES"
+if cluster_up; then
+    # up, possibly busy with another holder's jobs: never restart it under them
+    touch "$SLURM_LEASES/$HOLDER"
+    echo "slurm cluster already up ($COHESIVE_SLURM_DIR; holders: $(live_leases | tr '\n' ' '))"
     exit 0
 fi
-# A half-started cluster from an earlier run would keep its ports: clear it first.
-"$here/stop.sh" >/dev/null 2>&1 || true
+# A half-started or dead cluster from an earlier run would keep its ports: clear it first.
+stop_daemons
 
 mkdir -p "$COHESIVE_SLURM_DIR"/{etc,munge,run,log,ctld,spool}
 chmod 700 "$COHESIVE_SLURM_DIR/munge"
@@ -46,8 +52,9 @@ if [[ ! -s "$key" ]]; then
 fi
 chmod 400 "$key"
 # --force: munged refuses to run as root or with a key outside /etc/munge otherwise
+# (every daemon is started with the lock's fd 9 closed: it would hold the lock for its lifetime)
 munged --force --key-file="$key" --socket="$MUNGE_SOCKET" --pid-file="$MUNGE_PID" \
-    --log-file="$COHESIVE_SLURM_DIR/log/munged.log" --seed-file="$COHESIVE_SLURM_DIR/munge/munged.seed"
+    --log-file="$COHESIVE_SLURM_DIR/log/munged.log" --seed-file="$COHESIVE_SLURM_DIR/munge/munged.seed" 9>&-
 
 # --- slurm.conf
 cpus="$(nproc)"
@@ -89,7 +96,9 @@ ReturnToService=2
 # finished jobs between two status checks
 MinJobAge=600
 SlurmctldTimeout=30
-SlurmdTimeout=30
+# a loaded 2-core CI host can be slow to answer: a node marked down kills its jobs
+SlurmdTimeout=300
+MessageTimeout=60
 InactiveLimit=0
 KillWait=10
 Waittime=0
@@ -109,8 +118,8 @@ else
 fi
 
 # -c: start from a clean state (no jobs left over from an earlier cluster)
-slurmctld -c -f "$SLURM_CONF_FILE"
-slurmd -f "$SLURM_CONF_FILE" -N "$node"
+slurmctld -c -f "$SLURM_CONF_FILE" 9>&-
+slurmd -f "$SLURM_CONF_FILE" -N "$node" 9>&-
 
 # Wait for the node to register and become schedulable.
 deadline=$((SECONDS + ${COHESIVE_SLURM_TIMEOUT:-60}))
@@ -124,4 +133,5 @@ until [[ "$state" == idle* ]]; do
     sleep 0.5
     state="$(sinfo -h -n "$node" -o %t 2>/dev/null || true)"
 done
+touch "$SLURM_LEASES/$HOLDER"
 echo "slurm cluster up: node $node, $cpus CPUs, $mem_mb MB, partition main ($COHESIVE_SLURM_DIR)"

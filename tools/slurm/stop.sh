@@ -1,29 +1,22 @@
 #!/usr/bin/env bash
-# Stop the cluster started by start.sh: cancel its jobs, stop slurmd, slurmctld
-# and munged (by their pid files, never by name: other Slurm or munge daemons on
-# this machine are not ours), and remove its state directory and, if it is ours,
-# /etc/slurm/slurm.conf.
+# Release the caller's lease on the cluster started by start.sh; when no live
+# holder is left (or with --force), cancel its jobs, stop slurmd, slurmctld and
+# munged (by their pid files, never by name) and remove its state directory and,
+# if it is ours, /etc/slurm/slurm.conf.  See env.sh for the leases.
+#
+#   tools/slurm/stop.sh [--force]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh
 source "$here/env.sh"
 
-if alive "$CTLD_PID"; then
-    # jobs still running would outlive slurmd under proctrack/linuxproc
-    SLURM_CONF="$SLURM_CONF_FILE" scancel --full --quiet --user="$(id -un)" 2>/dev/null || true
+take_lock
+rm -f "$SLURM_LEASES/$HOLDER"
+holders="$(live_leases | tr '\n' ' ')"
+if [[ -n "$holders" && "${1:-}" != "--force" ]]; then
+    echo "slurm cluster left running: still in use by pid(s) ${holders% } (stop.sh --force stops it)"
+    exit 0
 fi
-for pidfile in "$SLURMD_PID" "$CTLD_PID" "$MUNGE_PID"; do
-    if alive "$pidfile"; then
-        pid="$(cat "$pidfile")"
-        kill "$pid"
-        # give it up to 10 s to exit cleanly, then force
-        for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
-        kill -0 "$pid" 2>/dev/null && kill -9 "$pid"
-    fi
-done
-if [[ -e "$SYSTEM_SLURM_CONF" ]] && head -n1 "$SYSTEM_SLURM_CONF" | grep -qxF "$MARKER"; then
-    rm -f "$SYSTEM_SLURM_CONF"
-fi
-# config, state, logs and the munge key: the next start.sh makes a new key
-rm -rf "$COHESIVE_SLURM_DIR"
+stop_daemons
+rm -rf "$SLURM_LEASES"
 echo "slurm cluster stopped"

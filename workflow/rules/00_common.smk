@@ -1,13 +1,19 @@
 # Shared definitions for every rule file (included first: the glob is sorted).
-from cohesive.study import pipeline as P
+from cohesive.study import snakefile as P
 
 STUDIES = sorted(config["studies"])
 CLOSURES = sorted(config.get("closures", {}))
-# content hashes of the library code each stage runs: editing it reruns that stage
-# (declared as params, because Snakemake does not track imported modules)
-SIM_HASH = P.code_hash(SRC / "cohesive")
-FIT_HASH = P.code_hash(SRC / "cohesive", ("closures/*.py", "study/designs.py", "physics/groups.py"))
-FIG_HASH = P.code_hash(SRC / "cohesive", ("study/figures.py", "closures/*.py"))
+
+
+def code(script):
+    """Input ``code=`` of the rule running workflow/scripts/<script>: every library source file
+    the script imports, directly or transitively (import graph, cohesive.study.codedeps).
+    Snakemake does not track imported modules; as inputs, editing one reruns exactly the
+    rules that run it (content checksums: a touch or a checkout restoring it reruns nothing).
+    The Snakefile checks that every script rule declares it."""
+    return P.code_inputs(ROOT / "workflow" / "scripts" / script)
+
+
 INTEGRATOR = P.canonical(P.integrator_options(config))
 SIM_THREADS = int(config["simulation"].get("threads", 1))
 

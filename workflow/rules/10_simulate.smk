@@ -3,10 +3,11 @@
 
 rule warm_numba:
     """Compile the integrator once into numba's cache before the parallel jobs load it."""
+    input:
+        code=code("warm_numba.py"),
     output:
         "results/.numba/warm.json",
     params:
-        code=SIM_HASH,
         integrator=INTEGRATOR,
     log:
         "results/logs/warm_numba.log",
@@ -19,11 +20,12 @@ rule warm_numba:
 
 rule design:
     """Design points of one study (Pi groups, dimensional inputs, g, beta)."""
+    input:
+        code=code("design.py"),
     output:
         "results/{study}/design.parquet",
     params:
         study=lambda wc: P.canonical(config["studies"][wc.study]),
-        code=SIM_HASH,
     log:
         "results/logs/design/{study}.log",
     benchmark:
@@ -38,12 +40,12 @@ rule simulate_chunk:
     input:
         design="results/{study}/design.parquet",
         warm=rules.warm_numba.output,
+        code=code("simulate_chunk.py"),
     output:
         "results/{study}/chunks/{chunk}.parquet",
     params:
         chunk_size=config["simulation"]["chunk_size"],
         integrator=INTEGRATOR,
-        code=SIM_HASH,
     log:
         "results/logs/simulate/{study}/{chunk}.log",
     benchmark:
@@ -56,11 +58,12 @@ rule simulate_chunk:
 rule combine_chunks:
     """All chunks of a study in point order: points.parquet and points.csv."""
     input:
-        lambda wc: expand(
+        chunks=lambda wc: expand(
             "results/{study}/chunks/{chunk}.parquet",
             study=wc.study,
             chunk=range(P.n_chunks(config, wc.study)),
         ),
+        code=code("combine_chunks.py"),
     output:
         parquet="results/{study}/points.parquet",
         csv=report(
@@ -83,13 +86,13 @@ rule thresholds:
     input:
         design="results/{study}/design.parquet",
         warm=rules.warm_numba.output,
+        code=code("thresholds.py"),
     output:
         parquet="results/{study}/thresholds.parquet",
         csv="results/{study}/thresholds.csv",
     params:
         settings=P.canonical(config.get("thresholds", {})),
         integrator=INTEGRATOR,
-        code=SIM_HASH,
     log:
         "results/logs/thresholds/{study}.log",
     benchmark:

@@ -5,12 +5,12 @@
 rule fit_closure:
     input:
         lambda wc: P.closure_table(config, wc.study, wc.closure),
+        code=code("fit_closure.py"),
     output:
         json="results/closures/{study}/{closure}.json",
         predictions="results/closures/{study}/{closure}.predictions.parquet",
     params:
         spec=lambda wc: P.canonical(config["closures"][wc.closure]),
-        code=FIT_HASH,
     log:
         "results/logs/fit/{study}/{closure}.log",
     benchmark:
@@ -25,6 +25,7 @@ rule parity_plots:
     input:
         json=expand("results/closures/{{study}}/{closure}.json", closure=CLOSURES),
         predictions=expand("results/closures/{{study}}/{closure}.predictions.parquet", closure=CLOSURES),
+        code=code("parity_plots.py"),
     output:
         report(
             expand("results/figures/parity/{{study}}/{closure}.png", closure=CLOSURES),
@@ -32,8 +33,6 @@ rule parity_plots:
             subcategory="{study}",
             caption="../report/parity.rst",
         ),
-    params:
-        code=FIG_HASH,
     log:
         "results/logs/parity/{study}.log",
     benchmark:
@@ -45,12 +44,11 @@ rule parity_plots:
 
 rule closure_tables:
     input:
-        expand("results/closures/{study}/{closure}.json", study=STUDIES, closure=CLOSURES),
+        closures=expand("results/closures/{study}/{closure}.json", study=STUDIES, closure=CLOSURES),
+        code=code("closure_tables.py"),
     output:
         parameters=report("results/closures.csv", category="Tables", caption="../report/closures.rst"),
         metrics=report("results/closure_metrics.csv", category="Tables", caption="../report/metrics.rst"),
-    params:
-        code=FIG_HASH,
     log:
         "results/logs/closure_tables.log",
     benchmark:
@@ -64,11 +62,11 @@ rule paper_comparison:
     input:
         points=expand("results/{study}/points.parquet", study=STUDIES),
         refits=P.comparable_closures(config),
+        code=code("paper_comparison.py"),
     output:
         report("results/paper_comparison.csv", category="Tables", caption="../report/paper.rst"),
     params:
         studies=STUDIES,
-        code=FIG_HASH,
     log:
         "results/logs/paper_comparison.log",
     benchmark:

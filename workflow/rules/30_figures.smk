@@ -6,13 +6,13 @@ FIGS = ["fig3", "fig4", "fig5"]
 rule section6_grid:
     input:
         warm=rules.warm_numba.output,
+        code=code("section6_grid.py"),
     output:
         parquet="results/section6/grid.parquet",
         csv="results/section6/grid.csv",
     params:
         gamma=P.canonical(config.get("figures", {}).get("gamma", {"min": 0.0, "max": 1.0, "n": 101})),
         integrator=INTEGRATOR,
-        code=SIM_HASH,
     log:
         "results/logs/section6_grid.log",
     benchmark:
@@ -26,6 +26,7 @@ rule section6_figures:
     """Figs. 3-5, each as PNG with its data as CSV."""
     input:
         "results/section6/grid.parquet",
+        code=code("section6_figures.py"),
     output:
         png=report(
             expand("results/figures/{fig}.png", fig=FIGS),
@@ -35,7 +36,6 @@ rule section6_figures:
         csv=expand("results/figures/{fig}.csv", fig=FIGS),
     params:
         figs=FIGS,
-        code=FIG_HASH,
     log:
         "results/logs/section6_figures.log",
     benchmark:

@@ -6,7 +6,6 @@ if "scenes" in config:
     from cohesive.scenes import workflow as SW
 
     SC = config["scenes"]
-    SCENE_HASH = P.code_hash(SRC / "cohesive", SW.SCENE_SOURCES)
     SCENE_THREADS = int(SC.get("threads", 1))
 
     def _scene_params(scene):
@@ -31,6 +30,7 @@ if "scenes" in config:
         rule scene_pair:
             input:
                 _all_provider_inputs("pair"),
+                code=code("scene_pair.py"),
             output:
                 table="results/scenes/pair/pair.csv",
                 thresholds="results/scenes/pair/thresholds.csv",
@@ -38,7 +38,6 @@ if "scenes" in config:
                 fig9="results/scenes/pair/fig9.png",
             params:
                 cfg=_scene_params("pair"),
-                code=SCENE_HASH,
             log:
                 "results/logs/scenes/pair.log",
             benchmark:
@@ -55,12 +54,12 @@ if "scenes" in config:
         rule scene_clouds_run:
             input:
                 _provider_inputs,
+                code=code("scene_clouds_run.py"),
             output:
                 json="results/scenes/clouds/runs/{provider}_g{gi}.json",
                 npz="results/scenes/clouds/runs/{provider}_g{gi}.npz",
             params:
                 cfg=_scene_params("clouds"),
-                code=SCENE_HASH,
             log:
                 "results/logs/scenes/clouds/{provider}_g{gi}.log",
             benchmark:
@@ -73,6 +72,7 @@ if "scenes" in config:
             input:
                 json=[f"results/scenes/clouds/runs/{p}_g{i}.json" for p, i in CLOUD_RUNS],
                 npz=[f"results/scenes/clouds/runs/{p}_g{i}.npz" for p, i in CLOUD_RUNS],
+                code=code("scene_clouds_summary.py"),
             output:
                 efficiency="results/scenes/clouds/efficiency.csv",
                 fig11="results/scenes/clouds/fig11.png",
@@ -80,7 +80,6 @@ if "scenes" in config:
                 fig13="results/scenes/clouds/fig13.png",
             params:
                 cfg=_scene_params("clouds"),
-                code=SCENE_HASH,
             log:
                 "results/logs/scenes/clouds_summary.log",
             benchmark:
@@ -96,12 +95,13 @@ if "scenes" in config:
                         for i in range(len(SC["channel"]["gammas"]))]
 
         rule scene_channel_flow:
+            input:
+                code=code("scene_channel_flow.py"),
             output:
                 npz="results/scenes/channel/flow.npz",
                 check="results/scenes/channel/flow_check.csv",
             params:
                 cfg=_scene_params("channel"),
-                code=SCENE_HASH,
             log:
                 "results/logs/scenes/channel_flow.log",
             benchmark:
@@ -114,12 +114,12 @@ if "scenes" in config:
             input:
                 _provider_inputs,
                 flow="results/scenes/channel/flow.npz",
+                code=code("scene_channel_run.py"),
             output:
                 json="results/scenes/channel/runs/{provider}_g{gi}.json",
                 npz="results/scenes/channel/runs/{provider}_g{gi}.npz",
             params:
                 cfg=_scene_params("channel"),
-                code=SCENE_HASH,
             log:
                 "results/logs/scenes/channel/{provider}_g{gi}.log",
             benchmark:
@@ -132,12 +132,12 @@ if "scenes" in config:
             input:
                 json=[f"results/scenes/channel/runs/{p}_g{i}.json" for p, i in CHANNEL_RUNS],
                 flow="results/scenes/channel/flow.npz",
+                code=code("scene_channel_summary.py"),
             output:
                 efficiency="results/scenes/channel/efficiency.csv",
                 fig14="results/scenes/channel/fig14.png",
             params:
                 cfg=_scene_params("channel"),
-                code=SCENE_HASH,
             log:
                 "results/logs/scenes/channel_summary.log",
             benchmark:

@@ -11,13 +11,13 @@ if "integrator" in TRADEOFFS:
         input:
             design=f"results/{TRADEOFFS['integrator']['study']}/design.parquet",
             warm=rules.warm_numba.output,
+            code=code("tradeoff_integrator.py"),
         output:
             table=report("results/tradeoffs/integrator.csv", category="Trade-offs", caption="../report/tradeoff_integrator.rst"),
             figure=report("results/tradeoffs/integrator.png", category="Trade-offs", caption="../report/tradeoff_integrator.rst"),
         params:
             spec=P.canonical(TRADEOFFS["integrator"]),
             integrator=INTEGRATOR,
-            code=SIM_HASH,
         log:
             "results/logs/tradeoffs/integrator.log",
         benchmark:
@@ -34,13 +34,13 @@ if "extremes" in TRADEOFFS:
     rule tradeoff_extremes:
         input:
             warm=rules.warm_numba.output,
+            code=code("tradeoff_extremes.py"),
         output:
             summary=report("results/tradeoffs/extremes.csv", category="Trade-offs", caption="../report/tradeoff_extremes.rst"),
             points="results/tradeoffs/extremes_points.parquet",
         params:
             spec=P.canonical(TRADEOFFS["extremes"]),
             integrator=INTEGRATOR,
-            code=SIM_HASH,
         log:
             "results/logs/tradeoffs/extremes.log",
         benchmark:
@@ -57,13 +57,13 @@ if "learning_curve" in TRADEOFFS:
     rule tradeoff_learning_curve:
         input:
             points=f"results/{TRADEOFFS['learning_curve']['study']}/points.parquet",
+            code=code("tradeoff_learning_curve.py"),
         output:
             table=report("results/tradeoffs/learning_curve.csv", category="Trade-offs", caption="../report/tradeoff_learning.rst"),
             figure=report("results/tradeoffs/learning_curve.png", category="Trade-offs", caption="../report/tradeoff_learning.rst"),
         params:
             spec=P.canonical(TRADEOFFS["learning_curve"]),
             closures=P.canonical({c: config["closures"][c] for c in TRADEOFFS["learning_curve"]["closures"]}),
-            code=FIT_HASH,
         log:
             "results/logs/tradeoffs/learning_curve.log",
         benchmark:
@@ -80,12 +80,12 @@ if "scene_dt" in TRADEOFFS and "scenes" in config:
     rule tradeoff_scene_dt:
         input:
             _all_provider_inputs("clouds"),
+            code=code("tradeoff_scene_dt.py"),
         output:
             table=report("results/tradeoffs/scene_dt.csv", category="Trade-offs", caption="../report/tradeoff_scene_dt.rst"),
         params:
             spec=P.canonical(TRADEOFFS["scene_dt"]),
             cfg=P.canonical(config["scenes"]),
-            code=SCENE_HASH,
         log:
             "results/logs/tradeoffs/scene_dt.log",
         benchmark:
@@ -105,12 +105,12 @@ if "scene_providers" in TRADEOFFS and {"pair", "clouds", "channel"} <= set(confi
             thresholds="results/scenes/pair/thresholds.csv",
             clouds="results/scenes/clouds/efficiency.csv",
             channel="results/scenes/channel/efficiency.csv",
+            code=code("tradeoff_scene_providers.py"),
         output:
             table=report("results/tradeoffs/scene_providers.csv", category="Trade-offs", caption="../report/tradeoff_scene_providers.rst"),
             figure=report("results/tradeoffs/scene_providers.png", category="Trade-offs", caption="../report/tradeoff_scene_providers.rst"),
         params:
             spec=P.canonical(TRADEOFFS["scene_providers"]),
-            code=FIG_HASH,
         log:
             "results/logs/tradeoffs/scene_providers.log",
         benchmark:

@@ -10,7 +10,7 @@ pipeline.set_threads(snakemake.threads)
 spec = ClosureSpec.from_config(snakemake.wildcards.closure, snakemake.params.spec)
 points = pd.read_parquet(snakemake.input[0])
 closure, table = fit(spec, points, snakemake.wildcards.study,
-                     metadata={"code": snakemake.params.code, "source_table": str(snakemake.input[0]),
+                     metadata={"code": pipeline.code_digest(snakemake.input.code), "source_table": str(snakemake.input[0]),
                                "description": snakemake.params.spec.get("description", "")})
 closure.save(snakemake.output.json)
 pipeline.write_table(table, snakemake.output.predictions)

@@ -1,7 +1,8 @@
 """Extremes stress study: Pi over many decades beyond the paper's ranges."""
 import logging
 
-from cohesive.study import pipeline, tradeoffs
+from cohesive.study import pipeline
+from cohesive.study import tradeoffs_integrator as tradeoffs
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(snakemake.threads)

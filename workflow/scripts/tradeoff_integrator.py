@@ -3,7 +3,8 @@ import logging
 
 import pandas as pd
 
-from cohesive.study import pipeline, tradeoffs
+from cohesive.study import pipeline
+from cohesive.study import tradeoffs_integrator as tradeoffs
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(1)  # the costs are per core

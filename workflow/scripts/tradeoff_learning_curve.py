@@ -3,7 +3,8 @@ import logging
 
 import pandas as pd
 
-from cohesive.study import pipeline, tradeoffs
+from cohesive.study import pipeline
+from cohesive.study import tradeoffs_closures as tradeoffs
 from cohesive.closures import ClosureSpec
 
 pipeline.setup_logging(snakemake.log[0])

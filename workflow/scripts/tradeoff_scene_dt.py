@@ -1,7 +1,8 @@
 """Scene time step: collision counts and efficiency against dt."""
 import logging
 
-from cohesive.study import pipeline, tradeoffs
+from cohesive.study import pipeline
+from cohesive.study import tradeoffs_scenes as tradeoffs
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(snakemake.threads)

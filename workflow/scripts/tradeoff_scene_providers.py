@@ -3,7 +3,8 @@ import logging
 
 import pandas as pd
 
-from cohesive.study import pipeline, tradeoffs
+from cohesive.study import pipeline
+from cohesive.study import tradeoffs_scenes as tradeoffs
 
 pipeline.setup_logging(snakemake.log[0])
 i = snakemake.input

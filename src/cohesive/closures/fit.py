@@ -10,10 +10,13 @@ R^2 in the fit space (of ln y for ``log``, of y for ``relative``), RMS and
 maximum relative error, k-fold cross-validated RMS relative error, the number
 of points and the fitted range of every input (the closure's validity range).
 
-For ``poly`` the total degree is chosen by k-fold cross-validation
+Cross-validation folds: one shuffled split, :func:`kfold`
+(``sklearn.model_selection.KFold(cv_folds, shuffle=True, random_state=seed)``),
+for everything.  For ``poly`` the total degree is chosen on these folds
 (scikit-learn ``PolynomialFeatures`` + ``LinearRegression`` on the centred log
-inputs); the reported CV error re-uses the same folds with the chosen degree,
-so it is slightly optimistic (the degree choice is not nested).
+inputs, mean of the per-fold RMS of ln y); the reported ``cv_rms_rel`` refits
+the chosen form on the same folds, so for ``poly`` it is slightly optimistic
+(the degree choice is not nested).
 """
 from __future__ import annotations
 
@@ -69,11 +72,15 @@ def select(df: pd.DataFrame, spec: ClosureSpec):
     return x, y, mask, reasons
 
 
-def kfold(n: int, k: int, seed: int):
-    """(train, test) index pairs of a shuffled k-fold split (k capped at n)."""
-    perm = np.random.default_rng(seed).permutation(n)
-    for te in np.array_split(perm, min(k, n)):
-        yield np.setdiff1d(perm, te), te
+def kfold(n: int, k: int, seed: int) -> list:
+    """(train, test) index arrays of the shuffled k-fold split of ``n`` points (k capped at n).
+
+    ``sklearn.model_selection.KFold(k, shuffle=True, random_state=seed)``: the
+    one split used both to choose a ``poly`` degree and for the reported CV error.
+    """
+    from sklearn.model_selection import KFold  # imported here: scikit-learn costs ~1 s of start-up
+
+    return list(KFold(min(k, n), shuffle=True, random_state=seed).split(np.arange(n)))
 
 
 def _residual_fn(spec, x, y, extra):
@@ -134,20 +141,20 @@ def choose_degree(spec, x, y):
     """Total degree of ``poly`` minimising the k-fold CV RMS of ln y; returns (degree, {degree: score})."""
     # imported here: scikit-learn costs ~1 s of start-up and only poly needs it
     from sklearn.linear_model import LinearRegression
-    from sklearn.model_selection import KFold, cross_val_score
+    from sklearn.model_selection import cross_val_score
     from sklearn.pipeline import make_pipeline
     from sklearn.preprocessing import PolynomialFeatures
 
     mu, s = _poly_transform(x)
     z = (np.log(x) - mu) / s
-    kf = KFold(spec.cv_folds, shuffle=True, random_state=spec.seed)
+    folds = kfold(len(y), spec.cv_folds, spec.seed)
     scores = {}
     for d in spec.degrees:
         n_terms = forms.poly_terms(len(spec.inputs), d).shape[0]
         if n_terms >= len(y) * (1 - 1 / spec.cv_folds):
             continue  # under-determined in a fold
         model = make_pipeline(PolynomialFeatures(d), LinearRegression())
-        scores[d] = float(-cross_val_score(model, z, np.log(y), cv=kf, scoring="neg_root_mean_squared_error").mean())
+        scores[d] = float(-cross_val_score(model, z, np.log(y), cv=folds, scoring="neg_root_mean_squared_error").mean())
     if not scores:
         raise ValueError(f"closure {spec.name}: too few points ({len(y)}) for any of degrees {spec.degrees}")
     return min(scores, key=scores.get), scores

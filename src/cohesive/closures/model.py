@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from cohesive.atomic import write_text
 from cohesive.closures import forms, quantities
 
 SCHEMA_ID = "cohesive.closure/1"
@@ -137,16 +136,7 @@ class Closure:
 
     def save(self, path) -> None:
         """Write the JSON file atomically (temp file in the same directory, then rename)."""
-        path = os.fspath(path)
-        fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=".tmp-", suffix=".json")
-        try:
-            with os.fdopen(fd, "w") as fh:
-                json.dump(self.to_dict(), fh, indent=1, allow_nan=True)
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        write_text(path, json.dumps(self.to_dict(), indent=1, allow_nan=True))
 
     # ------------------------------------------------------------ evaluate
     def input_matrix(self, R_eff, m_eff, E_eff, gamma, A, v0) -> np.ndarray:

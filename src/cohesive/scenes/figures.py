@@ -7,7 +7,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from cohesive.study import pipeline as P  # noqa: E402
+from cohesive import atomic as P  # noqa: E402
 
 _MARKERS = "osd^v<>"
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from cohesive.study import pipeline as P
+from cohesive import atomic as P
 from cohesive.scenes.channel import ChannelScene, run_channel, spun_up_flow
 from cohesive.scenes.clouds import CloudsScene, run_clouds
 from cohesive.scenes.common import Material, Outcome, closure_files, mean_ci, seed_list
@@ -22,9 +22,6 @@ from cohesive.scenes.pair import PairScene, agglomeration_threshold, pair_table
 
 log = logging.getLogger(__name__)
 SCENES = ("pair", "clouds", "channel")
-#: the sources whose edits rerun the scenes
-SCENE_SOURCES = ("scenes/*.py", "hardsphere/*.py", "providers.py", "integrator/*.py", "closures/*.py",
-                 "physics/jkr.py", "physics/properties.py", "physics/validation.py")
 
 
 # ------------------------------------------------------------------ config

@@ -271,3 +271,27 @@ def section6_ranges(gamma_min: float, gamma_max: float = 1.0) -> dict:
     """
     df = section6_grid([gamma_min, gamma_max])
     return {k: (float(df[k].min()), float(df[k].max())) for k in ("Pi1", "Pi2", "Pi3", "X", "Y")}
+
+
+# --------------------------------------------------------------------------
+# Random Pi samples for benchmarks and stress studies
+# --------------------------------------------------------------------------
+def random_pi_sample(n: int, seed: int, log10_lo, log10_hi, R_eff: float = 0.01, v0: float = 0.05,
+                     gamma: float = 0.3) -> pd.DataFrame:
+    """``n`` seeded log-uniform (Pi1, Pi2, Pi3) with log10(Pi) in [log10_lo, log10_hi], as dimensional inputs.
+
+    The outputs depend on the Pi groups only, so R* [m], v0 [m/s] and
+    gamma [J/m^2] are fixed freely and m*, E*, A follow from the groups.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``R_eff, m_eff, E_eff, gamma, A, v0`` (SI) and ``Pi1, Pi2, Pi3``.
+    """
+    rng = np.random.default_rng(seed)
+    P = 10 ** rng.uniform(log10_lo, log10_hi, (n, 3))
+    d = groups.from_impulse_groups(P[:, 0], P[:, 1], P[:, 2], R_eff, v0, gamma)
+    out = pd.DataFrame({k: np.broadcast_to(d[k], (n,)).astype(float) for k in ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")})
+    out["Pi1"], out["Pi2"], out["Pi3"] = P[:, 0], P[:, 1], P[:, 2]
+    return out
+

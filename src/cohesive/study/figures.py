@@ -10,7 +10,7 @@ import pandas as pd  # noqa: E402
 
 from cohesive.closures.model import Closure  # noqa: E402
 from cohesive.closures.quantities import SCALE_LABELS  # noqa: E402
-from cohesive.study.pipeline import atomic_write  # noqa: E402
+from cohesive.atomic import atomic_write  # noqa: E402
 
 # ------------------------------------------------------------------ parity
 def parity_plot(table: pd.DataFrame, closure: Closure, png) -> None:

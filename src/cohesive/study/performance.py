@@ -13,10 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from cohesive.physics.groups import from_impulse_groups
 from cohesive.integrator import collide_batch
 from cohesive.integrator.reference import collide_reference
-from cohesive.physics.properties import identical_pair
+from cohesive.study import designs
 
 INPUTS = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 
@@ -41,24 +40,15 @@ class MethodSetting:
 
 
 def paper_section6_grid(n_gamma: int = 11) -> pd.DataFrame:
-    """The paper's Section 6 grid: ice spheres, R* in {0.01, 0.02} m, v0 in {0.002, 0.05} m/s,
-    A in {1e-4, 1e-5} s, gamma on [0, 1] J/m^2 (identical spheres of radius 2 R*)."""
-    rows = []
-    for R in (0.01, 0.02):
-        p = identical_pair(2 * R, 1000.0, 7e9, 0.25)
-        for v0 in (0.002, 0.05):
-            for A in (1e-4, 1e-5):
-                for gamma in np.linspace(0.0, 1.0, n_gamma):
-                    rows.append((p.R_eff, p.m_eff, p.E_eff, gamma, A, v0))
-    return pd.DataFrame(rows, columns=INPUTS)
+    """The paper's Section 6 grid (:func:`cohesive.study.designs.section6_grid`), gamma on [0, 1] J/m^2
+    in ``n_gamma`` steps: the dimensional inputs only."""
+    return designs.section6_grid(np.linspace(0.0, 1.0, n_gamma))[list(INPUTS)]
 
 
 def random_pi_sample(n: int, seed: int, lo=(1.67e3, 5.4e8, 1.62), hi=(1.167e8, 2.76e15, 1.62e5)) -> pd.DataFrame:
-    """Log-uniform random (Pi1, Pi2, Pi3) realised with R* = 0.01 m, v0 = 0.05 m/s, gamma = 0.3 J/m^2."""
-    rng = np.random.default_rng(seed)
-    P = 10 ** rng.uniform(np.log10(lo), np.log10(hi), (n, 3))
-    d = from_impulse_groups(P[:, 0], P[:, 1], P[:, 2], 0.01, 0.05, 0.3)
-    return pd.DataFrame({k: np.broadcast_to(d[k], (n,)).astype(float) for k in INPUTS})
+    """Log-uniform random (Pi1, Pi2, Pi3), 2-4 decades around the paper's box
+    (:func:`cohesive.study.designs.random_pi_sample`): the dimensional inputs only."""
+    return designs.random_pi_sample(n, seed, np.log10(lo), np.log10(hi))[list(INPUTS)]
 
 
 def _batch_args(df):

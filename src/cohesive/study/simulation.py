@@ -1,8 +1,7 @@
-"""Running design tables through the soft-sphere integrator (its code hash reruns these jobs).
+"""Running design tables through the soft-sphere integrator.
 
-Kept apart from :mod:`cohesive.study.pipeline` so that editing workflow plumbing does
-not invalidate every simulation: :data:`cohesive.study.pipeline.SIMULATION_SOURCES`
-lists this module, the integrator and what it imports.
+The simulation rules rerun when this module, or anything it or their scripts
+import, changes (rule inputs from the import graph, :mod:`cohesive.study.codedeps`).
 """
 from __future__ import annotations
 

@@ -1,0 +1,147 @@
+"""Which library source files a workflow script runs: its static import graph.
+
+Each Snakemake rule declares the ``cohesive`` modules its script imports,
+directly or transitively, as input files (``input: code=...``), so that
+editing one of them reruns exactly the rules that execute it.  The graph is
+read from the source (``ast``), never from a hand-kept list:
+
+- every ``import`` / ``from ... import`` statement counts, at module level,
+  inside functions, under ``if`` or ``try`` (a superset of what one run
+  imports, never a subset);
+- ``from cohesive.a import b`` depends on ``cohesive.a`` and, when ``b`` is a
+  submodule, on ``cohesive.a.b``; relative imports are resolved;
+- importing ``cohesive.a.b`` runs ``cohesive/__init__.py`` and
+  ``cohesive/a/__init__.py`` first, so those (and what they import) count.
+
+A package ``__init__`` that re-exports its submodules therefore makes every
+importer of any one submodule depend on all of them: keep them lean.
+"""
+from __future__ import annotations
+
+import ast
+import os
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from types import MappingProxyType
+from typing import Mapping
+
+#: the source directory of this checkout (``src/``), holding the ``cohesive`` package
+SRC = Path(__file__).resolve().parents[2]
+PACKAGE = "cohesive"
+
+
+@dataclass(frozen=True)
+class ImportGraph:
+    """The import graph of one package.
+
+    Attributes
+    ----------
+    src : Path
+        Directory that holds the package directory.
+    files : Mapping[str, Path]
+        Module name (``cohesive.study.tables``; a package by its own name) -> source file.
+    imports : Mapping[str, frozenset[str]]
+        Module name -> the package's modules it imports directly (parent packages included).
+    """
+
+    src: Path
+    files: Mapping[str, Path]
+    imports: Mapping[str, frozenset[str]]
+
+    def closure(self, modules) -> frozenset[str]:
+        """``modules`` and everything they import, transitively."""
+        seen, todo = set(), list(modules)
+        while todo:
+            m = todo.pop()
+            if m not in seen:
+                seen.add(m)
+                todo.extend(self.imports.get(m, ()))
+        return frozenset(seen)
+
+    def importers(self, module: str) -> frozenset[str]:
+        """Modules of the package that import ``module`` directly or transitively (itself excluded)."""
+        return frozenset(m for m in self.files if m != module and module in self.closure(self.imports[m]))
+
+
+def module_name(path: Path, src: Path) -> str:
+    """``src/cohesive/a/b.py`` -> ``cohesive.a.b``; ``src/cohesive/a/__init__.py`` -> ``cohesive.a``."""
+    parts = list(Path(path).resolve().relative_to(Path(src).resolve()).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _with_parents(name: str) -> list[str]:
+    """``a.b.c`` -> ``[a, a.b, a.b.c]`` (importing a module runs its packages' ``__init__`` first)."""
+    parts = name.split(".")
+    return [".".join(parts[:i]) for i in range(1, len(parts) + 1)]
+
+
+def imported_names(tree: ast.AST, this: str | None = None, is_package: bool = False) -> set[str]:
+    """Every dotted name an import statement anywhere in ``tree`` may load.
+
+    ``this`` is the importing module's name (needed for relative imports);
+    for ``from x import y`` both ``x`` and ``x.y`` are returned (``x.y`` may
+    be a submodule; callers keep only names that are modules).
+    """
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                if this is None:
+                    continue  # a relative import outside a package (a script) cannot load the package
+                base = this.split(".") if is_package else this.split(".")[:-1]
+                base = base[:len(base) - (node.level - 1)]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module
+            names.add(mod)
+            names.update(f"{mod}.{alias.name}" for alias in node.names if alias.name != "*")
+    return names
+
+
+def _direct(names, files) -> frozenset[str]:
+    """The package modules among ``names``, each with its parent packages."""
+    return frozenset(p for n in names for p in _with_parents(n) if p in files)
+
+
+@lru_cache(maxsize=8)
+def _graph(src: str, package: str, stamp: tuple) -> ImportGraph:
+    src_path = Path(src)
+    files = {module_name(p, src_path): p for p in sorted((src_path / package).rglob("*.py"))}
+    imports = {}
+    for name, path in files.items():
+        tree = ast.parse(path.read_bytes(), filename=str(path))
+        found = _direct(imported_names(tree, name, path.name == "__init__.py"), files)
+        imports[name] = frozenset((found | set(_with_parents(name)[:-1])) - {name})
+    return ImportGraph(src_path, MappingProxyType(files), MappingProxyType(imports))
+
+
+def import_graph(src=SRC, package: str = PACKAGE) -> ImportGraph:
+    """The :class:`ImportGraph` of ``package`` under ``src`` (re-read when a file changes)."""
+    src = Path(src).resolve()
+    stamp = tuple((str(p), p.stat().st_mtime_ns) for p in sorted((src / package).rglob("*.py")))
+    return _graph(str(src), package, stamp)
+
+
+def script_modules(script, src=SRC, package: str = PACKAGE) -> list[str]:
+    """Sorted names of the package modules ``script`` runs (it imports them, directly or not)."""
+    graph = import_graph(src, package)
+    tree = ast.parse(Path(script).read_bytes(), filename=str(script))
+    return sorted(graph.closure(_direct(imported_names(tree), graph.files)))
+
+
+def script_sources(script, src=SRC, package: str = PACKAGE, relative_to=None) -> list[str]:
+    """The source files of :func:`script_modules`, as paths relative to ``relative_to`` (default: absolute).
+
+    Relative to the Snakemake working directory, the recorded input set of a
+    job does not change when the checkout is moved together with its results.
+    """
+    graph = import_graph(src, package)
+    paths = [graph.files[m] for m in script_modules(script, src, package)]
+    if relative_to is None:
+        return [str(p) for p in paths]
+    return [os.path.relpath(p, relative_to) for p in paths]

@@ -1,0 +1,136 @@
+"""Library side of the Snakefile (parse time): config checks, chunk counts, rule inputs.
+
+``workflow/rules/00_common.smk`` imports this module as ``P``.  Nothing here
+runs inside a job, so editing it changes which jobs exist or what they are
+given, never a job's code (:func:`code_inputs` lists that: the modules a
+rule's script imports, :mod:`cohesive.study.codedeps`).
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from cohesive.closures.spec import ClosureConfigError, ClosureSpec
+from cohesive.study import codedeps
+from cohesive.study.designs import DesignError, Study
+
+#: integrator options passed through from ``config['integrator']``
+INTEGRATOR_OPTIONS = ("method", "dissipation", "break_point", "rtol", "steps_per_hertz_time")
+
+
+class ConfigError(ValueError):
+    """A config that the JSON schema accepts but that is inconsistent; the message names the key."""
+
+
+# --------------------------------------------------------------------- config
+#: the workflow's config schema (in a source checkout)
+SCHEMA = Path(__file__).resolve().parents[3] / "workflow" / "schemas" / "config.schema.yaml"
+
+
+def validate_config(config: dict, schema=SCHEMA) -> None:
+    """What the Snakefile does: JSON-schema validation, then :func:`check_config`."""
+    from snakemake.utils import validate
+
+    validate(config, str(schema))
+    check_config(config)
+
+
+def check_config(config: dict) -> None:
+    """Checks the JSON schema cannot express (ordered ranges, form/input consistency)."""
+    try:
+        studies = {n: Study.from_config(n, c) for n, c in config["studies"].items()}
+        specs = {n: ClosureSpec.from_config(n, c) for n, c in config.get("closures", {}).items()}
+    except (DesignError, ClosureConfigError) as exc:
+        raise ConfigError(str(exc)) from None
+    for sname, st in studies.items():
+        for cname, sp in specs.items():
+            need = {"impulse": st.impulse, "restitution": st.restitution}.get(sp.points, True)
+            if sp.target == "v_stick":
+                need = st.impulse
+            if need is None:
+                raise ConfigError(f"closures.{cname} fits {sp.points!r} points but studies.{sname} has no "
+                                  f"{'impulse' if sp.target == 'v_stick' else sp.points!r} block")
+    if int(config["simulation"]["chunk_size"]) < 1:
+        raise ConfigError("simulation.chunk_size must be >= 1")
+    t = config.get("tradeoffs", {})
+    for block in ("integrator", "learning_curve"):
+        if block in t and t[block]["study"] not in studies:
+            raise ConfigError(f"tradeoffs.{block}.study = {t[block]['study']!r} is not a study; "
+                              f"allowed: {sorted(studies)}")
+    for cname in t.get("learning_curve", {}).get("closures", []):
+        if cname not in specs:
+            raise ConfigError(f"tradeoffs.learning_curve.closures: {cname!r} is not a closure; allowed: {sorted(specs)}")
+        if specs[cname].target == "v_stick":
+            raise ConfigError(f"tradeoffs.learning_curve.closures: {cname!r} fits v_stick (the threshold table), "
+                              "not design points; leave it out")
+    sc = config.get("scenes", {})
+    for block, key in (("scene_dt", "provider"), ("scene_providers", "reference")):
+        name = t.get(block, {}).get(key)
+        if name is not None and name not in sc.get("providers", {}):
+            raise ConfigError(f"tradeoffs.{block}.{key} = {name!r} is not a scenes provider; "
+                              f"allowed: {sorted(sc.get('providers', {}))}")
+    f = config.get("figures", {})
+    if "gamma" in f:
+        lo, hi, n = f["gamma"]["min"], f["gamma"]["max"], f["gamma"]["n"]
+        if not (0 <= lo < hi):
+            raise ConfigError(f"figures.gamma: need 0 <= min < max, got min = {lo}, max = {hi}")
+        if n < 2:
+            raise ConfigError(f"figures.gamma.n = {n}; allowed: >= 2")
+
+
+def canonical(obj):
+    """``obj`` with every dict's keys sorted, recursively.
+
+    Snakemake compares params by their repr, so the key order of a config
+    block would otherwise count as an edit (e.g. after a YAML round trip).
+    """
+    if isinstance(obj, dict):
+        return {k: canonical(obj[k]) for k in sorted(obj)}
+    if isinstance(obj, (list, tuple)):
+        return [canonical(v) for v in obj]
+    return obj
+
+
+def study(config: dict, name: str) -> Study:
+    """The :class:`Study` named ``name``."""
+    return Study.from_config(name, config["studies"][name])
+
+
+def n_chunks(config: dict, name: str) -> int:
+    """Number of simulation chunks of a study (known before any job runs)."""
+    return math.ceil(study(config, name).n_points() / int(config["simulation"]["chunk_size"]))
+
+
+def closure_table(config: dict, study_name: str, closure: str) -> str:
+    """The table a closure is fitted on: the threshold table for v_stick, else the points table."""
+    if config["closures"][closure]["target"] == "v_stick":
+        return f"results/{study_name}/thresholds.parquet"
+    return f"results/{study_name}/points.parquet"
+
+
+def comparable_closures(config: dict) -> list:
+    """Closure files that can stand next to the paper's Eqs. 34 and 37 (targets J_c and e_m)."""
+    return [f"results/closures/{s}/{c}.json" for s in sorted(config["studies"])
+            for c in sorted(config.get("closures", {})) if config["closures"][c]["target"] in ("J_c", "e_m")]
+
+
+def integrator_options(config: dict) -> dict:
+    """Integrator keyword options from ``config['integrator']`` (unset = integrator default)."""
+    opts = config.get("integrator", {})
+    return {k: opts[k] for k in INTEGRATOR_OPTIONS if opts.get(k) is not None}
+
+
+# ------------------------------------------------------------ code inputs
+def code_inputs(script, workdir=None) -> list:
+    """The library source files ``script`` runs, for a rule's ``input: code=...``.
+
+    Every ``cohesive`` module the script imports, directly or transitively
+    (:func:`cohesive.study.codedeps.script_sources`): editing any of them
+    makes Snakemake rerun the rule ("Updated input files"); Snakemake
+    compares the content checksums it records, so a mere ``touch`` or a
+    checkout that restores the content reruns nothing.  Paths are relative
+    to ``workdir`` (default: the current directory, Snakemake's working
+    directory at parse time), so moving a checkout together with its
+    ``results/`` keeps the recorded input sets.
+    """
+    return codedeps.script_sources(script, relative_to=Path.cwd() if workdir is None else workdir)

@@ -1,0 +1,62 @@
+"""Closure trade-off: closure error against design size (``results/tradeoffs/learning_curve.csv``)."""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from cohesive.atomic import atomic_write
+
+
+def learning_curve(points: pd.DataFrame, specs, sizes, seed: int, holdout: float = 0.2) -> pd.DataFrame:
+    """Each closure's error against the number of design points it is fitted on.
+
+    A fixed, seeded hold-out set (``holdout`` of the usable points) is kept
+    out of every fit; the closure is refitted (no bootstrap) on the first n
+    points of a seeded permutation of the rest, for each n in ``sizes``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``closure, target, form, n, n_holdout, cv_rms_rel, holdout_rms_rel,
+        holdout_max_rel`` (relative errors in the closure's own target).
+    """
+    from dataclasses import replace
+
+    from cohesive.closures.fit import fit, select
+
+    rows = []
+    for spec in specs:
+        x, y, mask, _ = select(points, spec)
+        perm = np.random.default_rng(seed).permutation(np.flatnonzero(mask))
+        n_test = max(1, int(round(holdout * perm.size)))
+        test, pool = perm[:n_test], perm[n_test:]
+        for n in sizes:
+            if n > pool.size:
+                continue
+            closure, _ = fit(replace(spec, bootstrap=0), points.iloc[np.sort(pool[:n])])
+            rel = closure.dimensionless(x[test]) / y[test] - 1.0
+            rows.append({
+                "closure": spec.name, "target": spec.target, "form": spec.form, "n": int(n), "n_holdout": int(n_test),
+                "cv_rms_rel": closure.metrics["cv_rms_rel"], "holdout_rms_rel": float(np.sqrt(np.mean(rel**2))),
+                "holdout_max_rel": float(np.max(np.abs(rel))),
+            })  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def plot_learning_curve(t: pd.DataFrame, path) -> None:
+    """Hold-out RMS relative error vs design size, one line per closure."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    for name, g in t.groupby("closure", sort=True):
+        ax.loglog(g["n"], g["holdout_rms_rel"], "o-", label=f"{name} (hold-out)")
+        ax.loglog(g["n"], g["cv_rms_rel"], ":", color=ax.lines[-1].get_color(), lw=0.8)
+    ax.set_xlabel("design points fitted")
+    ax.set_ylabel("RMS relative error (solid: hold-out, dotted: k-fold CV)")
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend(fontsize=7)
+    atomic_write(path, lambda t: fig.savefig(t, dpi=130, format="png"))
+    plt.close(fig)

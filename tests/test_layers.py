@@ -1,0 +1,67 @@
+"""The package's layers: a lower layer never imports a higher one (README, src/cohesive/__init__.py).
+
+    atomic < physics < integrator < closures < {hardsphere, providers, collision_map} < scenes < study < cli
+
+Read from the source with ``ast`` (cohesive.study.codedeps): every import
+statement counts, at module level or inside a function.  A new top-level
+module or package fails here until it is given a layer.
+"""
+
+import pytest
+
+from cohesive.study import codedeps
+
+#: rank of each top-level module or package of ``cohesive`` (equal ranks may import each other)
+LAYERS = {"atomic": 0, "physics": 1, "integrator": 2, "closures": 3, "hardsphere": 4, "providers": 4,
+          "collision_map": 4, "scenes": 5, "study": 6, "cli": 7}
+#: imports that break the layering today, each with the change that removes it
+KNOWN = {
+    # the paper's printed fits move into cohesive.closures (issue 14 item 1, providers package)
+    ("cohesive.providers", "cohesive.study.tables"): "issue 14 item 1",
+    ("cohesive.providers", "cohesive.study"): "issue 14 item 1",
+}
+
+
+def layer(module: str) -> int:
+    parts = module.split(".")
+    if len(parts) == 1:  # cohesive/__init__.py: the root, below everything
+        return -1
+    if parts[1] not in LAYERS:
+        pytest.fail(f"{module}: top-level part {parts[1]!r} has no layer; add it to LAYERS in tests/test_layers.py")
+    return LAYERS[parts[1]]
+
+
+def violations(graph):
+    return {(m, d) for m, deps in graph.imports.items() for d in deps if layer(d) > layer(m)}
+
+
+def test_lower_layers_never_import_higher_ones():
+    graph = codedeps.import_graph()
+    assert len(graph.files) > 30  # the package was found
+    found = violations(graph)
+    assert found <= KNOWN.keys(), sorted(found - KNOWN.keys())
+
+
+def test_known_exceptions_still_exist():
+    """An exception that has been fixed must leave KNOWN, so that it cannot come back unnoticed."""
+    gone = KNOWN.keys() - violations(codedeps.import_graph())
+    assert not gone, f"fixed, remove from KNOWN: {sorted(gone)}"
+
+
+def test_the_check_sees_function_level_and_relative_imports(tmp_path):
+    """The layer check itself: a function-level import of a higher layer and a relative one are caught."""
+    pkg = tmp_path / "cohesive"
+    for d in ("physics", "study"):
+        (pkg / d).mkdir(parents=True)
+        (pkg / d / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("")
+    (pkg / "study" / "tables.py").write_text("X = 1\n")
+    (pkg / "physics" / "jkr.py").write_text("def f():\n    from cohesive.study.tables import X\n    return X\n")
+    (pkg / "physics" / "hertz.py").write_text("from ..study import tables\n")
+    (pkg / "physics" / "ok.py").write_text("from . import jkr\nimport cohesive.physics.hertz\n")
+    graph = codedeps.import_graph(tmp_path)
+    assert violations(graph) == {("cohesive.physics.jkr", "cohesive.study"), ("cohesive.physics.jkr", "cohesive.study.tables"),
+                                 ("cohesive.physics.hertz", "cohesive.study"),
+                                 ("cohesive.physics.hertz", "cohesive.study.tables")}
+    assert graph.imports["cohesive.physics.ok"] == {"cohesive", "cohesive.physics", "cohesive.physics.jkr",
+                                                    "cohesive.physics.hertz"}
