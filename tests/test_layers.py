@@ -11,8 +11,9 @@ import pytest
 
 from cohesive.study import codedeps
 
-#: rank of each top-level module or package of ``cohesive`` (equal ranks may import each other)
-LAYERS = {"atomic": 0, "physics": 1, "integrator": 2, "closures": 3, "hardsphere": 4, "providers": 4,
+#: rank of each top-level module or package of ``cohesive`` (equal ranks may import each other;
+#: _numba_cache sits with the package root, which imports it to set up the cache before any kernel)
+LAYERS = {"_numba_cache": -1, "atomic": 0, "physics": 1, "integrator": 2, "closures": 3, "hardsphere": 4, "providers": 4,
           "collision_map": 4, "scenes": 5, "study": 6, "cli": 7}
 #: imports that break the layering today, each with the change that removes it
 KNOWN: dict = {}

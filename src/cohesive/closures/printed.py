@@ -5,20 +5,16 @@
   Pi2^0.3706; reading B: Pi1^0.3706 Pi2^0.6172);
 * Eq. 37: e_m = C exp(k X) Y^p.
 
-Their validity is the printed range of the study (SPEC section 6):
-:data:`PRINTED_RANGES_34` over (Pi1, Pi2, Pi3), :data:`PRINTED_RANGES_37`
-over (X, Y).  Used by the providers (``printed:<name>`` closure
-references), the paper-comparison table and the trade-off study's extremes
-sample.
+Their validity is the printed range of the study (SPEC section 6), defined
+with the groups themselves: :data:`cohesive.physics.groups.PRINTED_RANGES_34`
+over (Pi1, Pi2, Pi3), :data:`cohesive.physics.groups.PRINTED_RANGES_37` over
+(X, Y).  Used by the providers (``printed:<name>`` closure references) and
+the paper-comparison table.
 """
 from __future__ import annotations
 
 from cohesive.closures.model import Closure
-
-#: printed range of Eq. 34: (input, min, max) of Pi1, Pi2, Pi3 [-]
-PRINTED_RANGES_34 = (("Pi1", 1.67e5, 1.167e6), ("Pi2", 5.4e12, 2.76e13), ("Pi3", 162.0, 1620.0))
-#: printed range of Eq. 37: (input, min, max) of X, Y [-]
-PRINTED_RANGES_37 = (("X", 0.005, 0.05), ("Y", 1e-6, 1.9e-5))
+from cohesive.physics.groups import PRINTED_RANGES_34, PRINTED_RANGES_37
 #: closure references of the form "printed:<name>" name these fits
 PRINTED = "printed:"
 

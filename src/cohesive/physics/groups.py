@@ -16,6 +16,11 @@ from __future__ import annotations
 
 import numpy as np
 
+#: the paper's printed range of its Eq. 34 study: (group, min, max) of Pi1, Pi2, Pi3 [-]
+PRINTED_RANGES_34 = (("Pi1", 1.67e5, 1.167e6), ("Pi2", 5.4e12, 2.76e13), ("Pi3", 162.0, 1620.0))
+#: the paper's printed range of its Eq. 37 study: (group, min, max) of X, Y [-]
+PRINTED_RANGES_37 = (("X", 0.005, 0.05), ("Y", 1e-6, 1.9e-5))
+
 
 def impulse_groups(R_eff, m_eff, E_eff, gamma, A, v0):
     """(Pi1, Pi2, Pi3) of Eq. 33."""

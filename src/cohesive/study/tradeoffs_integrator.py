@@ -18,8 +18,8 @@ import numpy as np
 import pandas as pd
 
 from cohesive.atomic import atomic_write
-from cohesive.closures.printed import PRINTED_RANGES_34
 from cohesive.integrator import collide_batch
+from cohesive.physics.groups import PRINTED_RANGES_34
 from cohesive.study.designs import random_pi_sample
 from cohesive.study.performance import MethodSetting, measure
 
