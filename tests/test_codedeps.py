@@ -110,5 +110,5 @@ def test_rules_stay_lean():
         assert not {m for m in mods(s) if m.startswith(("cohesive.integrator", "cohesive.scenes"))}, s
     for s in ("tradeoff_integrator", "tradeoff_extremes"):
         assert not {m for m in mods(s) if m.startswith(("cohesive.scenes", "cohesive.closures"))}, s
-    assert mods("combine_chunks") == {"cohesive", "cohesive.atomic", "cohesive.study", "cohesive.study.pipeline"}
+    assert mods("combine_chunks") == {"cohesive", "cohesive._numba_cache", "cohesive.atomic", "cohesive.study", "cohesive.study.pipeline"}
     assert "cohesive.study.tables" in mods("closure_tables") & mods("paper_comparison")
