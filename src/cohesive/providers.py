@@ -56,6 +56,7 @@ from cohesive.closures.kernel import evaluate as _closure_evaluate
 from cohesive.integrator import collide_kernel
 from cohesive.integrator.api import DEFAULT_MAX_STEPS, DEFAULT_RTOL, DEFAULT_STEPS_PER_HERTZ_TIME
 from cohesive.integrator.kernels import METHODS, STATUS_MESSAGES, STATUS_STUCK
+from cohesive.integrator.outputs import OUT_E, OUT_J_C, OUT_J_C_COMP, OUT_J_C_REC, OUT_STATUS
 from cohesive.physics.validation import InputError, check_array, check_interval, check_positive
 
 #: provider kind codes of :func:`provider_outcome`
@@ -155,27 +156,27 @@ def provider_outcome(kind, iparams, fparams, R, m, E, gamma, A, v0):
         if iparams[_I_FIXED] != 0:
             return fparams[_F_RESTITUTION], 0.0, 0.0, 0.0
         r0 = collide_kernel(R, m, E, 0.0, A, v0, method, law, brk, rtol, nsteps, cap)
-        if r0[8] < 0:
+        if r0[OUT_STATUS] < 0:
             return nan, nan, nan, nan
-        return r0[3], 0.0, 0.0, 0.0
+        return r0[OUT_E], 0.0, 0.0, 0.0
     if kind == KIND_DIRECT:
         r = collide_kernel(R, m, E, gamma, A, v0, method, law, brk, rtol, nsteps, cap)
-        if r[8] < 0:
+        if r[OUT_STATUS] < 0:
             return nan, nan, nan, nan
         if gamma == 0.0:
-            e_m = r[3]
+            e_m = r[OUT_E]
         else:
             r0 = collide_kernel(R, m, E, 0.0, A, v0, method, law, brk, rtol, nsteps, cap)
-            if r0[8] < 0:
+            if r0[OUT_STATUS] < 0:
                 return nan, nan, nan, nan
-            e_m = r0[3]
+            e_m = r0[OUT_E]
         if iparams[_I_IMPULSE] == IMPULSE_PAPER:
-            return e_m, r[0], r[1], r[2]
-        if r[8] == STATUS_STUCK:
+            return e_m, r[OUT_J_C], r[OUT_J_C_COMP], r[OUT_J_C_REC]
+        if r[OUT_STATUS] == STATUS_STUCK:
             # certain sticking; m*(e_m - 0) v0 would sit exactly on the
             # agglomeration threshold, where round-off decides
             return e_m, math.inf, 0.0, math.inf
-        J_eff = m * (e_m - r[3]) * v0
+        J_eff = m * (e_m - r[OUT_E]) * v0
         return e_m, J_eff, 0.0, J_eff
     if kind == KIND_CLOSURE:
         return _closure_outcome(iparams, fparams, R, m, E, gamma, A, v0)
@@ -279,7 +280,7 @@ class _IntegratorSettings:
             i = int(np.flatnonzero(bad)[0])
             r = collide_kernel(*(float(a[i]) for a in flat), int(ip[_I_METHOD]), int(ip[_I_LAW]), int(ip[_I_BREAK]),
                                float(fp[_F_RTOL]), float(fp[_F_STEPS]), int(ip[_I_MAX_STEPS]))
-            st = int(r[8]) if r[8] < 0 else -1
+            st = int(r[OUT_STATUS]) if r[OUT_STATUS] < 0 else -1
             raise RuntimeError(
                 f"soft-sphere integrator failed for {int(bad.sum())} collision(s), first at index {i} "
                 f"(R_eff={flat[0][i]!r}, m_eff={flat[1][i]!r}, E_eff={flat[2][i]!r}, gamma={flat[3][i]!r}, "

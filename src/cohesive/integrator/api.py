@@ -15,8 +15,9 @@ from numba import njit, prange
 
 from cohesive.physics import jkr
 from cohesive.physics.validation import InputError, check_array, check_nonnegative, check_positive
-from cohesive.integrator import kernels
-from cohesive.integrator.kernels import METHODS, STATUS_MESSAGES, STATUS_STUCK, collide_kernel
+from cohesive.integrator import kernels, outputs as o
+from cohesive.integrator.kernels import METHODS, collide_kernel
+from cohesive.integrator.outputs import EXTRA_KEYS, INPUT_KEYS, OUTPUT_KEYS, STATUS_MESSAGES, STATUS_STUCK
 
 #: default relative tolerance of the default method (see benchmarks/: gives
 #: <= 1e-8 relative error in J_c and e)
@@ -26,11 +27,6 @@ DEFAULT_STEPS_PER_HERTZ_TIME = 2000.0
 #: caps on step attempts per collision (reaching one returns status -1)
 DEFAULT_MAX_STEPS = {"default": 200_000, "rk4": 50_000_000, "paper": 50_000_000}
 
-#: keys of :func:`collide_batch` and of the CLI's JSON / CSV output
-OUTPUT_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max", "stuck", "status")
-#: further per-collision diagnostics returned by :func:`collide_batch`
-EXTRA_KEYS = ("n_steps", "n_eval", "J_el", "J_dis")
-INPUT_KEYS = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 
 
 @dataclass(frozen=True)
@@ -54,7 +50,11 @@ class CollisionResult:
     stuck : bool
         The pair turned back inside the adhesive well.
     status : int
-        0 separated, 1 stuck, -1 step cap reached, -2 non-finite state.
+        0 separated, 1 stuck, -1 step cap reached, -2 non-finite state,
+        -3 the energy grew over the collision (a step beyond the method's
+        stability limit or accuracy), -4 an output violates a physical bound
+        (e outside [0, 1], a negative cohesive impulse).  For every status
+        < 0 all float outputs are NaN (:mod:`cohesive.integrator.outputs`).
     message : str
         Human-readable status.
     n_steps, n_eval : int
@@ -182,64 +182,46 @@ def collide(
     validate_inputs(R_eff, m_eff, E_eff, gamma, A, v0)
     mc, lc, bc = _codes(method, dissipation, break_point)
     rtol, n, cap = _knobs(method, rtol, steps_per_hertz_time, max_steps)
-    out = collide_kernel(
+    r = collide_kernel(
         float(R_eff), float(m_eff), float(E_eff), float(gamma), float(A), float(v0), mc, lc, bc, rtol, n, cap
     )
-    J, Jc, Jr, e, t, am, dm, stuck, st, ns, ne, Jel, Jdis = out
     e_m = math.nan
     if partner:
         e_m = collide_kernel(
             float(R_eff), float(m_eff), float(E_eff), 0.0, float(A), float(v0), mc, lc, bc, rtol, n, cap
-        )[3]
-    return CollisionResult(
-        J_c=J,
-        J_c_comp=Jc,
-        J_c_rec=Jr,
-        e=e,
-        e_m=e_m,
-        t_col=t,
-        a_max=am,
-        delta_max=dm,
-        stuck=bool(stuck),
-        status=int(st),
-        message=STATUS_MESSAGES[int(st)],
-        n_steps=int(ns),
-        n_eval=int(ne),
-        J_el=Jel,
-        J_dis=Jdis,
-    )
+        )[o.OUT_E]
+    fields = dict(zip(o.KERNEL_FIELDS, r))
+    for k in o.INT_KEYS:
+        fields[k] = int(fields[k])
+    fields["stuck"] = bool(fields["stuck"])
+    return CollisionResult(e_m=e_m, message=STATUS_MESSAGES[fields["status"]], **fields)
 
 
 @njit(parallel=True, cache=True)
 def _batch_kernel(R, m, E, gamma, A, v0, method, law, brk, rtol, nsteps, cap, partner, out):
+    """Rows of collide_batch: columns outputs.BATCH_COLUMNS (the kernel's fields, then e_m)."""
     for i in prange(R.shape[0]):
         r = collide_kernel(R[i], m[i], E[i], gamma[i], A[i], v0[i], method, law, brk, rtol, nsteps, cap)
-        out[i, 0] = r[0]
-        out[i, 1] = r[1]
-        out[i, 2] = r[2]
-        out[i, 3] = r[3]
-        out[i, 5] = r[4]
-        out[i, 6] = r[5]
-        out[i, 7] = r[6]
-        out[i, 8] = r[7]
-        out[i, 9] = r[8]
-        out[i, 10] = r[9]
-        out[i, 11] = r[10]
-        out[i, 12] = r[11]
-        out[i, 13] = r[12]
-        if partner:
-            if gamma[i] == 0.0:
-                out[i, 4] = r[3]
-            else:
-                out[i, 4] = collide_kernel(R[i], m[i], E[i], 0.0, A[i], v0[i], method, law, brk, rtol, nsteps, cap)[3]
+        out[i, o.OUT_J_C] = r[o.OUT_J_C]
+        out[i, o.OUT_J_C_COMP] = r[o.OUT_J_C_COMP]
+        out[i, o.OUT_J_C_REC] = r[o.OUT_J_C_REC]
+        out[i, o.OUT_E] = r[o.OUT_E]
+        out[i, o.OUT_T_COL] = r[o.OUT_T_COL]
+        out[i, o.OUT_A_MAX] = r[o.OUT_A_MAX]
+        out[i, o.OUT_DELTA_MAX] = r[o.OUT_DELTA_MAX]
+        out[i, o.OUT_STUCK] = r[o.OUT_STUCK]
+        out[i, o.OUT_STATUS] = r[o.OUT_STATUS]
+        out[i, o.OUT_N_STEPS] = r[o.OUT_N_STEPS]
+        out[i, o.OUT_N_EVAL] = r[o.OUT_N_EVAL]
+        out[i, o.OUT_J_EL] = r[o.OUT_J_EL]
+        out[i, o.OUT_J_DIS] = r[o.OUT_J_DIS]
+        if not partner:
+            out[i, o.COL_E_M] = np.nan
+        elif gamma[i] == 0.0:
+            out[i, o.COL_E_M] = r[o.OUT_E]
         else:
-            out[i, 4] = np.nan
-
-
-_BATCH_COLUMNS = (
-    "J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max",
-    "stuck", "status", "n_steps", "n_eval", "J_el", "J_dis",
-)  # fmt: skip
+            r0 = collide_kernel(R[i], m[i], E[i], 0.0, A[i], v0[i], method, law, brk, rtol, nsteps, cap)
+            out[i, o.COL_E_M] = r0[o.OUT_E]
 
 
 def collide_batch(
@@ -288,7 +270,7 @@ def collide_batch(
         check_array(name, arr, kind)
     mc, lc, bc = _codes(method, dissipation, break_point)
     rtol, n, cap = _knobs(method, rtol, steps_per_hertz_time, max_steps)
-    out = np.empty((R.shape[0], len(_BATCH_COLUMNS)))
+    out = np.empty((R.shape[0], len(o.BATCH_COLUMNS)))
     old = numba.get_num_threads()
     if threads is not None:
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
@@ -307,9 +289,9 @@ def collide_batch(
             bar.close()
     finally:
         numba.set_num_threads(old)
-    res = {k: out[:, j].copy() for j, k in enumerate(_BATCH_COLUMNS)}
+    res = {k: out[:, o.BATCH_COLUMNS.index(k)].copy() for k in OUTPUT_KEYS + EXTRA_KEYS}
     res["stuck"] = res["stuck"].astype(bool)
-    for k in ("status", "n_steps", "n_eval"):
+    for k in o.INT_KEYS:
         res[k] = res[k].astype(np.int64)
     return res
 

@@ -25,6 +25,8 @@ class ReferenceResult:
     Attributes
     ----------
     J_c, e, t_col, a_max, delta_max : float
+    J_c_comp : float
+        Cohesive impulse up to maximum compression [kg m/s].
     stuck : bool
     nfev : int
         Right-hand-side evaluations of ``solve_ivp``.
@@ -36,6 +38,7 @@ class ReferenceResult:
     t_col: float
     a_max: float
     delta_max: float
+    J_c_comp: float
     stuck: bool
     nfev: int
     message: str
@@ -109,10 +112,11 @@ def collide_reference(R_eff, m_eff, E_eff, gamma, A, v0, *, dissipation="consist
         stuck = True
     else:
         stuck = False
-    delta_max = float(sol.sol(t_turn)[0])
+    delta_max, _, J_comp = (float(q) for q in sol.sol(t_turn))
     a_max = radius(delta_max) if delta_max > 0 or gamma > 0 else 0.0
     if stuck:
-        return ReferenceResult(math.inf, 0.0, math.inf, a_max, delta_max, True, sol.nfev, "stuck")
+        return ReferenceResult(math.inf, 0.0, math.inf, a_max, delta_max, J_comp, True, sol.nfev, "stuck")
     t_end = float(sol.t_events[0][0])
     y_end = sol.y_events[0][0]
-    return ReferenceResult(float(y_end[2]), float(-y_end[1] / v0), t_end, a_max, delta_max, False, sol.nfev, sol.message)
+    return ReferenceResult(float(y_end[2]), float(-y_end[1] / v0), t_end, a_max, delta_max, J_comp, False, sol.nfev,
+                           sol.message)

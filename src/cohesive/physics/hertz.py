@@ -45,11 +45,3 @@ def force(R_eff: float, E_eff: float, delta: float) -> float:
     """Hertz force (4/3) E* sqrt(R*) delta^(3/2) [N] for overlap delta >= 0 [m]."""
     return 4.0 / 3.0 * E_eff * math.sqrt(R_eff) * max(delta, 0.0) ** 1.5
 
-
-def paper_time_estimate(R_eff: float, m_eff: float, E_eff: float, v0: float) -> float:
-    """The paper's Eq. 29, 0.238 (m*^2/(E*^2 R* v0))^(1/5) [s].
-
-    Only the basis of the paper's step size dt = t_est/10^4; it is about
-    12 times shorter than the true contact time :func:`contact_time`.
-    """
-    return PAPER_TIME_ESTIMATE_PREFACTOR * (m_eff**2 / (E_eff**2 * R_eff * v0)) ** 0.2

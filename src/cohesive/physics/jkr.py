@@ -192,12 +192,6 @@ def hysteresis_work(R_eff, E_eff, gamma):
     return HYSTERESIS_WORK_FACTOR * gamma ** (5.0 / 3.0) * R_eff ** (4.0 / 3.0) * E_eff ** (-2.0 / 3.0)
 
 
-@njit(cache=True)
-def sticking_speed(R_eff, m_eff, E_eff, gamma):
-    """Undamped sticking threshold v_c = sqrt(2 W/m*) [m/s]: slower pairs stick (A = 0)."""
-    return math.sqrt(2.0 * hysteresis_work(R_eff, E_eff, gamma) / m_eff)
-
-
 # --------------------------------------------------------------------------
 # scaled relations (x = sqrt(a/a_H); see module docstring)
 # --------------------------------------------------------------------------
@@ -233,6 +227,32 @@ def scaled_elastic_force_slope(x, g, law):
     c = 1.0 if law == 0 else _SQRT_HALF
     x2 = x * x
     return x2 * (6.0 * x2 * x - 4.5 * c * g)
+
+
+@njit(cache=True)
+def scaled_elastic_force_curvature(x, g, law):
+    """d^2(F_el/F_H)/dx^2 of the law's slope: 30 x^4 - 9 c g x (c as in :func:`scaled_elastic_force_slope`)."""
+    c = 1.0 if law == 0 else _SQRT_HALF
+    x2 = x * x
+    return 30.0 * x2 * x2 - 9.0 * c * g * x
+
+
+@njit(cache=True)
+def scaled_overlap_curvature(x):
+    """d^2(delta/delta_H)/dx^2 = 12 x^2."""
+    return 12.0 * x * x
+
+
+@njit(cache=True)
+def scaled_dissipation_potential(x, g, law):
+    """P(x) = x^6 - (3/2) c g x^3, the antiderivative of :func:`scaled_elastic_force_slope`.
+
+    The dissipative force is beta dP/dt (in F_H), so its impulse over any
+    stretch of the contact is exactly (5/4) beta [P(x_end) - P(x_start)] m* v0.
+    """
+    c = 1.0 if law == 0 else _SQRT_HALF
+    x3 = x * x * x
+    return x3 * x3 - 1.5 * c * g * x3
 
 
 @njit(cache=True)

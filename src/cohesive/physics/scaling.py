@@ -27,10 +27,6 @@ from numba import vectorize
 
 from cohesive.physics import hertz
 
-#: F_H delta_H / (m* v0^2)
-ENERGY_RATIO = 1.25
-
-
 @dataclass(frozen=True)
 class Scales:
     """Hertz scales of one collision.
