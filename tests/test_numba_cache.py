@@ -93,7 +93,7 @@ def test_cache_index_update_waits_for_the_lock(tmp_path):
 
     from numba.core.caching import IndexDataCacheFile
 
-    assert cohesive._numba_cache.lock_cache_index_updates()
+    assert cohesive.lock_cache_index_updates()
     cache = IndexDataCacheFile(str(tmp_path), "kernel-1.py311", "stamp")
     lock = open(tmp_path / "kernel-1.py311.nbi.lock", "a")
     fcntl.flock(lock, fcntl.LOCK_EX)  # another process adding an entry

@@ -1,14 +1,10 @@
 """Numba evaluation of a closure from its flat arrays (:meth:`Closure.kernel_arrays`).
 
 Scene kernels call :func:`evaluate` and :func:`in_range` inside ``@njit`` code.
-The inputs are recomputed here from (R*, m*, E*, gamma, A, v0) because numba
-cannot call the numpy functions of :mod:`cohesive.physics.groups`;
-``tests/test_closures.py`` checks that both give the same values.
-
-Layout (version 1)
-------------------
-iarr = [1, form, scale, n_in, code_1..code_n_in, n_par, n_terms, q_11..q_(n_terms)(n_in)]
-farr = [param_1..param_n_par, lo_1..lo_n_in, hi_1..hi_n_in, mu_1..mu_n_in, s_1..s_n_in]
+The inputs and scales come from the numba ufuncs of :mod:`cohesive.physics.groups`,
+:mod:`cohesive.physics.scaling` and :mod:`cohesive.physics.hertz`, the same
+functions :mod:`cohesive.closures.quantities` uses; the array layout is read
+through the named positions of :mod:`cohesive.closures.layout`.
 
 Codes are those of :mod:`cohesive.closures.forms` (form),
 :mod:`cohesive.closures.quantities` (inputs, scale).  Units: R [m], m [kg],
@@ -21,24 +17,26 @@ import math
 import numpy as np
 from numba import njit
 
+from cohesive.closures import layout as L
+from cohesive.closures.layout import LAYOUT_VERSION  # noqa: F401  (re-exported: the layout this kernel reads)
+from cohesive.physics import groups
 from cohesive.physics.hertz import max_overlap
 from cohesive.physics.scaling import adhesion_parameter, damping_parameter, viscoelastic_kappa
-from cohesive.closures.model import LAYOUT_VERSION  # noqa: F401  (re-exported: the layout this kernel reads)
 
 
 @njit(cache=True)
 def input_value(code, R, m, E, gamma, A, v0):
     """Input number ``code`` (order of ``quantities.INPUTS``)."""
     if code == 0:
-        return R / (v0 * A)
+        return groups.pi1(R, A, v0)
     if code == 1:
-        return m / (gamma * A * A)
+        return groups.pi2(m, gamma, A)
     if code == 2:
-        return E * v0 * A / gamma
+        return groups.pi3(E, gamma, A, v0)
     if code == 3:
-        return R * E * A * A / m
+        return groups.restitution_x(R, m, E, A)
     if code == 4:
-        return v0 * A / R
+        return groups.restitution_y(R, A, v0)
     if code == 5:
         return adhesion_parameter(R, m, E, gamma, v0)
     if code == 6:
@@ -46,7 +44,7 @@ def input_value(code, R, m, E, gamma, A, v0):
     if code == 7:
         return viscoelastic_kappa(R, m, E, A, v0)
     if code == 8:
-        return R * E / gamma
+        return groups.pi1_pi3(R, E, gamma)
     return math.nan
 
 
@@ -56,7 +54,7 @@ def scale_value(code, R, m, E, gamma, A, v0):
     if code == 0:
         return 1.0
     if code == 1:
-        return v0 * gamma * A * A
+        return groups.impulse_scale(gamma, A, v0)
     if code == 2:
         return m * v0
     if code == 3:
@@ -75,14 +73,14 @@ def scale_value(code, R, m, E, gamma, A, v0):
 @njit(cache=True)
 def evaluate(iarr, farr, R, m, E, gamma, A, v0):
     """Closure value in SI units at one point; no range check (see :func:`in_range`)."""
-    form = iarr[1]
-    n_in = iarr[3]
-    n_par = iarr[4 + n_in]
-    n_terms = iarr[5 + n_in]
-    q0 = 6 + n_in
+    form = iarr[L.I_FORM]
+    n_in = iarr[L.I_N_IN]
+    n_par = iarr[L.i_n_par(n_in)]
+    n_terms = iarr[L.i_n_terms(n_in)]
+    q0 = L.i_terms(n_in)
     x = np.empty(n_in)
     for i in range(n_in):
-        x[i] = input_value(iarr[4 + i], R, m, E, gamma, A, v0)
+        x[i] = input_value(iarr[L.I_CODES + i], R, m, E, gamma, A, v0)
     if form == 0:  # power
         y = farr[0]
         for i in range(n_in):
@@ -96,8 +94,8 @@ def evaluate(iarr, farr, R, m, E, gamma, A, v0):
             y += sign * farr[j] * x[0] ** (j + 1)
             sign = -sign
     elif form == 3:  # poly in log inputs
-        mu0 = n_par + 2 * n_in
-        s0 = n_par + 3 * n_in
+        mu0 = L.f_mu(n_par, n_in)
+        s0 = L.f_s(n_par, n_in)
         for i in range(n_in):
             x[i] = (math.log(x[i]) - farr[mu0 + i]) / farr[s0 + i]
         acc = 0.0
@@ -111,18 +109,18 @@ def evaluate(iarr, farr, R, m, E, gamma, A, v0):
         y = math.exp(acc)
     else:
         return math.nan
-    return y * scale_value(iarr[2], R, m, E, gamma, A, v0)
+    return y * scale_value(iarr[L.I_SCALE], R, m, E, gamma, A, v0)
 
 
 @njit(cache=True)
 def in_range(iarr, farr, R, m, E, gamma, A, v0):
     """True if every input lies inside the closure's fitted validity range."""
-    n_in = iarr[3]
-    n_par = iarr[4 + n_in]
+    n_in = iarr[L.I_N_IN]
+    n_par = iarr[L.i_n_par(n_in)]
     for i in range(n_in):
-        x = input_value(iarr[4 + i], R, m, E, gamma, A, v0)
-        lo = farr[n_par + i]
-        hi = farr[n_par + n_in + i]
+        x = input_value(iarr[L.I_CODES + i], R, m, E, gamma, A, v0)
+        lo = farr[L.f_lo(n_par, n_in) + i]
+        hi = farr[L.f_hi(n_par, n_in) + i]
         if not (x >= lo * (1.0 - 1e-12) and x <= hi * (1.0 + 1e-12)):
             return False
     return True

@@ -19,11 +19,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from cohesive.atomic import write_text
-from cohesive.closures import forms, quantities
+from cohesive.closures import forms, layout, quantities
+from cohesive.closures.layout import LAYOUT_VERSION  # noqa: F401  (re-exported)
 
 SCHEMA_ID = "cohesive.closure/1"
-#: version of the flat-array layout read by :mod:`cohesive.closures.kernel`
-LAYOUT_VERSION = 1
 OUT_OF_RANGE = ("warn", "error", "ignore")
 
 
@@ -194,16 +193,29 @@ class Closure:
         return float(y[0]) if shape == () else y.reshape(shape)
 
     def kernel_arrays(self):
-        """(int64 array, float64 array) for :func:`cohesive.closures.kernel.evaluate` / ``in_range``."""
-        n_in = len(self.inputs)
+        """(int64 array, float64 array) for :func:`cohesive.closures.kernel.evaluate` / ``in_range``.
+
+        Positions: :mod:`cohesive.closures.layout`.
+        """
+        n_in, n_par = len(self.inputs), len(self.parameters)
         terms = np.array(self.poly_terms, dtype=np.int64).reshape(-1, n_in) if self.form == "poly" else np.zeros((0, n_in), np.int64)
-        iarr = [LAYOUT_VERSION, forms.FORM_CODES[self.form], quantities.SCALE_CODES[self.scale], n_in]
-        iarr += [quantities.INPUT_CODES[n] for n in self.inputs]
-        iarr += [len(self.parameters), terms.shape[0]] + terms.ravel().tolist()
-        mu = list(self.poly_mu) if self.form == "poly" else [0.0] * n_in
-        s = list(self.poly_s) if self.form == "poly" else [1.0] * n_in
-        farr = list(self.values) + [v[1] for v in self.validity] + [v[2] for v in self.validity] + mu + s
-        return np.array(iarr, dtype=np.int64), np.array(farr, dtype=np.float64)
+        iarr = np.zeros(layout.int_size(n_in, terms.shape[0]), dtype=np.int64)
+        iarr[layout.I_VERSION] = layout.LAYOUT_VERSION
+        iarr[layout.I_FORM] = forms.FORM_CODES[self.form]
+        iarr[layout.I_SCALE] = quantities.SCALE_CODES[self.scale]
+        iarr[layout.I_N_IN] = n_in
+        iarr[layout.I_CODES:layout.I_CODES + n_in] = [quantities.INPUT_CODES[n] for n in self.inputs]
+        iarr[layout.i_n_par(n_in)] = n_par
+        iarr[layout.i_n_terms(n_in)] = terms.shape[0]
+        iarr[layout.i_terms(n_in):] = terms.ravel()
+        farr = np.zeros(layout.float_size(n_par, n_in), dtype=np.float64)
+        farr[:n_par] = self.values
+        for start, vals in ((layout.f_lo(n_par, n_in), [v[1] for v in self.validity]),
+                            (layout.f_hi(n_par, n_in), [v[2] for v in self.validity]),
+                            (layout.f_mu(n_par, n_in), list(self.poly_mu) if self.form == "poly" else [0.0] * n_in),
+                            (layout.f_s(n_par, n_in), list(self.poly_s) if self.form == "poly" else [1.0] * n_in)):
+            farr[start:start + n_in] = vals
+        return iarr, farr
 
 
 def finite_or_none(x):

@@ -218,6 +218,19 @@ def _recovery(meth, g, beta, law, y, f0, h, target_end, q_cut, K, ynew, fnew, rt
 
 
 @njit(cache=True)
+def _stiff(n_steps, h, g, beta, law, x):
+    """True when the default method should continue with the L-stable Radau IIA.
+
+    The damping eigenvalue -(5/4) beta F_el'(x) ~ -(15/2) beta x^5 holds the
+    step near the explicit pair's stability limit, or a regular 30-70-step
+    collision has taken STIFF_SWITCH_STEPS.
+    """
+    return n_steps >= STIFF_SWITCH_STEPS or (
+        h * 1.25 * beta * abs(jkr.scaled_elastic_force_slope(x, g, law)) > STIFF_SWITCH_HLAMBDA
+    )
+
+
+@njit(cache=True)
 def _next_step(h, err, err_exp, rejected):
     """Step-size controller after an accepted step."""
     factor = _MAX_FACTOR if err == 0.0 else min(_MAX_FACTOR, _SAFETY * err**err_exp)
@@ -295,13 +308,9 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
         n_steps, n_eval), impulses in m* v0, time in delta_H/v0, x_max =
         sqrt(a_max/a_H), delta_max in delta_H; all NaN for status < 0.
     """
-    n = NSTATE
     # one spare slot: derivative vectors of the time formulation carry x
-    K = np.zeros((N_STAGES + 1, n + 1))
-    ynew = np.zeros(n + 1)
-    fnew = np.zeros(n + 1)
-    f0 = np.zeros(n + 1)
-    y = np.zeros(n + 1)
+    K = np.zeros((N_STAGES + 1, NSTATE + 1))
+    y, f0, ynew, fnew = np.zeros(NSTATE + 1), np.zeros(NSTATE + 1), np.zeros(NSTATE + 1), np.zeros(NSTATE + 1)
     target_end, h = _contact_start(g, beta, method, law, brk, rtol, steps_per_hertz_time, y, f0)
     adaptive = method == METHOD_DEFAULT
     trap_test, E_break, w_small, x_settle, q_cut = _trap_limits(g, beta, method, brk, rtol, adaptive)
@@ -316,14 +325,7 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
     rejected = False
     trapped = False  # proved stuck during compression, integrating on to the maximum
     while n_steps < max_steps:
-        if meth == METHOD_DEFAULT and (
-            n_steps >= STIFF_SWITCH_STEPS
-            or h * 1.25 * beta * abs(jkr.scaled_elastic_force_slope(y[0], g, law)) > STIFF_SWITCH_HLAMBDA
-        ):
-            # The damping eigenvalue -(5/4) beta F_el'(x) ~ -(15/2) beta x^5
-            # holds the step near the explicit pair's stability limit (or a
-            # regular 30-70-step collision has taken this many): continue
-            # with the L-stable Radau IIA.
+        if meth == METHOD_DEFAULT and _stiff(n_steps, h, g, beta, law, y[0]):
             meth = METHOD_STIFF
             err_exp = ERR_EXP_STIFF
         err = step(meth, y, f0, h, g, beta, law, K, ynew, fnew, rtol, cnt)

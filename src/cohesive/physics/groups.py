@@ -10,28 +10,70 @@ Mechanical restitution (Eq. 36)::
     e_m = f(X, Y),  X = R* E* A^2/m*,  Y = v0 A/R*
 
 Units: R* [m], m* [kg], E* [Pa], gamma [J/m^2], A [s], v0 [m/s].  All
-functions broadcast over numpy arrays.
+functions broadcast over numpy arrays; the single groups are numba ufuncs,
+callable from other kernels (the closures' numba evaluation uses them).
 """
 from __future__ import annotations
 
 import numpy as np
+from numba import vectorize
+
+_F3 = ["float64(float64, float64, float64)"]
+_F4 = ["float64(float64, float64, float64, float64)"]
+
+
+@vectorize(_F3, cache=True)
+def pi1(R_eff, A, v0):
+    """Pi1 = R*/(v0 A) [-] (numba ufunc)."""
+    return R_eff / (v0 * A)
+
+
+@vectorize(_F3, cache=True)
+def pi2(m_eff, gamma, A):
+    """Pi2 = m*/(gamma A^2) [-] (numba ufunc)."""
+    return m_eff / (gamma * A * A)
+
+
+@vectorize(_F4, cache=True)
+def pi3(E_eff, gamma, A, v0):
+    """Pi3 = E* v0 A/gamma [-] (numba ufunc)."""
+    return E_eff * v0 * A / gamma
+
+
+@vectorize(_F3, cache=True)
+def pi1_pi3(R_eff, E_eff, gamma):
+    """Pi1 Pi3 = R* E*/gamma [-], the v0-free product (numba ufunc)."""
+    return R_eff * E_eff / gamma
+
+
+@vectorize(_F4, cache=True)
+def restitution_x(R_eff, m_eff, E_eff, A):
+    """X = R* E* A^2/m* [-] of Eq. 36 (numba ufunc)."""
+    return R_eff * E_eff * A * A / m_eff
+
+
+@vectorize(_F3, cache=True)
+def restitution_y(R_eff, A, v0):
+    """Y = v0 A/R* [-] of Eq. 36 (numba ufunc)."""
+    return v0 * A / R_eff
+
+
+@vectorize(_F3, cache=True)
+def impulse_scale(gamma, A, v0):
+    """v0 gamma A^2 [kg m/s], the unit of J_c in Eq. 33 (numba ufunc)."""
+    return v0 * gamma * (A * A)
 
 
 def impulse_groups(R_eff, m_eff, E_eff, gamma, A, v0):
     """(Pi1, Pi2, Pi3) of Eq. 33."""
     R, m, E, g, A, v = (np.asarray(q, dtype=float) for q in (R_eff, m_eff, E_eff, gamma, A, v0))
-    return R / (v * A), m / (g * A * A), E * v * A / g
-
-
-def impulse_scale(gamma, A, v0):
-    """v0 gamma A^2 [kg m/s], the unit of J_c in Eq. 33."""
-    return np.asarray(v0, dtype=float) * np.asarray(gamma, dtype=float) * np.asarray(A, dtype=float) ** 2
+    return pi1(R, A, v), pi2(m, g, A), pi3(E, g, A, v)
 
 
 def restitution_groups(R_eff, m_eff, E_eff, A, v0):
     """(X, Y) of Eq. 36."""
     R, m, E, A, v = (np.asarray(q, dtype=float) for q in (R_eff, m_eff, E_eff, A, v0))
-    return R * E * A * A / m, v * A / R
+    return restitution_x(R, m, E, A), restitution_y(R, A, v)
 
 
 def from_impulse_groups(Pi1, Pi2, Pi3, R_eff, v0, gamma):
