@@ -26,17 +26,15 @@ from numba import njit
 from cohesive.integrator import collide_kernel
 from cohesive.integrator.api import DEFAULT_MAX_STEPS, DEFAULT_RTOL, DEFAULT_STEPS_PER_HERTZ_TIME
 from cohesive.integrator.kernels import METHODS, STATUS_MESSAGES, STATUS_STUCK
+from cohesive.integrator.outputs import OUT_E, OUT_J_C, OUT_J_C_COMP, OUT_J_C_REC, OUT_STATUS
 from cohesive.physics import jkr
 from cohesive.physics.validation import InputError, check_interval, check_positive
 from cohesive.providers.base import Provider
 from cohesive.providers.fixed import fixed_arrays
 from cohesive.providers.layout import (
     FP_RTOL, FP_STEPS, IMPULSE_PAPER, IMPULSES, IP_BREAK, IP_IMPULSE, IP_LAW, IP_MAX_STEPS, IP_METHOD,
-    KIND_DIRECT, KIND_NONE, N_FP_INTEGRATOR, N_IP_INTEGRATOR, OUT_E_M,
+    KIND_DIRECT, KIND_NONE, N_FP_INTEGRATOR, N_IP_INTEGRATOR, PO_E_M,
 )
-
-# fields of collide_kernel's result used here
-_R_J_C, _R_J_C_COMP, _R_J_C_REC, _R_E, _R_STATUS = 0, 1, 2, 3, 8
 
 
 @njit(cache=True)
@@ -49,9 +47,9 @@ def _soft_sphere(iparams, fparams, R, m, E, gamma, A, v0):
 def none_outcome(iparams, fparams, R, m, E, gamma, A, v0):
     """(e_m, 0, 0, 0) with e_m the integrator's e at gamma = 0; NaN if it failed."""
     r0 = _soft_sphere(iparams, fparams, R, m, E, 0.0, A, v0)
-    if r0[_R_STATUS] < 0:
+    if r0[OUT_STATUS] < 0:
         return math.nan, math.nan, math.nan, math.nan
-    return r0[_R_E], 0.0, 0.0, 0.0
+    return r0[OUT_E], 0.0, 0.0, 0.0
 
 
 @njit(cache=True)
@@ -59,22 +57,22 @@ def direct_outcome(iparams, fparams, R, m, E, gamma, A, v0):
     """(e_m, J_c, J_c_comp, J_c_rec) of the integrator at the collision's conditions; NaN if it failed."""
     nan = math.nan
     r = _soft_sphere(iparams, fparams, R, m, E, gamma, A, v0)
-    if r[_R_STATUS] < 0:
+    if r[OUT_STATUS] < 0:
         return nan, nan, nan, nan
     if gamma == 0.0:
-        e_m = r[_R_E]
+        e_m = r[OUT_E]
     else:
         r0 = _soft_sphere(iparams, fparams, R, m, E, 0.0, A, v0)
-        if r0[_R_STATUS] < 0:
+        if r0[OUT_STATUS] < 0:
             return nan, nan, nan, nan
-        e_m = r0[_R_E]
+        e_m = r0[OUT_E]
     if iparams[IP_IMPULSE] == IMPULSE_PAPER:
-        return e_m, r[_R_J_C], r[_R_J_C_COMP], r[_R_J_C_REC]
-    if r[_R_STATUS] == STATUS_STUCK:
+        return e_m, r[OUT_J_C], r[OUT_J_C_COMP], r[OUT_J_C_REC]
+    if r[OUT_STATUS] == STATUS_STUCK:
         # certain sticking; m*(e_m - 0) v0 would sit exactly on the
         # agglomeration threshold, where round-off decides
         return e_m, math.inf, 0.0, math.inf
-    J_eff = m * (e_m - r[_R_E]) * v0
+    J_eff = m * (e_m - r[OUT_E]) * v0
     return e_m, J_eff, 0.0, J_eff
 
 
@@ -120,16 +118,16 @@ class _IntegratorSettings(Provider):
 
     def check_failed(self, flat, out):
         """RuntimeError naming the first collision the integrator failed on, with its status message."""
-        bad = np.isnan(out[:, OUT_E_M])
+        bad = np.isnan(out[:, PO_E_M])
         if not bad.any():
             return
         i = int(np.flatnonzero(bad)[0])
         ip, fp = self._integrator_arrays(IMPULSE_PAPER)
         args = [float(a[i]) for a in flat]
         r = _soft_sphere(ip, fp, *args)
-        if r[_R_STATUS] >= 0:  # the gamma = 0 run failed
+        if r[OUT_STATUS] >= 0:  # the gamma = 0 run failed
             r = _soft_sphere(ip, fp, *args[:3], 0.0, *args[4:])
-        st = int(r[_R_STATUS]) if r[_R_STATUS] < 0 else -1
+        st = int(r[OUT_STATUS]) if r[OUT_STATUS] < 0 else -1
         raise RuntimeError(
             f"soft-sphere integrator failed for {int(bad.sum())} collision(s), first at index {i} "
             f"(R_eff={flat[0][i]!r}, m_eff={flat[1][i]!r}, E_eff={flat[2][i]!r}, gamma={flat[3][i]!r}, "
