@@ -108,6 +108,7 @@ def step(method, y, f0, h, g, beta, law, K, ynew, fnew, rtol, cnt):
     fnew[n] = f[5]
     return 0.0
 
+
 @njit(cache=True)
 def _rk4_u(y, f0, h, g, beta, law, K, ynew, fnew, cnt):
     """Classical RK4 in time on (delta, u), u = w + (5/4) beta P(x) (:func:`fields.rhs_time_u`).
