@@ -5,6 +5,8 @@ JSON (``results/closures/<study>/<closure>.json``, ``"schema": "cohesive.closure
     name, target, form, scale, inputs, unit
     parameters  {name: value}          stderr {name: value}   ci95 {name: [lo, hi]}
     validity    {input: [min, max]}    (the fitted range)
+    support     {"grid": "log_occupancy", "rows": [..]}   (two-input closures: occupied cells
+                                        of the fitted points, :mod:`cohesive.closures.support`)
     poly        {"terms": [[q..]..], "mu": [..], "s": [..]}   (form "poly" only)
     metrics     {n, r2, rms_rel, max_rel, cv_rms_rel, ...}
     metadata    {study, fit_space, points, where, ...}
@@ -19,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from cohesive.atomic import write_text
-from cohesive.closures import forms, layout, quantities
+from cohesive.closures import forms, layout, quantities, support as _support
 from cohesive.closures.layout import LAYOUT_VERSION  # noqa: F401  (re-exported)
 
 SCHEMA_ID = "cohesive.closure/1"
@@ -51,6 +53,9 @@ class Closure:
     parameters : tuple of (str, float)
     validity : tuple of (str, float, float)
         (input, min, max) of the fitted data.
+    support : tuple of str
+        Occupancy grid of the fitted points over the log validity box (two
+        inputs only; :mod:`cohesive.closures.support`); () for none.
     poly_terms, poly_mu, poly_s : tuple
         Polynomial exponents and log-input centring ("poly" form only).
     stderr, ci95, metrics, metadata : dict
@@ -67,6 +72,7 @@ class Closure:
     poly_terms: tuple = ()
     poly_mu: tuple = ()
     poly_s: tuple = ()
+    support: tuple = ()
     stderr: dict = field(default_factory=dict, compare=False, hash=False)
     ci95: dict = field(default_factory=dict, compare=False, hash=False)
     metrics: dict = field(default_factory=dict, compare=False, hash=False)
@@ -84,6 +90,10 @@ class Closure:
                 raise ValueError(f"input {n!r} is unknown; allowed: {quantities.INPUTS}")
         if [v[0] for v in self.validity] != list(self.inputs):
             raise ValueError("validity must list the inputs in order")
+        if self.support:
+            b = len(self.support)
+            if len(self.inputs) != 2 or any(len(r) != b or set(r) - {"0", "1"} for r in self.support):
+                raise ValueError("support must be a square grid of '0'/'1' rows for a two-input closure")
 
     # ------------------------------------------------------------------ io
     @property
@@ -108,6 +118,8 @@ class Closure:
         }
         if self.form == "poly":
             d["poly"] = {"terms": [list(t) for t in self.poly_terms], "mu": list(self.poly_mu), "s": list(self.poly_s)}
+        if self.support:
+            d["support"] = {"grid": _support.GRID, "rows": list(self.support)}
         return d
 
     @classmethod
@@ -123,6 +135,7 @@ class Closure:
             poly_terms=tuple(tuple(int(q) for q in t) for t in poly.get("terms", ())),
             poly_mu=tuple(float(v) for v in poly.get("mu", ())),
             poly_s=tuple(float(v) for v in poly.get("s", ())),
+            support=tuple(d.get("support", {}).get("rows", ())),
             stderr=d.get("stderr", {}), ci95=d.get("ci95", {}),
             metrics=d.get("metrics", {}), metadata=d.get("metadata", {}),
         )
@@ -150,10 +163,17 @@ class Closure:
                               mu=np.array(self.poly_mu), s=np.array(self.poly_s))
 
     def out_of_range(self, x: np.ndarray) -> np.ndarray:
-        """Boolean mask of rows of ``x`` outside the validity range (same tolerance as the kernel)."""
-        lo = np.array([v[1] for v in self.validity]) * (1.0 - 1e-12)
-        hi = np.array([v[2] for v in self.validity]) * (1.0 + 1e-12)
-        return ~np.all((x >= lo) & (x <= hi), axis=1)
+        """Boolean mask of rows of ``x`` outside the fitted region (same test as the kernel).
+
+        Outside the validity box (relative tolerance 1e-12), or in an empty
+        cell of the support grid where the closure has one.
+        """
+        lo = np.array([v[1] for v in self.validity])
+        hi = np.array([v[2] for v in self.validity])
+        out = ~np.all((x >= lo * (1.0 - 1e-12)) & (x <= hi * (1.0 + 1e-12)), axis=1)
+        if self.support:
+            out |= ~_support.inside(x, lo, hi, self.support)
+        return out
 
     def predict(self, R_eff, m_eff, E_eff, gamma, A, v0, on_out_of_range: str = "warn"):
         """The target in SI units (J_c, J_eff [kg m/s], t_col [s], a_max [m], v_stick [m/s], e, e_m [-]).
@@ -199,7 +219,8 @@ class Closure:
         """
         n_in, n_par = len(self.inputs), len(self.parameters)
         terms = np.array(self.poly_terms, dtype=np.int64).reshape(-1, n_in) if self.form == "poly" else np.zeros((0, n_in), np.int64)
-        iarr = np.zeros(layout.int_size(n_in, terms.shape[0]), dtype=np.int64)
+        flags = _support.as_flags(self.support)
+        iarr = np.zeros(layout.int_size(n_in, terms.shape[0], len(flags)), dtype=np.int64)
         iarr[layout.I_VERSION] = layout.LAYOUT_VERSION
         iarr[layout.I_FORM] = forms.FORM_CODES[self.form]
         iarr[layout.I_SCALE] = quantities.SCALE_CODES[self.scale]
@@ -207,7 +228,9 @@ class Closure:
         iarr[layout.I_CODES:layout.I_CODES + n_in] = [quantities.INPUT_CODES[n] for n in self.inputs]
         iarr[layout.i_n_par(n_in)] = n_par
         iarr[layout.i_n_terms(n_in)] = terms.shape[0]
-        iarr[layout.i_terms(n_in):] = terms.ravel()
+        iarr[layout.i_terms(n_in):layout.i_n_bins(n_in, terms.shape[0])] = terms.ravel()
+        iarr[layout.i_n_bins(n_in, terms.shape[0])] = len(self.support)
+        iarr[layout.i_occupancy(n_in, terms.shape[0]):] = flags
         farr = np.zeros(layout.float_size(n_par, n_in), dtype=np.float64)
         farr[:n_par] = self.values
         for start, vals in ((layout.f_lo(n_par, n_in), [v[1] for v in self.validity]),
