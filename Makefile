@@ -1,11 +1,39 @@
-# The two entry points of the README.  Each installs what it needs first.
-PY ?= python3
+# The two entry points of the README.  Each installs what it needs first,
+# into a project virtual environment (PEP 668: a distribution's Python refuses
+# `pip install` outside one).  Override with `make VENV=/path/to/venv ...`;
+# PYTHON is the interpreter that creates it (Python >= 3.11 with venv).
+PYTHON ?= python3
+VENV ?= .venv
+PY ?= $(VENV)/bin/python
+# the optional extras installed into the venv (make EXTRAS=test,slurm ...)
+EXTRAS ?= test
 
-.PHONY: install install-peer install-slurm results test test-slurm benchmark
+.PHONY: install install-peer install-slurm results test test-slurm benchmark venv
 
-install:
+# Create the venv.  Debian/Ubuntu ship `venv` without ensurepip in a separate
+# package (python3-venv): installed here when we are root, otherwise a clear
+# message says what to install.
+$(PY):
+	@command -v $(PYTHON) >/dev/null 2>&1 || { \
+	  echo "cohesive needs Python >= 3.11 with venv; '$(PYTHON)' not found (make PYTHON=/path/to/python3.11 ...)." >&2; exit 1; }
+	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else 1)' || { \
+	  echo "cohesive needs Python >= 3.11; '$(PYTHON)' is $$($(PYTHON) --version 2>&1)." >&2; \
+	  echo "Install one, or run: make PYTHON=/path/to/python3.11 ..." >&2; exit 1; }
+	@$(PYTHON) -c 'import venv, ensurepip' 2>/dev/null || { \
+	  pkg="python3-venv python$$($(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])')-venv"; \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    echo "installing $$pkg (Python's venv module without ensurepip)"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$pkg >/dev/null; \
+	  else \
+	    echo "Python's venv module is missing (Debian/Ubuntu: sudo apt-get install $$pkg)." >&2; exit 1; \
+	  fi; }
+	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test]'
+
+venv: $(PY)
+
+install: $(PY)
+	$(PY) -m pip install --quiet -e '.[$(EXTRAS)]'
 
 # LAMMPS is an optional independent peer for the integrator tests; the
 # tests that need it skip with a message when it is absent.
