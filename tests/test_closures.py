@@ -209,3 +209,48 @@ def test_stuck_points_excluded_from_j_fits():
                                                "bootstrap": 0}), df)
     assert c.metrics["n"] == 54 and not tab.loc[:9, "used"].any()
     assert "not separated (status != 0)" in c.metadata["dropped"]
+
+
+def _reject_constant(name):
+    raise ValueError(f"non-standard JSON constant {name}")
+
+
+def test_json_is_strict_without_bootstrap(tmp_path):
+    """bootstrap: 0 leaves ci95 undefined: written as null (strict JSON), read back as NaN."""
+    import json
+
+    df = design(n=64)
+    df["J_c"] = 2.0 * df.Pi1**0.5 * df.v0 * df.gamma * df.A**2
+    c, _ = fit(ClosureSpec.from_config("p", {"target": "J_c", "form": "power", "inputs": ["Pi1"],
+                                             "bootstrap": 0}), df)
+    assert math.isnan(c.ci95["C"][0])
+    p = tmp_path / "p.json"
+    c.save(p)
+    d = json.loads(p.read_text(), parse_constant=_reject_constant)
+    assert d["ci95"]["C"] == [None, None]
+    back = Closure.load(p)
+    assert back == c and math.isnan(back.ci95["C"][1])
+
+
+def test_json_file_describes_itself(fitted, tmp_path):
+    """The formula text of the file alone, with its parameters, reproduces predict (power and exp forms)."""
+    import json
+
+    for c, pts in fitted:
+        p = tmp_path / f"{c.name}.json"
+        c.save(p)
+        d = json.loads(p.read_text())
+        assert set(c.inputs) | {"delta_H", "R_eff", "m_eff", "E_eff", "gamma", "A", "v0"} <= set(d["definitions"])
+        assert all(set(v) == {"definition", "unit"} for v in d["definitions"].values())
+        assert d["cohesive_version"] and set(d["validity"]) == set(c.inputs)
+        if c.form not in ("power", "exp"):
+            continue
+        r = pts.iloc[5]
+        args = [float(r[k]) for k in DIMS]
+        lhs, rhs = d["formula"].split("; y = ")
+        env = {"exp": math.exp, "sqrt": math.sqrt, **d["parameters"], **dict(zip(DIMS, args)),
+               "delta_H": (15 * args[1] * args[5] ** 2 / (16 * args[2] * math.sqrt(args[0]))) ** 0.4}
+        env.update({n: float(quantities.input_values(n, *args)) for n in c.inputs})
+        scale = eval(lhs.split(" = ")[1].removesuffix(" * y").replace("^", "**"), env)  # noqa: S307 (our own file)
+        y = eval(rhs.replace("^", "**"), env)  # noqa: S307
+        assert scale * y == pytest.approx(c.predict(*args, on_out_of_range="ignore"), rel=1e-12), c.name

@@ -4,6 +4,7 @@ Runs the workflow with --cores 2 and --cores 1 (identical tables), then
 deletes one chunk and checks that only that chunk (and what depends on it)
 is scheduled again; edits one closure and checks that only it is refitted.
 """
+import json
 import os
 import re
 import shutil
@@ -95,6 +96,23 @@ def check_tables(wd):
     for d in ("logs", "benchmarks"):
         assert any((wd / "results" / d).rglob("*"))
     assert not list((wd / "results").rglob(".tmp-*"))
+    check_every_json_is_strict(wd)
+
+
+def _reject_constant(name):
+    raise ValueError(f"non-standard JSON constant {name}")
+
+
+def check_every_json_is_strict(wd):
+    """Every JSON file the pipeline writes parses with a strict (RFC 8259) parser: no NaN/Infinity."""
+    files = sorted((wd / "results").rglob("*.json"))
+    assert any("closures" in p.parts for p in files) and any("scenes" in p.parts for p in files), files
+    for p in files:
+        json.loads(p.read_text(), parse_constant=_reject_constant)
+    d = json.loads((wd / "results/closures/tiny/jc_gbeta.json").read_text())
+    assert {"formula", "definitions", "validity", "options", "cohesive_version"} <= set(d)
+    assert {"g", "beta", "delta_H", "R_eff", "v0"} <= set(d["definitions"])
+    assert d["options"]["dissipation"] in ("consistent", "paper") and d["options"]["break_point"]
 
 
 def check_j1_equals_j2(a, b):

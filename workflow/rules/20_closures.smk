@@ -10,6 +10,7 @@ rule fit_closure:
         predictions="results/closures/{study}/{closure}.predictions.parquet",
     params:
         spec=lambda wc: P.canonical(config["closures"][wc.closure]),
+        integrator=INTEGRATOR,
         code=FIT_HASH,
     log:
         "results/logs/fit/{study}/{closure}.log",

@@ -3,6 +3,7 @@ import json
 import logging
 import time
 
+from cohesive.closures.model import strict_json
 from cohesive.study import pipeline, simulation
 
 pipeline.setup_logging(snakemake.log[0])
@@ -12,4 +13,4 @@ info = simulation.warm_up(snakemake.params.integrator)
 info["seconds"] = time.perf_counter() - t0
 info["code"] = snakemake.params.code
 logging.info("warm-up: %s", info)
-pipeline.write_text(snakemake.output[0], json.dumps(info, indent=1))
+pipeline.write_text(snakemake.output[0], json.dumps(strict_json(info), indent=1, allow_nan=False))

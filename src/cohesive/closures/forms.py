@@ -35,6 +35,21 @@ def parameter_names(form: str, inputs, order: int = 2, terms=None) -> list:
     raise ValueError(f"form {form!r} is unknown; allowed: {FORMS}")
 
 
+def formula(form: str, inputs, n_params: int = 0) -> str:
+    """The dimensionless form as text, y = f(inputs), with the parameter names of :func:`parameter_names`."""
+    if form == "power":
+        return "y = C * " + " * ".join(f"{n}^p_{n}" for n in inputs)
+    if form == "exp":
+        return f"y = C * exp(k * {inputs[0]}) * {inputs[1]}^p"
+    if form == "series":
+        return f"y = 1 + sum_(j=1..{n_params}) (-1)^j C<j> {inputs[0]}^j"
+    if form == "poly":
+        z = ", ".join(f"z_{i + 1} = (ln {n} - mu[{i}])/s[{i}]" for i, n in enumerate(inputs))
+        return (f"y = exp(sum_t c_t * prod_i z_i^q[t][i]), {z}; q = poly.terms, mu = poly.mu, s = poly.s, "
+                "c_t = the parameters in the order of poly.terms")
+    raise ValueError(f"form {form!r} is unknown; allowed: {FORMS}")
+
+
 def poly_terms(d: int, degree: int) -> np.ndarray:
     """Exponent rows (total degree <= ``degree``) of a polynomial in ``d`` variables, shape (n_terms, d)."""
     rows = [t for k in range(degree + 1) for t in itertools.product(range(k + 1), repeat=d) if sum(t) == k]

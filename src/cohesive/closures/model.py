@@ -3,11 +3,20 @@
 JSON (``results/closures/<study>/<closure>.json``, ``"schema": "cohesive.closure/1"``)::
 
     name, target, form, scale, inputs, unit
+    formula     text: "<target> [unit] = <scale> * y" and y = f(inputs) with the parameter names
+    definitions {name: {"definition": text, "unit": text}} for every input, delta_H and R*, m*, E*, gamma, A, v0
     parameters  {name: value}          stderr {name: value}   ci95 {name: [lo, hi]}
     validity    {input: [min, max]}    (the fitted range)
     poly        {"terms": [[q..]..], "mu": [..], "s": [..]}   (form "poly" only)
     metrics     {n, r2, rms_rel, max_rel, cv_rms_rel, ...}
+    options     {dissipation, break_point, method} of the simulations it was fitted to
     metadata    {study, fit_space, points, where, ...}
+    cohesive_version
+
+Strict JSON (RFC 8259): a value that is not a finite number (a standard error
+with too few points, ci95 without bootstrap) is written ``null`` and read back
+as NaN.  ``formula``, ``definitions`` and ``cohesive_version`` are written
+for a reader of the file and ignored on reading.
 """
 from __future__ import annotations
 
@@ -92,7 +101,17 @@ class Closure:
     def values(self) -> np.ndarray:
         return np.array([v for _, v in self.parameters], dtype=float)
 
+    def formula(self) -> str:
+        """The closure as text: ``<target> [unit] = <scale> * y; y = f(inputs)``."""
+        unit = quantities.TARGETS[self.target][2]
+        return (f"{self.target} [{unit}] = ({quantities.SCALE_FORMULAS[self.scale]}) * y; "
+                + forms.formula(self.form, self.inputs, len(self.parameters)))
+
     def to_dict(self) -> dict:
+        """The JSON object of the file (strict: non-finite numbers as ``None``)."""
+        from cohesive import __version__
+
+        names = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0", "delta_H") + tuple(self.inputs)
         d = {
             "schema": SCHEMA_ID,
             "name": self.name,
@@ -101,16 +120,20 @@ class Closure:
             "form": self.form,
             "scale": self.scale,
             "inputs": list(self.inputs),
+            "formula": self.formula(),
+            "definitions": {n: dict(zip(("definition", "unit"), quantities.DEFINITIONS[n])) for n in names},
             "parameters": {k: v for k, v in self.parameters},
             "stderr": self.stderr,
             "ci95": self.ci95,
             "validity": {n: [lo, hi] for n, lo, hi in self.validity},
             "metrics": self.metrics,
+            "options": self.metadata.get("options", {}),
             "metadata": self.metadata,
+            "cohesive_version": __version__,
         }
         if self.form == "poly":
             d["poly"] = {"terms": [list(t) for t in self.poly_terms], "mu": list(self.poly_mu), "s": list(self.poly_s)}
-        return d
+        return strict_json(d)
 
     @classmethod
     def from_dict(cls, d: dict) -> "Closure":
@@ -125,8 +148,8 @@ class Closure:
             poly_terms=tuple(tuple(int(q) for q in t) for t in poly.get("terms", ())),
             poly_mu=tuple(float(v) for v in poly.get("mu", ())),
             poly_s=tuple(float(v) for v in poly.get("s", ())),
-            stderr=d.get("stderr", {}), ci95=d.get("ci95", {}),
-            metrics=d.get("metrics", {}), metadata=d.get("metadata", {}),
+            stderr=_none_to_nan(d.get("stderr", {})), ci95=_none_to_nan(d.get("ci95", {})),
+            metrics=_none_to_nan(d.get("metrics", {})), metadata=_none_to_nan(d.get("metadata", {})),
         )
 
     @classmethod
@@ -141,7 +164,7 @@ class Closure:
         fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=".tmp-", suffix=".json")
         try:
             with os.fdopen(fd, "w") as fh:
-                json.dump(self.to_dict(), fh, indent=1, allow_nan=True)
+                json.dump(self.to_dict(), fh, indent=1, allow_nan=False)
             os.replace(tmp, path)
         except BaseException:
             if os.path.exists(tmp):
@@ -220,3 +243,30 @@ def finite_or_none(x):
     """JSON-friendly float (NaN/inf -> None)."""
     x = float(x)
     return x if math.isfinite(x) else None
+
+
+def strict_json(obj):
+    """A copy of ``obj`` (dicts, lists, tuples, scalars) with every non-finite float replaced by ``None``.
+
+    ``json.dumps(strict_json(obj), allow_nan=False)`` then writes strict JSON.
+    """
+    if isinstance(obj, dict):
+        return {k: strict_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [strict_json(v) for v in obj]
+    if isinstance(obj, (float, np.floating)):
+        return finite_or_none(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    return obj
+
+
+def _none_to_nan(obj):
+    """Inverse of :func:`strict_json` for the informational numeric blocks: ``None`` -> NaN."""
+    if isinstance(obj, dict):
+        return {k: _none_to_nan(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_none_to_nan(v) for v in obj]
+    return math.nan if obj is None else obj

@@ -41,6 +41,32 @@ from cohesive.physics import groups
 from cohesive.physics.hertz import max_overlap
 from cohesive.physics.scaling import adhesion_parameter, damping_parameter, viscoelastic_kappa
 
+#: what a closure file states about its inputs: name -> (definition, unit); the dimensional
+#: inputs and delta_H (which g and beta need) included, so that a file describes itself
+DEFINITIONS = {
+    "R_eff": ("effective radius R* = r1 r2/(r1 + r2) (r2 -> inf for a wall)", "m"),
+    "m_eff": ("effective mass m* = m1 m2/(m1 + m2) (m2 -> inf for a wall)", "kg"),
+    "E_eff": ("effective modulus E*, 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2", "Pa"),
+    "gamma": ("surface energy per surface (work of adhesion 2 gamma)", "J/m^2"),
+    "A": ("viscoelastic dissipation constant", "s"),
+    "v0": ("normal approach speed", "m/s"),
+    "delta_H": ("Hertz maximum overlap (15 m* v0^2/(16 E* sqrt(R*)))^(2/5)", "m"),
+    "Pi1": ("R*/(v0 A)", "-"),
+    "Pi2": ("m*/(gamma A^2)", "-"),
+    "Pi3": ("E* v0 A/gamma", "-"),
+    "X": ("R* E* A^2/m*", "-"),
+    "Y": ("v0 A/R*", "-"),
+    "g": ("sqrt(4 pi gamma/E*) R*^(1/4) delta_H^(-3/4)", "-"),
+    "beta": ("A v0/delta_H", "-"),
+    "kappa": ("(3/2) A ((4/3) E* sqrt(R*)/m*)^(2/5) v0^(1/5)", "-"),
+    "Pi1Pi3": ("R* E*/gamma", "-"),
+}
+#: the SI value each scale stands for (the target is scale * dimensionless closure)
+#: (in the names of DEFINITIONS, operators explicit)
+SCALE_FORMULAS = {"none": "1", "paper": "v0 * gamma * A^2", "momentum": "m_eff * v0", "A": "A",
+                  "hertz_time": "delta_H / v0", "R": "R_eff", "hertz_radius": "sqrt(R_eff * delta_H)",
+                  "R_over_A": "R_eff / A"}
+
 INPUTS = ("Pi1", "Pi2", "Pi3", "X", "Y", "g", "beta", "kappa", "Pi1Pi3")
 INPUT_CODES = {n: i for i, n in enumerate(INPUTS)}
 #: inputs that do not depend on v0 (the only ones allowed for v_stick)

@@ -76,7 +76,11 @@ def gammas(cfg, scene):
 
 
 def write_json(obj, path):
-    P.atomic_write(path, lambda t: Path(t).write_text(json.dumps(obj, indent=1, sort_keys=True)))
+    """Strict JSON (non-finite numbers as null)."""
+    from cohesive.closures.model import strict_json
+
+    text = json.dumps(strict_json(obj), indent=1, sort_keys=True, allow_nan=False)
+    P.atomic_write(path, lambda t: Path(t).write_text(text))
 
 
 def save_npz(path, **arrays):
