@@ -59,10 +59,16 @@ def test_text_output(capsys):
 @pytest.mark.parametrize(
     "args, msg",
     [
-        (["--R-eff", "0", "--m-eff", "1", "--E-eff", "1", "--gamma", "0", "--A", "0", "--v0", "1"], "R_eff"),
-        (["--R-eff", "1", "--m-eff", "1", "--E-eff", "1", "--gamma", "-1", "--A", "0", "--v0", "1"], "gamma"),
+        (["--R-eff", "0", "--m-eff", "1", "--E-eff", "1", "--gamma", "0", "--A", "0", "--v0", "1"], "--R-eff = 0.0"),
+        (["--R-eff", "1", "--m-eff", "1", "--E-eff", "1", "--gamma", "-1", "--A", "0", "--v0", "1"], "--gamma = -1.0"),
         (["--R-eff", "1", "--m-eff", "1", "--gamma", "0", "--A", "0", "--v0", "1"], "--E-eff"),
-        (["--r1", "0.01", "--rho", "1", "--E", "1e9", "--nu", "0.5", "--gamma", "0", "--A", "0", "--v0", "1"], "poisson"),
+        (["--r1", "0.01", "--rho", "1", "--E", "1e9", "--nu", "0.5", "--gamma", "0", "--A", "0", "--v0", "1"], "--nu = 0.5"),
+        (["--r1", "-0.005", "--rho", "1", "--E", "1e9", "--nu", "0.2", "--gamma", "0", "--A", "0", "--v0", "1"],
+         "--r1 = -0.005 is out of range; allowed: --r1 > 0"),
+        (["--R-eff", "1", "--m-eff", "1", "--E-eff", "1", "--gamma", "0", "--A", "0", "--v0", "1", "--method", "rk4",
+          "--rtol", "1e-8"], "--rtol applies only to --method default"),
+        (["--R-eff", "1", "--m-eff", "1", "--E-eff", "1", "--gamma", "0", "--A", "0", "--v0", "1",
+          "--steps-per-hertz-time", "100"], "--steps-per-hertz-time applies only to --method rk4"),
         (["--r1", "0.01", "--rho", "1", "--E", "1e9", "--nu", "0.2", "--gamma", "0", "--A", "0"], "--v0"),
         (["--R-eff", "1", "--m-eff", "1", "--E-eff", "1", "--r1", "1", "--gamma", "0", "--A", "0", "--v0", "1"], "not both"),
     ],
@@ -104,6 +110,8 @@ def test_batch_roundtrip_carries_columns(tmp_path, capsys):
         ("R_eff,m_eff,E_eff,gamma,A,v0\n1,1,1,1,1,\n", "row 2, column v0"),
         ("R_eff,m_eff,E_eff,gamma,A,v0\n1,1,1,1,1,nan\n", "row 2, column v0"),
         ("R_eff,m_eff,E_eff,gamma,A,v0\n1,1,1,1,1,1,7\n", "cannot be read as CSV"),
+        ("R_eff,m_eff,E_eff,gamma,A,v0\n" + "1,1,1,1,1,1\n" * 500 + "1,1,1,1,0,0\n", "row 502, column v0: '0'"),
+        ("", "empty file"),
     ],
 )
 def test_batch_bad_csv(tmp_path, capsys, text, msg):
@@ -118,6 +126,66 @@ def test_batch_needs_out(tmp_path, capsys):
     inp = _write(tmp_path, "R_eff,m_eff,E_eff,gamma,A,v0\n1,1,1,1,1,1\n")
     rc, _, err = run(capsys, "collide", "--from", str(inp))
     assert rc == 2 and "--out" in err
+
+
+def test_batch_parquet_and_stdio(tmp_path, capsys, monkeypatch):
+    """Parquet in and out by extension; '-' reads stdin (CSV or Parquet) and writes CSV to stdout."""
+    import io
+
+    inp = _write(tmp_path, "label,R_eff,m_eff,E_eff,gamma,A,v0\nx,0.0025,2.6e-4,3.7e9,0.37,1e-6,0.1\n"
+                           "y,0.0025,2.6e-4,3.7e9,0,1e-6,0.1\n")
+    pq_out = tmp_path / "out.parquet"
+    assert run(capsys, "collide", "--from", str(inp), "--out", str(pq_out))[0] == 0
+    a = pd.read_parquet(pq_out)
+    assert list(a["label"]) == ["x", "y"] and a["stuck"].dtype == bool
+    assert a["e"][0] == collide(0.0025, 2.6e-4, 3.7e9, 0.37, 1e-6, 0.1).e
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(pq_out.read_bytes())))
+    rc, out, err = run(capsys, "collide", "--from", "-", "--out", "-")
+    assert rc == 0 and "-> stdout" in err
+    b = pd.read_csv(io.StringIO(out))
+    assert list(b["label"]) == ["x", "y"] and b["e"][0] == a["e"][0] and b["e_m"][1] == a["e_m"][1]
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(inp.read_bytes())))
+    rc, out, _ = run(capsys, "collide", "--from", "-", "--out", "-")
+    assert rc == 0 and pd.read_csv(io.StringIO(out))["J_c"][0] == a["J_c"][0]
+
+
+def test_batch_text_cells_carried_verbatim(tmp_path, capsys):
+    inp = _write(tmp_path, 'id,R_eff,m_eff,E_eff,gamma,A,v0\n007,0.0025,2.6e-4,3.7e9,0,1e-6,0.1\n'
+                           '"a,b",0.0025,2.6e-4,3.7e9,0,1e-6,0.1\n')
+    out = tmp_path / "o.csv"
+    assert run(capsys, "collide", "--from", str(inp), "--out", str(out))[0] == 0
+    assert list(pd.read_csv(out, dtype=str)["id"]) == ["007", "a,b"]
+
+
+def test_batch_out_into_missing_folder(tmp_path, capsys):
+    inp = _write(tmp_path, "R_eff,m_eff,E_eff,gamma,A,v0\n1,1,1,1,1,1\n")
+    rc, _, err = run(capsys, "collide", "--from", str(inp), "--out", str(tmp_path / "nope" / "o.csv"))
+    assert rc == 2 and "--out" in err and "does not exist" in err
+
+
+def test_batch_failed_integration_exit_3(tmp_path, capsys):
+    """RK4 with far too few steps on a heavily damped pair: status < 0 -> exit code 3, rows still written."""
+    inp = _write(tmp_path, "R_eff,m_eff,E_eff,gamma,A,v0\n0.0025,2.6e-4,3.7e9,0.37,1e-6,0.1\n"
+                           "0.01,459036,3.57434e+09,0.3,9.95974e-05,0.05\n")
+    out = tmp_path / "o.csv"
+    rc, _, err = run(capsys, "collide", "--from", str(inp), "--out", str(out), "--method", "rk4",
+                     "--steps-per-hertz-time", "50")
+    df = pd.read_csv(out)
+    assert rc == 3 and "1 failed" in err and list(df["status"] >= 0) == [True, False]
+
+
+def test_version_and_help(capsys):
+    from cohesive import __version__
+
+    with pytest.raises(SystemExit) as ex:
+        main(["--version"])
+    assert ex.value.code == 0 and __version__ in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        main(["collide", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for s in ("exit codes: 0 ok; 2 bad input", "3 an integration failed", "pull-off", "stable-branch-end",
+              "Eq. 25", "--method default only", "Parquet"):
+        assert s in text, s
 
 
 def test_console_script_installed():

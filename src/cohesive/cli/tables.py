@@ -1,0 +1,203 @@
+"""Batch tables of the CLI: CSV or Parquet in and out, read and validated column-wise.
+
+The format follows the file extension (``.parquet``/``.pq`` Parquet, anything else
+CSV); ``-`` is stdin (CSV, or Parquet recognised by its magic bytes) or stdout
+(CSV).  Reading is pyarrow's multi-threaded C++ parser; the required columns are
+parsed as float64 and checked as whole arrays.  Only when a check fails does a
+second, row-by-row pass over the text find the first bad row and column and
+quote the cell as written.  Columns other than the required ones are carried
+through unchanged (as text for CSV).
+"""
+from __future__ import annotations
+
+import csv
+import io
+import os
+import sys
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.csv as pacsv
+import pyarrow.parquet as pq
+
+from cohesive.physics.validation import InputError
+
+REQUIRED = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
+#: column -> allowed range (all finite)
+RANGE = {"R_eff": "> 0", "m_eff": "> 0", "E_eff": "> 0", "gamma": ">= 0", "A": ">= 0", "v0": "> 0"}
+PARQUET_EXT = (".parquet", ".pq")
+#: no quotes; a table with a comma, quote or newline in a text cell is written quoted (_QUOTED)
+_PLAIN = pacsv.WriteOptions(quoting_style="none", include_header=False)
+_QUOTED = pacsv.WriteOptions(quoting_style="needed", include_header=False)
+
+
+def is_parquet(path: str) -> bool:
+    return path.lower().endswith(PARQUET_EXT)
+
+
+def _source(path: str):
+    """(bytes or path, display name, is Parquet) of ``--from``."""
+    if path == "-":
+        data = sys.stdin.buffer.read()
+        return data, "stdin", data[:4] == b"PAR1"
+    if not os.path.isfile(path):
+        raise InputError(f"--from {path}: no such file")
+    return path, path, is_parquet(path)
+
+
+def _in_range(v: np.ndarray, col: str) -> np.ndarray:
+    with np.errstate(invalid="ignore"):
+        return np.isfinite(v) & ((v >= 0.0) if RANGE[col] == ">= 0" else (v > 0.0))
+
+
+def read(path: str, required=REQUIRED) -> tuple:
+    """Read and validate ``--from``; returns (pyarrow.Table, {column: float64 array}).
+
+    Raises
+    ------
+    InputError
+        Missing file or column, unreadable table, or a cell that is not a
+        number or out of range (naming row and column; row 1 is the CSV header).
+    """
+    src, name, parquet = _source(path)
+    if parquet:
+        try:
+            table = pq.read_table(pa.BufferReader(src) if isinstance(src, bytes) else src)
+        except (pa.ArrowException, OSError) as err:
+            raise InputError(f"--from {name}: cannot be read as Parquet: {err}") from None
+    else:
+        table = _read_csv(src, name, required)
+    missing = [c for c in required if c not in table.column_names]
+    if missing:
+        raise InputError(f"--from {name}: missing column(s) {', '.join(missing)}; required: {', '.join(required)}")
+    values = {}
+    for col in required:
+        try:
+            v = table.column(col).cast(pa.float64()).to_numpy(zero_copy_only=False)
+        except (pa.ArrowInvalid, pa.ArrowNotImplementedError):
+            v = None
+        if v is None or not _in_range(v, col).all():
+            _raise_first_bad(src, name, parquet, table, required)
+        values[col] = np.ascontiguousarray(v, dtype=np.float64)
+    return table, values
+
+
+def _header(src) -> list:
+    if isinstance(src, bytes):
+        line = src.split(b"\n", 1)[0].decode("utf-8", "replace")
+    else:
+        with open(src, newline="", encoding="utf-8", errors="replace") as fh:
+            line = fh.readline()
+    return next(csv.reader([line]), [])
+
+
+def _read_csv(src, name: str, required) -> pa.Table:
+    header = _header(src)
+    if not header:
+        raise InputError(f"--from {name}: empty file; expected a header with {', '.join(required)}")
+    types = {c: (pa.float64() if c in required else pa.string()) for c in header}
+    convert = pacsv.ConvertOptions(column_types=types, strings_can_be_null=False, quoted_strings_can_be_null=False)
+    try:
+        return pacsv.read_csv(io.BytesIO(src) if isinstance(src, bytes) else src, convert_options=convert)
+    except (pa.ArrowInvalid, UnicodeDecodeError):
+        # not numeric, a ragged row, bad encoding: the slow pass names the place
+        _raise_first_bad(src, name, False, None, required)
+        raise  # pragma: no cover - _raise_first_bad always raises for a table pyarrow refuses
+
+
+def _csv_rows(src, name):
+    try:
+        text = src.decode("utf-8") if isinstance(src, bytes) else open(src, newline="", encoding="utf-8").read()
+        return [r for r in csv.reader(io.StringIO(text, newline=""))]
+    except (csv.Error, UnicodeDecodeError) as err:
+        raise InputError(f"--from {name}: cannot be read as CSV: {err}") from None
+
+
+def _raise_first_bad(src, name, parquet, table, required):
+    """The slow pass, on error only: raise an InputError for the first bad row (then column)."""
+    if parquet:
+        header = table.column_names
+        cols = {c: table.column(c).to_pylist() for c in required}
+        rows = [[cols[c][i] if c in cols else "" for c in header] for i in range(table.num_rows)]
+        first_row = 1  # Parquet rows counted from 1
+    else:
+        raw = _csv_rows(src, name)
+        header, rows = raw[0], []
+        for i, r in enumerate(raw[1:]):
+            if not any(c.strip() for c in r):
+                continue  # blank lines are skipped, as the fast reader does
+            if len(r) != len(header):
+                raise InputError(f"--from {name}: cannot be read as CSV: row {i + 2} has {len(r)} fields, "
+                                 f"the header {len(header)}")
+            rows.append(r)
+        first_row = 2  # 1 is the header line
+        missing = [c for c in required if c not in header]
+        if missing:
+            raise InputError(f"--from {name}: missing column(s) {', '.join(missing)}; required: {', '.join(required)}")
+    idx = {c: header.index(c) for c in required}
+    for i, r in enumerate(rows):
+        for col in required:
+            cell = r[idx[col]]
+            try:
+                v = float(cell)
+            except (TypeError, ValueError):
+                raise InputError(f"--from {name}: row {i + first_row}, column {col}: {cell!r} is not a number") from None
+            if not _in_range(np.array([v]), col)[0]:
+                raise InputError(f"--from {name}: row {i + first_row}, column {col}: {cell!r} is out of range; "
+                                 f"allowed: {col} {RANGE[col]} (finite)")
+    raise InputError(f"--from {name}: cannot be read as a table")  # pragma: no cover
+
+
+def with_columns(table: pa.Table, columns: dict) -> pa.Table:
+    """``table`` with ``columns`` ({name: array}) appended, or replaced where the name exists."""
+    for k, v in columns.items():
+        arr = pa.array(v)
+        if k in table.column_names:
+            table = table.set_column(table.column_names.index(k), k, arr)
+        else:
+            table = table.append_column(k, arr)
+    return table
+
+
+def check_out(path: str) -> None:
+    """``--out`` must be ``-`` or a file in an existing folder (checked before any work)."""
+    if path == "-":
+        return
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise InputError(f"--out {path}: the folder {folder} does not exist (create it first)")
+    if os.path.isdir(path):
+        raise InputError(f"--out {path} is a folder; give a file name (.csv or .parquet)")
+
+
+def write(table: pa.Table, path: str) -> None:
+    """Write ``table`` to ``path`` by extension (atomically), or as CSV to stdout for ``-``."""
+    if path == "-":
+        sys.stdout.flush()
+        _write_csv(table, sys.stdout.buffer)
+        sys.stdout.buffer.flush()
+        return
+    from cohesive.study.pipeline import atomic_write
+
+    if is_parquet(path):
+        atomic_write(path, lambda tmp: pq.write_table(table, tmp))
+    else:
+        atomic_write(path, lambda tmp: _write_csv(table, tmp))
+
+
+def _write_csv(table: pa.Table, sink) -> None:
+    """CSV without quotes unless a text cell needs them; the header as Python's csv module writes it."""
+    head = io.StringIO()
+    csv.writer(head, lineterminator="\n").writerow(table.column_names)
+    body = pa.BufferOutputStream()
+    try:
+        pacsv.write_csv(table, body, _PLAIN)
+    except pa.ArrowInvalid:  # a text cell needs quotes
+        body = pa.BufferOutputStream()
+        pacsv.write_csv(table, body, _QUOTED)
+    data = head.getvalue().encode() + body.getvalue().to_pybytes()
+    if isinstance(sink, str):
+        with open(sink, "wb") as fh:
+            fh.write(data)
+    else:
+        sink.write(data)
