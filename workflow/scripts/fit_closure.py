@@ -18,7 +18,7 @@ defaults = {k: p.default for k, p in inspect.signature(collide_batch).parameters
             if k in pipeline.INTEGRATOR_OPTIONS and p.default is not None}
 options = {**defaults, **snakemake.params.integrator}
 closure, table = fit(spec, points, snakemake.wildcards.study,
-                     metadata={"code": snakemake.params.code, "source_table": str(snakemake.input[0]),
+                     metadata={"code": pipeline.code_digest(snakemake.input.code), "source_table": str(snakemake.input[0]),
                                "description": snakemake.params.spec.get("description", ""),
                                "options": options})
 closure.save(snakemake.output.json)

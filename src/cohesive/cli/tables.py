@@ -177,7 +177,7 @@ def write(table: pa.Table, path: str) -> None:
         _write_csv(table, sys.stdout.buffer)
         sys.stdout.buffer.flush()
         return
-    from cohesive.study.pipeline import atomic_write
+    from cohesive.atomic import atomic_write
 
     if is_parquet(path):
         atomic_write(path, lambda tmp: pq.write_table(table, tmp))
