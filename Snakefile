@@ -18,11 +18,15 @@ ROOT = Path(workflow.basedir)
 SRC = ROOT / "src"
 # the library in this checkout, for this process and for every script job it spawns
 sys.path.insert(0, str(SRC))
-os.environ["PYTHONPATH"] = os.pathsep.join([str(SRC)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    [str(SRC)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
+)
 
 # --configfile replaces the default instead of being deep-merged into it
 if not workflow.config_settings.configfiles:
+
     configfile: str(ROOT / "config" / "config.yaml")
+
 
 validate(config, str(ROOT / "workflow" / "schemas" / "config.schema.yaml"))
 
@@ -51,5 +55,7 @@ for _rule in workflow.rules:
         _script = Path(_rule.script).name
         _declared = sorted(str(f) for f in getattr(_rule.input, "code", []))
         if _declared != sorted(code(_script)):
-            raise WorkflowError(f"rule {_rule.name}: input code= must be code({_script!r}), the library files "
-                                f"its script imports (workflow/rules/00_common.smk)")
+            raise WorkflowError(
+                f"rule {_rule.name}: input code= must be code({_script!r}), the library files "
+                f"its script imports (workflow/rules/00_common.smk)"
+            )

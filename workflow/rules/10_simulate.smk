@@ -7,13 +7,13 @@ rule warm_numba:
         code=code("warm_numba.py"),
     output:
         "results/.numba/warm.json",
-    params:
-        integrator=INTEGRATOR,
     log:
         "results/logs/warm_numba.log",
     benchmark:
         "results/benchmarks/warm_numba.tsv"
     threads: 1
+    params:
+        integrator=INTEGRATOR,
     script:
         "../scripts/warm_numba.py"
 
@@ -24,13 +24,13 @@ rule design:
         code=code("design.py"),
     output:
         "results/{study}/design.parquet",
-    params:
-        study=lambda wc: P.canonical(config["studies"][wc.study]),
     log:
         "results/logs/design/{study}.log",
     benchmark:
         "results/benchmarks/design/{study}.tsv"
     threads: 1
+    params:
+        study=lambda wc: P.canonical(config["studies"][wc.study]),
     script:
         "../scripts/design.py"
 
@@ -43,14 +43,14 @@ rule simulate_chunk:
         code=code("simulate_chunk.py"),
     output:
         "results/{study}/chunks/{chunk}.parquet",
-    params:
-        chunk_size=config["simulation"]["chunk_size"],
-        integrator=INTEGRATOR,
     log:
         "results/logs/simulate/{study}/{chunk}.log",
     benchmark:
         "results/benchmarks/simulate/{study}/{chunk}.tsv"
     threads: SIM_THREADS
+    params:
+        chunk_size=config["simulation"]["chunk_size"],
+        integrator=INTEGRATOR,
     script:
         "../scripts/simulate_chunk.py"
 
@@ -90,14 +90,14 @@ rule thresholds:
     output:
         parquet="results/{study}/thresholds.parquet",
         csv="results/{study}/thresholds.csv",
-    params:
-        settings=P.canonical(config.get("thresholds", {})),
-        integrator=INTEGRATOR,
     log:
         "results/logs/thresholds/{study}.log",
     benchmark:
         "results/benchmarks/thresholds/{study}.tsv"
     threads: 2
+    params:
+        settings=P.canonical(config.get("thresholds", {})),
+        integrator=INTEGRATOR,
     script:
         "../scripts/thresholds.py"
 

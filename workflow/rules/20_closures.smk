@@ -9,14 +9,14 @@ rule fit_closure:
     output:
         json="results/closures/{study}/{closure}.json",
         predictions="results/closures/{study}/{closure}.predictions.parquet",
-    params:
-        spec=lambda wc: P.canonical(config["closures"][wc.closure]),
-        integrator=INTEGRATOR,
     log:
         "results/logs/fit/{study}/{closure}.log",
     benchmark:
         "results/benchmarks/fit/{study}/{closure}.tsv"
     threads: 1
+    params:
+        spec=lambda wc: P.canonical(config["closures"][wc.closure]),
+        integrator=INTEGRATOR,
     script:
         "../scripts/fit_closure.py"
 
@@ -66,13 +66,13 @@ rule paper_comparison:
         code=code("paper_comparison.py"),
     output:
         report("results/paper_comparison.csv", category="Tables", caption="../report/paper.rst"),
-    params:
-        studies=STUDIES,
     log:
         "results/logs/paper_comparison.log",
     benchmark:
         "results/benchmarks/paper_comparison.tsv"
     threads: 1
+    params:
+        studies=STUDIES,
     script:
         "../scripts/paper_comparison.py"
 

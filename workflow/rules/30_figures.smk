@@ -10,14 +10,14 @@ rule section6_grid:
     output:
         parquet="results/section6/grid.parquet",
         csv="results/section6/grid.csv",
-    params:
-        gamma=P.canonical(config.get("figures", {}).get("gamma", {"min": 0.0, "max": 1.0, "n": 101})),
-        integrator=INTEGRATOR,
     log:
         "results/logs/section6_grid.log",
     benchmark:
         "results/benchmarks/section6_grid.tsv"
     threads: 2
+    params:
+        gamma=P.canonical(config.get("figures", {}).get("gamma", {"min": 0.0, "max": 1.0, "n": 101})),
+        integrator=INTEGRATOR,
     script:
         "../scripts/section6_grid.py"
 
@@ -34,13 +34,13 @@ rule section6_figures:
             caption="../report/section6.rst",
         ),
         csv=expand("results/figures/{fig}.csv", fig=FIGS),
-    params:
-        figs=FIGS,
     log:
         "results/logs/section6_figures.log",
     benchmark:
         "results/benchmarks/section6_figures.tsv"
     threads: 1
+    params:
+        figs=FIGS,
     script:
         "../scripts/section6_figures.py"
 

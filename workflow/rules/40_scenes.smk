@@ -36,20 +36,21 @@ if "scenes" in config:
                 thresholds="results/scenes/pair/thresholds.csv",
                 fig8="results/scenes/pair/fig8.png",
                 fig9="results/scenes/pair/fig9.png",
-            params:
-                cfg=_scene_params("pair"),
             log:
                 "results/logs/scenes/pair.log",
             benchmark:
                 "results/benchmarks/scenes/pair.tsv"
             threads: 1
+            params:
+                cfg=_scene_params("pair"),
             script:
                 "../scripts/scene_pair.py"
 
         ALL_TARGETS.extend(rules.scene_pair.output)
-
-    if "clouds" in SC:
-        CLOUD_RUNS = [(p, i) for p in SW.scene_providers(SC, "clouds") for i in range(len(SC["clouds"]["gammas"]))]
+        if "clouds" in SC:
+            CLOUD_RUNS = [
+                (p, i) for p in SW.scene_providers(SC, "clouds") for i in range(len(SC["clouds"]["gammas"]))
+            ]
 
         rule scene_clouds_run:
             input:
@@ -58,13 +59,13 @@ if "scenes" in config:
             output:
                 json="results/scenes/clouds/runs/{provider}_g{gi}.json",
                 npz="results/scenes/clouds/runs/{provider}_g{gi}.npz",
-            params:
-                cfg=_scene_params("clouds"),
             log:
                 "results/logs/scenes/clouds/{provider}_g{gi}.log",
             benchmark:
                 "results/benchmarks/scenes/clouds/{provider}_g{gi}.tsv"
             threads: 1
+            params:
+                cfg=_scene_params("clouds"),
             script:
                 "../scripts/scene_clouds_run.py"
 
@@ -78,21 +79,21 @@ if "scenes" in config:
                 fig11="results/scenes/clouds/fig11.png",
                 fig12="results/scenes/clouds/fig12.png",
                 fig13="results/scenes/clouds/fig13.png",
-            params:
-                cfg=_scene_params("clouds"),
             log:
                 "results/logs/scenes/clouds_summary.log",
             benchmark:
                 "results/benchmarks/scenes/clouds_summary.tsv"
             threads: 1
+            params:
+                cfg=_scene_params("clouds"),
             script:
                 "../scripts/scene_clouds_summary.py"
 
         ALL_TARGETS.extend(rules.scene_clouds_summary.output)
-
-    if "channel" in SC:
-        CHANNEL_RUNS = [(p, i) for p in SW.scene_providers(SC, "channel")
-                        for i in range(len(SC["channel"]["gammas"]))]
+        if "channel" in SC:
+            CHANNEL_RUNS = [
+                (p, i) for p in SW.scene_providers(SC, "channel") for i in range(len(SC["channel"]["gammas"]))
+            ]
 
         rule scene_channel_flow:
             input:
@@ -100,13 +101,13 @@ if "scenes" in config:
             output:
                 npz="results/scenes/channel/flow.npz",
                 check="results/scenes/channel/flow_check.csv",
-            params:
-                cfg=_scene_params("channel"),
             log:
                 "results/logs/scenes/channel_flow.log",
             benchmark:
                 "results/benchmarks/scenes/channel_flow.tsv"
             threads: 1
+            params:
+                cfg=_scene_params("channel"),
             script:
                 "../scripts/scene_channel_flow.py"
 
@@ -118,13 +119,13 @@ if "scenes" in config:
             output:
                 json="results/scenes/channel/runs/{provider}_g{gi}.json",
                 npz="results/scenes/channel/runs/{provider}_g{gi}.npz",
-            params:
-                cfg=_scene_params("channel"),
             log:
                 "results/logs/scenes/channel/{provider}_g{gi}.log",
             benchmark:
                 "results/benchmarks/scenes/channel/{provider}_g{gi}.tsv"
             threads: 1
+            params:
+                cfg=_scene_params("channel"),
             script:
                 "../scripts/scene_channel_run.py"
 
@@ -136,13 +137,13 @@ if "scenes" in config:
             output:
                 efficiency="results/scenes/channel/efficiency.csv",
                 fig14="results/scenes/channel/fig14.png",
-            params:
-                cfg=_scene_params("channel"),
             log:
                 "results/logs/scenes/channel_summary.log",
             benchmark:
                 "results/benchmarks/scenes/channel_summary.tsv"
             threads: 1
+            params:
+                cfg=_scene_params("channel"),
             script:
                 "../scripts/scene_channel_summary.py"
 

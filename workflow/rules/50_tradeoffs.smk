@@ -13,16 +13,20 @@ if "integrator" in TRADEOFFS:
             warm=rules.warm_numba.output,
             code=code("tradeoff_integrator.py"),
         output:
-            table=report("results/tradeoffs/integrator.csv", category="Trade-offs", caption="../report/tradeoff_integrator.rst"),
-            figure=report("results/tradeoffs/integrator.png", category="Trade-offs", caption="../report/tradeoff_integrator.rst"),
-        params:
-            spec=P.canonical(TRADEOFFS["integrator"]),
-            integrator=INTEGRATOR,
+            table=report(
+                "results/tradeoffs/integrator.csv", category="Trade-offs", caption="../report/tradeoff_integrator.rst"
+            ),
+            figure=report(
+                "results/tradeoffs/integrator.png", category="Trade-offs", caption="../report/tradeoff_integrator.rst"
+            ),
         log:
             "results/logs/tradeoffs/integrator.log",
         benchmark:
             "results/benchmarks/tradeoffs/integrator.tsv"
         threads: 1
+        params:
+            spec=P.canonical(TRADEOFFS["integrator"]),
+            integrator=INTEGRATOR,
         script:
             "../scripts/tradeoff_integrator.py"
 
@@ -36,16 +40,18 @@ if "extremes" in TRADEOFFS:
             warm=rules.warm_numba.output,
             code=code("tradeoff_extremes.py"),
         output:
-            summary=report("results/tradeoffs/extremes.csv", category="Trade-offs", caption="../report/tradeoff_extremes.rst"),
+            summary=report(
+                "results/tradeoffs/extremes.csv", category="Trade-offs", caption="../report/tradeoff_extremes.rst"
+            ),
             points="results/tradeoffs/extremes_points.parquet",
-        params:
-            spec=P.canonical(TRADEOFFS["extremes"]),
-            integrator=INTEGRATOR,
         log:
             "results/logs/tradeoffs/extremes.log",
         benchmark:
             "results/benchmarks/tradeoffs/extremes.tsv"
         threads: 2
+        params:
+            spec=P.canonical(TRADEOFFS["extremes"]),
+            integrator=INTEGRATOR,
         script:
             "../scripts/tradeoff_extremes.py"
 
@@ -59,16 +65,24 @@ if "learning_curve" in TRADEOFFS:
             points=f"results/{TRADEOFFS['learning_curve']['study']}/points.parquet",
             code=code("tradeoff_learning_curve.py"),
         output:
-            table=report("results/tradeoffs/learning_curve.csv", category="Trade-offs", caption="../report/tradeoff_learning.rst"),
-            figure=report("results/tradeoffs/learning_curve.png", category="Trade-offs", caption="../report/tradeoff_learning.rst"),
-        params:
-            spec=P.canonical(TRADEOFFS["learning_curve"]),
-            closures=P.canonical({c: config["closures"][c] for c in TRADEOFFS["learning_curve"]["closures"]}),
+            table=report(
+                "results/tradeoffs/learning_curve.csv",
+                category="Trade-offs",
+                caption="../report/tradeoff_learning.rst",
+            ),
+            figure=report(
+                "results/tradeoffs/learning_curve.png",
+                category="Trade-offs",
+                caption="../report/tradeoff_learning.rst",
+            ),
         log:
             "results/logs/tradeoffs/learning_curve.log",
         benchmark:
             "results/benchmarks/tradeoffs/learning_curve.tsv"
         threads: 1
+        params:
+            spec=P.canonical(TRADEOFFS["learning_curve"]),
+            closures=P.canonical({c: config["closures"][c] for c in TRADEOFFS["learning_curve"]["closures"]}),
         script:
             "../scripts/tradeoff_learning_curve.py"
 
@@ -82,15 +96,17 @@ if "scene_dt" in TRADEOFFS and "scenes" in config:
             _all_provider_inputs("clouds"),
             code=code("tradeoff_scene_dt.py"),
         output:
-            table=report("results/tradeoffs/scene_dt.csv", category="Trade-offs", caption="../report/tradeoff_scene_dt.rst"),
-        params:
-            spec=P.canonical(TRADEOFFS["scene_dt"]),
-            cfg=P.canonical(config["scenes"]),
+            table=report(
+                "results/tradeoffs/scene_dt.csv", category="Trade-offs", caption="../report/tradeoff_scene_dt.rst"
+            ),
         log:
             "results/logs/tradeoffs/scene_dt.log",
         benchmark:
             "results/benchmarks/tradeoffs/scene_dt.tsv"
         threads: 1
+        params:
+            spec=P.canonical(TRADEOFFS["scene_dt"]),
+            cfg=P.canonical(config["scenes"]),
         script:
             "../scripts/tradeoff_scene_dt.py"
 
@@ -107,15 +123,23 @@ if "scene_providers" in TRADEOFFS and {"pair", "clouds", "channel"} <= set(confi
             channel="results/scenes/channel/efficiency.csv",
             code=code("tradeoff_scene_providers.py"),
         output:
-            table=report("results/tradeoffs/scene_providers.csv", category="Trade-offs", caption="../report/tradeoff_scene_providers.rst"),
-            figure=report("results/tradeoffs/scene_providers.png", category="Trade-offs", caption="../report/tradeoff_scene_providers.rst"),
-        params:
-            spec=P.canonical(TRADEOFFS["scene_providers"]),
+            table=report(
+                "results/tradeoffs/scene_providers.csv",
+                category="Trade-offs",
+                caption="../report/tradeoff_scene_providers.rst",
+            ),
+            figure=report(
+                "results/tradeoffs/scene_providers.png",
+                category="Trade-offs",
+                caption="../report/tradeoff_scene_providers.rst",
+            ),
         log:
             "results/logs/tradeoffs/scene_providers.log",
         benchmark:
             "results/benchmarks/tradeoffs/scene_providers.tsv"
         threads: 1
+        params:
+            spec=P.canonical(TRADEOFFS["scene_providers"]),
         script:
             "../scripts/tradeoff_scene_providers.py"
 

@@ -58,11 +58,11 @@ properties:
     additionalProperties: false
     description: options of cohesive.integrator.collide_batch (unset = its default)
     properties:
-      method: {type: string}
-      dissipation: {enum: [consistent, paper]}
-      break_point: {enum: [pull-off, stable-branch-end]}
-      rtol: {type: number, exclusiveMinimum: 0}
-      steps_per_hertz_time: {type: integer, minimum: 1}
+      method: {enum: [default, rk4, paper], default: default, description: "integration method (docs/integrator.md)"}
+      dissipation: {enum: [consistent, paper], default: consistent, description: "viscoelastic term: consistent, or the literal Eq. 25 (sqrt(2) smaller)"}
+      break_point: {enum: [pull-off, stable-branch-end], default: pull-off, description: "where the contact breaks: pull-off (Eq. 30) or the end of the stable JKR branch"}
+      rtol: {type: number, exclusiveMinimum: 0, description: "relative tolerance of method default (unset: 1e-10)"}
+      steps_per_hertz_time: {type: integer, minimum: 1, description: "RK4 steps per Hertz time (method rk4; unset: 1000)"}
   studies:
     type: object
     minProperties: 1
@@ -94,7 +94,7 @@ properties:
     additionalProperties: false
     properties:
       size: {type: integer, minimum: 1, description: "first impulse points of each study that get a v_stick"}
-      iterations: {type: integer, minimum: 1}
+      iterations: {type: integer, minimum: 1, description: "bisection steps of the sticking-threshold search"}
   closures:
     type: object
     propertyNames: {pattern: "^[A-Za-z][A-Za-z0-9_]*$"}
@@ -104,19 +104,21 @@ properties:
       required: [target, form, inputs]
       properties:
         description: {type: string}
-        target: {enum: [J_c, J_eff, e, e_m, t_col, a_max, v_stick]}
-        form: {enum: [power, exp, series, poly]}
+        target: {enum: [J_c, J_eff, e, e_m, t_col, a_max, v_stick], description: "collision output fitted (J_eff = m*(e_m - e) v0)"}
+        form: {enum: [power, exp, series, poly], description: "power C prod x^p; exp C exp(k x1) x2^p; series 1 + sum (-1)^j C_j x^j; poly exp(polynomial in ln x) (docs/pipeline.md)"}
         inputs:
           type: array
           minItems: 1
           uniqueItems: true
           items: {$ref: "#/$defs/input"}
-        scale: {enum: [none, paper, momentum, A, hertz_time, R, hertz_radius, R_over_A]}
-        fit_space: {enum: [log, relative]}
-        points: {enum: [impulse, restitution, all]}
+          description: "dimensionless inputs (cohesive.closures.quantities; docs/using-closures.md)"
+        scale: {enum: [none, paper, momentum, A, hertz_time, R, hertz_radius, R_over_A], description: "target = scale * closure; default by target: J_c, J_eff paper (v0 gamma A^2), e, e_m none, t_col hertz_time, a_max hertz_radius, v_stick R_over_A"}
+        fit_space: {enum: [log, relative], description: "residual ln(model/data) or (model - data)/data; default relative for series, else log"}
+        points: {enum: [impulse, restitution, all], description: "design points fitted; default restitution for e_m, else impulse (v_stick: the thresholds table)"}
         where:
           type: object
           propertyNames: {$ref: "#/$defs/input"}
+          description: "restrict the fitted points to low <= input <= high"
           additionalProperties:
             type: array
             items: {type: number}
@@ -124,22 +126,26 @@ properties:
             maxItems: 2
         initial:
           type: object
+          description: "start values of parameters (power, exp, series)"
           additionalProperties: {type: number}
         bounds:
           type: object
+          description: "[low, high] of parameters (power, exp, series)"
           additionalProperties:
             type: array
             items: {type: number}
             minItems: 2
             maxItems: 2
-        order: {type: integer, minimum: 1}
+        order: {type: integer, minimum: 1, default: 2, description: "terms of form series"}
         degrees:
           type: array
           minItems: 1
           items: {type: integer, minimum: 0}
-        cv_folds: {type: integer, minimum: 2}
-        bootstrap: {type: integer, minimum: 0}
-        seed: {type: integer, minimum: 0}
+          default: [1, 2, 3, 4]
+          description: "candidate total degrees of form poly (chosen by cross-validation)"
+        cv_folds: {type: integer, minimum: 2, default: 5, description: "folds of the cross-validation"}
+        bootstrap: {type: integer, minimum: 0, default: 100, description: "bootstrap resamples for ci95 (0: ci95 null)"}
+        seed: {type: integer, minimum: 0, default: 0, description: "seed of folds and bootstrap"}
   scenes: {$ref: "scenes.schema.yaml"}
   tradeoffs:
     type: object

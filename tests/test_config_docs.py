@@ -1,0 +1,38 @@
+"""config/README.md is generated from the schema and current; the schema's defaults are the code's."""
+import inspect
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+from cohesive.closures import ClosureSpec
+from cohesive.integrator import collide_batch
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+
+
+def test_config_readme_is_current():
+    r = subprocess.run([sys.executable, str(ROOT / "tools/config_docs.py"), "--check"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+
+
+def test_every_schema_key_is_in_the_readme():
+    text = (ROOT / "config/README.md").read_text()
+    for block in ("simulation", "integrator", "studies", "closures", "scenes", "tradeoffs", "figures"):
+        assert f"| `{block}` |" in text, block
+    for key in SCHEMA["properties"]["closures"]["additionalProperties"]["properties"]:
+        assert f"| `closures.<name>.{key}` |" in text, key
+
+
+def test_schema_defaults_are_the_codes_defaults():
+    props = SCHEMA["properties"]["closures"]["additionalProperties"]["properties"]
+    spec = ClosureSpec.from_config("x", {"target": "J_c", "form": "power", "inputs": ["Pi1"]})
+    for key in ("order", "cv_folds", "bootstrap", "seed", "degrees"):
+        got = getattr(spec, key)
+        assert (list(got) if isinstance(got, tuple) else got) == props[key]["default"], key
+    sig = inspect.signature(collide_batch).parameters
+    for key, node in SCHEMA["properties"]["integrator"]["properties"].items():
+        if "default" in node:
+            assert sig[key].default == node["default"], key
