@@ -28,12 +28,13 @@ rule parity_plots:
         predictions=expand("results/closures/{{study}}/{closure}.predictions.parquet", closure=CLOSURES),
         code=code("parity_plots.py"),
     output:
-        report(
+        png=report(
             expand("results/figures/parity/{{study}}/{closure}.png", closure=CLOSURES),
             category="Parity plots",
             subcategory="{study}",
             caption="../report/parity.rst",
         ),
+        extra=expand("results/figures/parity/{{study}}/{closure}.{ext}", closure=CLOSURES, ext=["pdf", "csv"]),
     log:
         "results/logs/parity/{study}.log",
     benchmark:
@@ -79,5 +80,7 @@ rule paper_comparison:
 
 ALL_TARGETS.extend(
     ["results/closures.csv", "results/closure_metrics.csv", "results/paper_comparison.csv"]
-    + expand("results/figures/parity/{study}/{closure}.png", study=STUDIES, closure=CLOSURES)
+    + expand(
+        "results/figures/parity/{study}/{closure}.{ext}", study=STUDIES, closure=CLOSURES, ext=["png", "pdf", "csv"]
+    )
 )

@@ -34,6 +34,7 @@ rule section6_figures:
             caption="../report/section6.rst",
         ),
         csv=expand("results/figures/{fig}.csv", fig=FIGS),
+        pdf=expand("results/figures/{fig}.pdf", fig=FIGS),
     log:
         "results/logs/section6_figures.log",
     benchmark:
@@ -45,4 +46,4 @@ rule section6_figures:
         "../scripts/section6_figures.py"
 
 
-ALL_TARGETS.extend(expand("results/figures/{fig}.{ext}", fig=FIGS, ext=["png", "csv"]))
+ALL_TARGETS.extend(expand("results/figures/{fig}.{ext}", fig=FIGS, ext=["png", "pdf", "csv"]))

@@ -2,6 +2,9 @@
 # channel (Fig. 14).  Active only when the config has a `scenes:` section
 # (workflow/schemas/scenes.schema.yaml, docs/scenes.md).  Every (provider, gamma)
 # ensemble is one job, so editing one provider or adding a gamma reruns only that.
+# fmt: off
+# (snakefmt 2.1 re-nests the `if "clouds"` / `if "channel"` blocks below into the `if "pair"`
+# block, changing which rules exist: this file is kept out of its formatting)
 if "scenes" in config:
     from cohesive.scenes import workflow as SW
 
@@ -32,25 +35,25 @@ if "scenes" in config:
                 _all_provider_inputs("pair"),
                 code=code("scene_pair.py"),
             output:
-                table="results/scenes/pair/pair.csv",
-                thresholds="results/scenes/pair/thresholds.csv",
-                fig8="results/scenes/pair/fig8.png",
-                fig9="results/scenes/pair/fig9.png",
+                table=report("results/scenes/pair/pair.csv", category="Scenes", subcategory="pair", caption="../report/scenes.rst"),
+                thresholds=report("results/scenes/pair/thresholds.csv", category="Scenes", subcategory="pair", caption="../report/scenes.rst"),
+                fig8=report("results/scenes/pair/fig8.png", category="Scenes", subcategory="pair", caption="../report/scenes.rst"),
+                fig9=report("results/scenes/pair/fig9.png", category="Scenes", subcategory="pair", caption="../report/scenes.rst"),
+                extra=[f"results/scenes/pair/{f}.{x}" for f in ("fig8", "fig9") for x in ("pdf", "csv")],
+            params:
+                cfg=_scene_params("pair"),
             log:
                 "results/logs/scenes/pair.log",
             benchmark:
                 "results/benchmarks/scenes/pair.tsv"
             threads: 1
-            params:
-                cfg=_scene_params("pair"),
             script:
                 "../scripts/scene_pair.py"
 
         ALL_TARGETS.extend(rules.scene_pair.output)
-        if "clouds" in SC:
-            CLOUD_RUNS = [
-                (p, i) for p in SW.scene_providers(SC, "clouds") for i in range(len(SC["clouds"]["gammas"]))
-            ]
+
+    if "clouds" in SC:
+        CLOUD_RUNS = [(p, i) for p in SW.scene_providers(SC, "clouds") for i in range(len(SC["clouds"]["gammas"]))]
 
         rule scene_clouds_run:
             input:
@@ -59,13 +62,13 @@ if "scenes" in config:
             output:
                 json="results/scenes/clouds/runs/{provider}_g{gi}.json",
                 npz="results/scenes/clouds/runs/{provider}_g{gi}.npz",
+            params:
+                cfg=_scene_params("clouds"),
             log:
                 "results/logs/scenes/clouds/{provider}_g{gi}.log",
             benchmark:
                 "results/benchmarks/scenes/clouds/{provider}_g{gi}.tsv"
             threads: 1
-            params:
-                cfg=_scene_params("clouds"),
             script:
                 "../scripts/scene_clouds_run.py"
 
@@ -75,25 +78,26 @@ if "scenes" in config:
                 npz=[f"results/scenes/clouds/runs/{p}_g{i}.npz" for p, i in CLOUD_RUNS],
                 code=code("scene_clouds_summary.py"),
             output:
-                efficiency="results/scenes/clouds/efficiency.csv",
-                fig11="results/scenes/clouds/fig11.png",
-                fig12="results/scenes/clouds/fig12.png",
-                fig13="results/scenes/clouds/fig13.png",
+                efficiency=report("results/scenes/clouds/efficiency.csv", category="Scenes", subcategory="clouds", caption="../report/scenes.rst"),
+                fig11=report("results/scenes/clouds/fig11.png", category="Scenes", subcategory="clouds", caption="../report/scenes.rst"),
+                fig12=report("results/scenes/clouds/fig12.png", category="Scenes", subcategory="clouds", caption="../report/scenes.rst"),
+                fig13=report("results/scenes/clouds/fig13.png", category="Scenes", subcategory="clouds", caption="../report/scenes.rst"),
+                extra=[f"results/scenes/clouds/fig{n}.{x}" for n in (11, 12, 13) for x in ("pdf", "csv")],
+            params:
+                cfg=_scene_params("clouds"),
             log:
                 "results/logs/scenes/clouds_summary.log",
             benchmark:
                 "results/benchmarks/scenes/clouds_summary.tsv"
             threads: 1
-            params:
-                cfg=_scene_params("clouds"),
             script:
                 "../scripts/scene_clouds_summary.py"
 
         ALL_TARGETS.extend(rules.scene_clouds_summary.output)
-        if "channel" in SC:
-            CHANNEL_RUNS = [
-                (p, i) for p in SW.scene_providers(SC, "channel") for i in range(len(SC["channel"]["gammas"]))
-            ]
+
+    if "channel" in SC:
+        CHANNEL_RUNS = [(p, i) for p in SW.scene_providers(SC, "channel")
+                        for i in range(len(SC["channel"]["gammas"]))]
 
         rule scene_channel_flow:
             input:
@@ -101,13 +105,13 @@ if "scenes" in config:
             output:
                 npz="results/scenes/channel/flow.npz",
                 check="results/scenes/channel/flow_check.csv",
+            params:
+                cfg=_scene_params("channel"),
             log:
                 "results/logs/scenes/channel_flow.log",
             benchmark:
                 "results/benchmarks/scenes/channel_flow.tsv"
             threads: 1
-            params:
-                cfg=_scene_params("channel"),
             script:
                 "../scripts/scene_channel_flow.py"
 
@@ -119,13 +123,13 @@ if "scenes" in config:
             output:
                 json="results/scenes/channel/runs/{provider}_g{gi}.json",
                 npz="results/scenes/channel/runs/{provider}_g{gi}.npz",
+            params:
+                cfg=_scene_params("channel"),
             log:
                 "results/logs/scenes/channel/{provider}_g{gi}.log",
             benchmark:
                 "results/benchmarks/scenes/channel/{provider}_g{gi}.tsv"
             threads: 1
-            params:
-                cfg=_scene_params("channel"),
             script:
                 "../scripts/scene_channel_run.py"
 
@@ -135,17 +139,19 @@ if "scenes" in config:
                 flow="results/scenes/channel/flow.npz",
                 code=code("scene_channel_summary.py"),
             output:
-                efficiency="results/scenes/channel/efficiency.csv",
-                fig14="results/scenes/channel/fig14.png",
+                efficiency=report("results/scenes/channel/efficiency.csv", category="Scenes", subcategory="channel", caption="../report/scenes.rst"),
+                fig14=report("results/scenes/channel/fig14.png", category="Scenes", subcategory="channel", caption="../report/scenes.rst"),
+                extra=[f"results/scenes/channel/fig14.{x}" for x in ("pdf", "csv")],
+            params:
+                cfg=_scene_params("channel"),
             log:
                 "results/logs/scenes/channel_summary.log",
             benchmark:
                 "results/benchmarks/scenes/channel_summary.tsv"
             threads: 1
-            params:
-                cfg=_scene_params("channel"),
             script:
                 "../scripts/scene_channel_summary.py"
 
         ALL_TARGETS.extend(rules.scene_channel_summary.output)
         ALL_TARGETS.extend(rules.scene_channel_flow.output)
+# fmt: on

@@ -19,6 +19,7 @@ if "integrator" in TRADEOFFS:
             figure=report(
                 "results/tradeoffs/integrator.png", category="Trade-offs", caption="../report/tradeoff_integrator.rst"
             ),
+            figure_pdf="results/tradeoffs/integrator.pdf",
         log:
             "results/logs/tradeoffs/integrator.log",
         benchmark:
@@ -75,6 +76,7 @@ if "learning_curve" in TRADEOFFS:
                 category="Trade-offs",
                 caption="../report/tradeoff_learning.rst",
             ),
+            figure_pdf="results/tradeoffs/learning_curve.pdf",
         log:
             "results/logs/tradeoffs/learning_curve.log",
         benchmark:
@@ -133,6 +135,7 @@ if "scene_providers" in TRADEOFFS and {"pair", "clouds", "channel"} <= set(confi
                 category="Trade-offs",
                 caption="../report/tradeoff_scene_providers.rst",
             ),
+            figure_pdf="results/tradeoffs/scene_providers.pdf",
         log:
             "results/logs/tradeoffs/scene_providers.log",
         benchmark:

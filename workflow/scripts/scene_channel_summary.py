@@ -2,7 +2,8 @@
 import numpy as np
 
 from cohesive.study import pipeline
-from cohesive.scenes import figures, workflow
+from cohesive.scenes import workflow
+from cohesive.study.plotting import scenes as figures
 
 pipeline.setup_logging(snakemake.log[0])
 cfg = snakemake.params.cfg

@@ -1,7 +1,8 @@
 """The paper's Figs. 3-5, PNG and CSV each."""
 import pandas as pd
 
-from cohesive.study import figures, pipeline
+from cohesive.study import pipeline
+from cohesive.study.plotting import section6 as figures
 
 pipeline.setup_logging(snakemake.log[0])
 grid = pd.read_parquet(snakemake.input[0])

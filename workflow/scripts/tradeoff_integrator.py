@@ -18,4 +18,4 @@ table = tradeoffs.integrator_tradeoff(sample, settings, repeats=int(spec.get("re
 table.insert(0, "study", spec["study"])
 logging.info("\n%s", table.to_string())
 pipeline.write_table(table, snakemake.output.table)
-pipeline.atomic_write(snakemake.output.figure, lambda tmp: tradeoffs.plot_integrator_tradeoff(table, tmp))
+tradeoffs.plot_integrator_tradeoff(table, snakemake.output.figure)  # PNG + PDF, each atomically

@@ -16,4 +16,4 @@ table = tradeoffs.learning_curve(points, specs, [int(n) for n in spec["sizes"]],
 table.insert(0, "study", spec["study"])
 logging.info("\n%s", table.to_string())
 pipeline.write_table(table, snakemake.output.table)
-pipeline.atomic_write(snakemake.output.figure, lambda tmp: tradeoffs.plot_learning_curve(table, tmp))
+tradeoffs.plot_learning_curve(table, snakemake.output.figure)  # PNG + PDF, each atomically

@@ -13,4 +13,4 @@ table = tradeoffs.scene_provider_comparison(pd.read_csv(i.pair), pd.read_csv(i.t
                                             reference=snakemake.params.spec.get("reference", "direct"))
 logging.info("\n%s", table.to_string())
 pipeline.write_table(table, snakemake.output.table)
-pipeline.atomic_write(snakemake.output.figure, lambda tmp: tradeoffs.plot_scene_provider_comparison(table, eff, tmp))
+tradeoffs.plot_scene_provider_comparison(table, eff, snakemake.output.figure)  # PNG + PDF, each atomically

@@ -4,7 +4,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from cohesive.atomic import atomic_write
 
 
 def learning_curve(points: pd.DataFrame, specs, sizes, seed: int, holdout: float = 0.2) -> pd.DataFrame:
@@ -45,10 +44,7 @@ def learning_curve(points: pd.DataFrame, specs, sizes, seed: int, holdout: float
 
 def plot_learning_curve(t: pd.DataFrame, path) -> None:
     """Hold-out RMS relative error vs design size, one line per closure."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from cohesive.study.plotting.style import plt, save_figure
 
     fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
     for name, g in t.groupby("closure", sort=True):
@@ -58,5 +54,4 @@ def plot_learning_curve(t: pd.DataFrame, path) -> None:
     ax.set_ylabel("RMS relative error (solid: hold-out, dotted: k-fold CV)")
     ax.grid(True, which="both", lw=0.3)
     ax.legend(fontsize=7)
-    atomic_write(path, lambda t: fig.savefig(t, dpi=130, format="png"))
-    plt.close(fig)
+    save_figure(fig, path)

@@ -150,5 +150,6 @@ def plot_scene_provider_comparison(t: pd.DataFrame, efficiencies: dict, path) ->
     ax.set_ylabel("largest agglomerating U_init [m/s] (dashed: direct)")
     ax.set_title("pair, gamma > 0")
     ax.tick_params(axis="x", labelsize=7)
-    atomic_write(path, lambda t: fig.savefig(t, dpi=130, format="png"))
-    plt.close(fig)
+    from cohesive.study.plotting.style import save_figure
+
+    save_figure(fig, path)

@@ -1,20 +1,16 @@
-"""Figures of the scenes (paper Figs. 8, 9, 11-14), matplotlib Agg."""
+"""Figures of the scenes (paper Figs. 8, 9, 11-14): PNG + PDF, the plotted data as CSV beside."""
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from cohesive import atomic as P  # noqa: E402
+from cohesive.study.plotting.style import plt, save_figure
 
 _MARKERS = "osd^v<>"
 
 
-def _save(fig, path):
-    P.atomic_write(path, lambda t: fig.savefig(t, dpi=130, format="png"))
-    plt.close(fig)
+def _save(fig, path, data=None):
+    save_figure(fig, path, data)
 
 
 def fig8(df, thresholds, path):
@@ -42,7 +38,7 @@ def fig8(df, thresholds, path):
     a.legend(fontsize=7)
     fig.suptitle("Pair scene, head-on (paper Fig. 8)")
     fig.tight_layout()
-    _save(fig, path)
+    _save(fig, path, d)
 
 
 def fig9(df, path):
@@ -60,7 +56,7 @@ def fig9(df, path):
     ax.set_title("Pair scene, oblique (paper Fig. 9)")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    _save(fig, path)
+    _save(fig, path, d)
 
 
 def fig11(snaps, title, path):
@@ -75,7 +71,8 @@ def fig11(snaps, title, path):
     axes[-1, 0].set_xlabel("x [m]")
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    _save(fig, path)
+    _save(fig, path, pd.concat([pd.DataFrame({"t": t, "x": x[:, 0], "y": x[:, 1], "z": x[:, 2], "radius": r})
+                                for t, x, r in snaps], ignore_index=True))
 
 
 def _errorbars(ax, df, ycol, lo, hi):
@@ -95,7 +92,7 @@ def fig12(eff, path, t_eff):
     ax.set_ylabel(f"collision efficiency at t = {t_eff:g} s [-]")
     ax.set_title("Clouds (paper Fig. 12); bars: 95 % CI over seeds", fontsize=9)
     fig.tight_layout()
-    _save(fig, path)
+    _save(fig, path, eff)
 
 
 def fig13(eff, path, n_first):
@@ -105,7 +102,7 @@ def fig13(eff, path, n_first):
     ax.set_ylabel(f"mean $e_m$ of the first {n_first} collisions [-]")
     ax.set_title("Clouds (paper Fig. 13); bars: 95 % CI over seeds", fontsize=9)
     fig.tight_layout()
-    _save(fig, path)
+    _save(fig, path, eff)
 
 
 def fig14(eff, flow, path, t_end):
@@ -123,4 +120,6 @@ def fig14(eff, flow, path, t_end):
     b.set_title("fluid at particle insertion", fontsize=9)
     b.legend(fontsize=8)
     fig.tight_layout()
-    _save(fig, path)
+    _save(fig, path, pd.concat([eff.assign(series="efficiency"),
+                                pd.DataFrame({k: flow[k] for k in ("y", "u", "u_analytic", "u_poiseuille")}).assign(series="fluid")],
+                               ignore_index=True))

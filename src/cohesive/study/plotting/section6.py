@@ -1,40 +1,11 @@
-"""Figures: parity plots (Fig. 6 style) and the paper's Figs. 3-5 (PNG + CSV)."""
+"""The paper's Figs. 3-5 from the Section 6 grid (PNG + PDF, data as CSV beside)."""
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")  # headless workers
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from cohesive.closures.model import Closure  # noqa: E402
-from cohesive.closures.quantities import SCALE_LABELS  # noqa: E402
-from cohesive.atomic import atomic_write  # noqa: E402
-
-# ------------------------------------------------------------------ parity
-def parity_plot(table: pd.DataFrame, closure: Closure, png) -> None:
-    """Fig. 6-style parity plot of simulated vs fitted target/scale (fitted points and CV predictions)."""
-    t = table[table["used"]]
-    fig, ax = plt.subplots(figsize=(4.6, 4.2), constrained_layout=True)
-    ax.loglog(t["y_sim"], t["y_cv"], ".", ms=2, alpha=0.4, color="0.6", label="k-fold CV")
-    ax.loglog(t["y_sim"], t["y_fit"], ".", ms=2.5, color="C0", label="fit")
-    lo, hi = np.nanmin(t[["y_sim", "y_fit"]].to_numpy()), np.nanmax(t[["y_sim", "y_fit"]].to_numpy())
-    xx = np.array([lo, hi])
-    ax.plot(xx, xx, "k-", lw=0.8)
-    for f in (0.9, 1.1):
-        ax.plot(xx, f * xx, "k:", lw=0.6)
-    m = closure.metrics
-    ax.set_title(f"{closure.metadata.get('study', '')}/{closure.name}: {closure.target} ({closure.form}"
-                 f" in {', '.join(closure.inputs)})\nn={m['n']}, rms={m['rms_rel']:.3g}, max={m['max_rel']:.3g},"
-                 f" cv={m['cv_rms_rel']:.3g}", fontsize=8)
-    lab = closure.target + SCALE_LABELS[closure.scale]
-    ax.set_xlabel(f"simulated {lab}")
-    ax.set_ylabel(f"closure {lab}")
-    ax.legend(fontsize=7, loc="upper left")
-    atomic_write(png, lambda p: fig.savefig(p, dpi=130, format="png"))
-    plt.close(fig)
-
+from cohesive.atomic import atomic_write
+from cohesive.study.plotting.style import plt, save_figure, spans_decades
 
 # ---------------------------------------------------------------- Figs 3-5
 FIGS = {
@@ -49,7 +20,7 @@ LABELS = {"J_c": "cohesive impulse $J_c$ [kg m/s]", "t_col": "collision duration
 def section6_figure(grid: pd.DataFrame, fig: str, png, csv) -> pd.DataFrame:
     """One of the paper's Figs. 3-5 from the Section 6 grid table; writes PNG and its CSV data.
 
-    Solid lines A = 1e-5 s, dashed A = 1e-4 s (as in the paper); a thin
+    Log y axis where the values span more than two decades.  Solid lines A = 1e-5 s, dashed A = 1e-4 s (as in the paper); a thin
     vertical line marks the smallest gamma at which the pair sticks
     (J_c and t_col infinite there, not drawn).
     """
@@ -76,11 +47,14 @@ def section6_figure(grid: pd.DataFrame, fig: str, png, csv) -> pd.DataFrame:
         ax.set_ylabel(LABELS[qty])
         ax.set_title(f"({panel}) R* = {spec['R_eff']} m, v0 = {v0} m/s", fontsize=9)
         ax.legend(fontsize=8)
-    atomic_write(png, lambda p: f.savefig(p, dpi=130, format="png"))
-    plt.close(f)
     data = pd.DataFrame(rows)
+    for ax, (panel, _, qty) in zip(axes, spec["panels"]):
+        y = data.loc[(data.panel == panel) & ~data.stuck, "value"]
+        if spans_decades(y):
+            ax.set_yscale("log")
+    save_figure(f, png)
     atomic_write(csv, lambda p: data.to_csv(p, index=False, float_format="%.10g"))
     return data
 
 
-__all__ = ["parity_plot", "section6_figure"]
+__all__ = ["section6_figure"]

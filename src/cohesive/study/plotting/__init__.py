@@ -1,0 +1,11 @@
+"""Every figure of the pipeline, one module per kind; one style (:mod:`.style`) for all.
+
+parity     parity plots of the closures (Fig. 6 style)
+section6   the paper's Figs. 3-5 from the Section 6 grid
+scenes     the scene figures (paper Figs. 8, 9, 11-14)
+style      provider colours and markers, log axes, saving PNG + PDF (+ CSV data)
+
+The trade-off figures are drawn by ``cohesive.study.tradeoffs_*`` with this style.
+Importing this package imports matplotlib (Agg backend); nothing below the
+study layer imports it.
+"""
