@@ -1,4 +1,4 @@
-"""Shared fixtures: the paper's ice particles (SPEC section 8)."""
+"""Shared fixtures: the paper's ice particles (docs/model.md §8)."""
 
 import pytest
 

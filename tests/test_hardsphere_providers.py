@@ -88,7 +88,7 @@ def test_consistent_identity_wall(v0):
 
 
 def test_paper_model_disagrees_with_the_soft_sphere_rebound():
-    # SPEC 7's known inconsistency, with the paper's own particles: at
+    # the known inconsistency of docs/model.md §7, with the paper's own particles: at
     # 0.01 m/s the soft-sphere pair rebounds with e ~ 0.94, but
     # J_c = int F_adh dt > e_m m* v0, so the paper's model agglomerates
     v0 = 0.01

@@ -1,4 +1,4 @@
-"""The integrator against exact limits (SPEC section 5).
+"""The integrator against exact limits (docs/model.md §5).
 
 Tolerances: the default method runs at rtol = 1e-10 (or tighter where a
 test says so); its measured global error on these quantities is ~1e-11, so
@@ -23,7 +23,7 @@ C2 = 0.6 * C1**2
 
 
 def kappa(R, m, E, A, v0):
-    """Small parameter of the viscoelastic series (SPEC section 5)."""
+    """Small parameter of the viscoelastic series (docs/model.md §5)."""
     return 1.5 * A * (4.0 / 3.0 * E * math.sqrt(R) / m) ** 0.4 * v0**0.2
 
 

@@ -1,4 +1,4 @@
-"""JKR relations: internal consistency and the special points of SPEC section 2."""
+"""JKR relations: internal consistency and the special points of docs/model.md §2."""
 import math
 
 import numpy as np
@@ -93,7 +93,7 @@ def test_dissipation_consistent_law_is_time_derivative_of_elastic_force():
 
 
 def test_gamma_zero_dissipation_is_viscoelastic_hertz():
-    # SPEC section 3: at gamma = 0, F_dis = 2 A E* sqrt(R* delta) d delta/dt
+    # docs/model.md §3: at gamma = 0, F_dis = 2 A E* sqrt(R* delta) d delta/dt
     A = 1e-5
     delta, ddot = 1e-6, 0.2
     a = math.sqrt(R * delta)

@@ -1,8 +1,8 @@
-"""LAMMPS ``pair_style granular`` (jkr) as an independent peer (SPEC section 9).
+"""LAMMPS ``pair_style granular`` (jkr) as an independent peer (docs/model.md §9).
 
-Two identical ice spheres (SPEC section 8: r = 5 mm, rho = 1000 kg/m^3,
+Two identical ice spheres (docs/model.md §8: r = 5 mm, rho = 1000 kg/m^3,
 E = 7 GPa, nu = 0.25) collide head-on in LAMMPS (``tests/peer``).  The
-clean comparisons of SPEC section 9 are
+clean comparisons of docs/model.md §9 are
 
 (a) gamma = 0 with viscoelastic damping, eta_n0 = 2 A E*/m*;
 (b) gamma = 0.37 J/m^2 without damping (eta_n0 = 0);
@@ -49,7 +49,7 @@ from cohesive import integrator  # noqa: E402
 
 LMP = lammps_runner.find_lammps()
 
-#: SPEC section 8 ice particles: r [m], rho [kg/m^3], E [Pa], nu [-]
+#: docs/model.md §8 ice particles: r [m], rho [kg/m^3], E [Pa], nu [-]
 ICE = dict(r=5e-3, rho=1000.0, E=7e9, nu=0.25)
 GAMMA = 0.37  # J/m^2
 
@@ -156,7 +156,7 @@ def test_exact_reference_limits():
     tiny = jkr_exact.exact_collision(R, m, E, 1e-12, 0.1)
     assert tiny.t_col == pytest.approx(hertz.contact_time(R, m, E, 0.1), rel=1e-9)
     assert tiny.delta_max == pytest.approx(hertz.max_overlap(R, m, E, 0.1), rel=1e-9)
-    # W ~ gamma^(5/3) R*^(4/3) E*^(-2/3) (SPEC section 5)
+    # W ~ gamma^(5/3) R*^(4/3) E*^(-2/3) (docs/model.md §5)
     W2 = jkr_exact.exact_collision(2 * R, m, E, 2 * GAMMA, 0.1).W
     assert W2 / ex.W == pytest.approx(2.0 ** (5.0 / 3.0 + 4.0 / 3.0), rel=1e-10)
     # below the sticking speed the pair is stuck

@@ -18,7 +18,7 @@ Kinds
     parts (the paper's model), or with ``impulse="consistent"``
     J_c = J_eff = m* (e_m - e) v0, J_c_comp = 0, J_c_rec = J_eff, for which
     the hard-sphere normal rebound e_m v0 - J_c/m* equals the soft-sphere
-    one, e v0 (SPEC 7).
+    one, e v0 (docs/model.md §7).
 ``paper`` / ``consistent`` (kind ``closure``)
     Fitted (or printed) closures of :mod:`cohesive.closures`: e_m from an
     e_m closure (clipped to [0, 1]), the impulse from a J_c closure (the

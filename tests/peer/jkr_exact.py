@@ -1,4 +1,4 @@
-"""Exact (quadrature) outcome of an undamped JKR collision (SPEC section 5).
+"""Exact (quadrature) outcome of an undamped JKR collision (docs/model.md §5).
 
 Without dissipation (A = 0) the collision conserves m* d(delta)/dt^2/2 +
 U(a) along the stable JKR branch, with the potential (integral of F_el

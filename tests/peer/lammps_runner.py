@@ -1,6 +1,6 @@
 """Run LAMMPS ``pair_style granular`` on one head-on JKR collision.
 
-An independent peer for :mod:`cohesive.integrator` (SPEC section 9).  The
+An independent peer for :mod:`cohesive.integrator` (docs/model.md §9).  The
 input template ``lammps/two_sphere.in`` beside this file describes two
 identical free spheres approaching head-on at relative speed v0, with the
 ``jkr`` normal model (or ``hertz/material`` at gamma = 0, see
@@ -21,7 +21,7 @@ Contact in LAMMPS's ``jkr`` (``PairGranular::compute``): a pair that is not
 touching starts touching once the centre distance is below r1 + r2
 (delta > 0); a touching pair stays in contact while delta > delta_c, the
 pull-off overlap a^2/R* - 2 sqrt(pi gamma a/E*) at a = (9 pi gamma R*^2/
-(4 E*))^(1/3), i.e. SPEC section 2's delta_c.  The touch flag is
+(4 E*))^(1/3), i.e. delta_c of docs/model.md §2.  The touch flag is
 evaluated at the force calls, so both events are resolved only to the
 step: the outcome has a first-order time-step error, which
 :func:`run_pair` estimates by repeating the run at dt/2 and at several

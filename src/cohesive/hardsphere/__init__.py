@@ -1,4 +1,4 @@
-"""Extended hard-sphere collision model (Kosinski & Hoffmann 2011, SPEC 7).
+"""Extended hard-sphere collision model (Kosinski & Hoffmann 2011, docs/model.md §7).
 
 Operators (each a numba kernel plus a validating Python wrapper):
 

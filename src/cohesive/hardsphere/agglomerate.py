@@ -1,5 +1,5 @@
 """Agglomerates: the rigid two-sphere body a sticking pair forms, and its
-replacement by one sphere of the summed volume (paper Eqs. 14-17, SPEC 7).
+replacement by one sphere of the summed volume (paper Eqs. 14-17, docs/model.md §7).
 
 Both keep the total linear momentum and the total angular momentum about
 the centre of mass,

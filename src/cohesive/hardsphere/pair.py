@@ -1,5 +1,5 @@
 """Particle-particle collision of the extended hard-sphere model (paper
-Eqs. 6-13, SPEC 7; derivation in docs/hardsphere.md, section 2).
+Eqs. 6-13, docs/model.md §7; derivation in docs/hardsphere.md, section 2).
 
 Conventions: n = (x2 - x1)/|x2 - x1|, G0 = v1 - v2, approach <=> n.G0 > 0,
 contact point x1 + r1 n, slip velocity

@@ -1,5 +1,5 @@
 """Particle-wall collision of the extended hard-sphere model (paper Eqs. 1-5,
-SPEC 7; derivation in docs/hardsphere.md, section 4).
+docs/model.md §7; derivation in docs/hardsphere.md, section 4).
 
 Convention (the pair's with the wall as body 2): n_wall is the unit normal
 pointing from the particle into the wall, approach <=> u = v.n_wall > 0,

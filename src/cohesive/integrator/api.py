@@ -163,9 +163,9 @@ def collide(
         with ``steps_per_hertz_time`` steps per t_H; ``paper``: RK4 at the
         paper's dt = t_est/10^4 (the baseline).
     dissipation : {"consistent", "paper"}
-        Dissipation law (SPEC section 3).
+        Dissipation law (docs/model.md §3).
     break_point : {"pull-off", "stable-branch-end"}
-        Where the contact breaks (SPEC section 2).
+        Where the contact breaks (docs/model.md §2).
     rtol : float, optional
         Relative tolerance of the default method (default 1e-10).
     steps_per_hertz_time : float, optional

@@ -1,4 +1,4 @@
-"""Buckingham-Pi groups of the paper (SPEC section 6): the one place they are defined.
+"""Buckingham-Pi groups of the paper (docs/model.md §6): the one place they are defined.
 
 Cohesive impulse (Eq. 33)::
 

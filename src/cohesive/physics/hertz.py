@@ -10,7 +10,7 @@ hitting at normal speed v0 [m/s] without adhesion or damping:
 
 ``HERTZ_TIME_FACTOR = 2 * (2/5) B(2/5, 1/2) = 2.94328...`` is the exact
 value of 2 * int_0^1 (1 - xi^(5/2))^(-1/2) dxi; written in the usual form
-t_H = 2.868 (m*^2/(R* E*^2 v0))^(1/5) (SPEC section 4).
+t_H = 2.868 (m*^2/(R* E*^2 v0))^(1/5) (docs/model.md §4).
 """
 from __future__ import annotations
 

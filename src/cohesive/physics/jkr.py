@@ -1,4 +1,4 @@
-"""JKR contact relations (SPEC sections 2-3; paper Eqs. 18-25, 30).
+"""JKR contact relations (docs/model.md §2-3; paper Eqs. 18-25, 30).
 
 One place for every JKR formula.  Two forms of each relation are given:
 

@@ -1,6 +1,6 @@
 """Pair properties: particle (or wall) inputs -> R*, m*, E*.
 
-SPEC section 1.  R* = r1 r2/(r1 + r2) [m], m* = m1 m2/(m1 + m2) [kg],
+docs/model.md §1.  R* = r1 r2/(r1 + r2) [m], m* = m1 m2/(m1 + m2) [kg],
 E* = [(1 - nu1^2)/E1 + (1 - nu2^2)/E2]^-1 [Pa].  A wall is the limit
 r2, m2 -> infinity (R* = r1, m* = m1); its own E and nu still enter E*.
 """

@@ -83,5 +83,5 @@ def damping_parameter(R_eff, m_eff, E_eff, A, v0):
 @vectorize(["float64(float64, float64, float64, float64, float64)"], cache=True)
 def viscoelastic_kappa(R_eff, m_eff, E_eff, A, v0):
     """kappa = (3/2) A ((4/3) E* sqrt(R*)/m*)^(2/5) v0^(1/5) [-], the small parameter of
-    the viscoelastic restitution series (SPEC section 5); kappa = (3/2)(5/4)^(2/5) beta."""
+    the viscoelastic restitution series (docs/model.md §5); kappa = (3/2)(5/4)^(2/5) beta."""
     return 1.5 * A * (4.0 / 3.0 * E_eff * math.sqrt(R_eff) / m_eff) ** 0.4 * v0**0.2

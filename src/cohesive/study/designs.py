@@ -1,4 +1,4 @@
-"""Designs of numerical experiments in the dimensionless groups (SPEC section 6).
+"""Designs of numerical experiments in the dimensionless groups (docs/model.md §6).
 
 A *study* samples two boxes, each log-uniformly:
 

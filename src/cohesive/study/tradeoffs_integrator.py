@@ -22,7 +22,7 @@ from cohesive.integrator import collide_batch
 from cohesive.study.designs import random_pi_sample
 from cohesive.study.performance import MethodSetting, measure
 
-#: the Eq. 34 box as printed (SPEC section 6)
+#: the Eq. 34 box as printed (docs/model.md §6)
 PAPER_BOX = {"Pi1": (1.67e5, 1.167e6), "Pi2": (5.4e12, 2.76e13), "Pi3": (162.0, 1620.0)}
 INPUTS = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 
