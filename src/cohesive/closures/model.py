@@ -22,10 +22,12 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from cohesive.atomic import write_text
 from cohesive.closures import forms, quantities
@@ -152,12 +154,12 @@ class Closure:
         )
 
     @classmethod
-    def load(cls, path) -> "Closure":
+    def load(cls, path: str | os.PathLike) -> "Closure":
         """Read a closure JSON file."""
         with open(path) as fh:
             return cls.from_dict(json.load(fh))
 
-    def save(self, path) -> None:
+    def save(self, path: str | os.PathLike) -> None:
         """Write the JSON file atomically (temp file in the same directory, then rename)."""
         write_text(path, json.dumps(self.to_dict(), indent=1, allow_nan=False))
 
@@ -179,7 +181,8 @@ class Closure:
         hi = np.array([v[2] for v in self.validity]) * (1.0 + 1e-12)
         return ~np.all((x >= lo) & (x <= hi), axis=1)
 
-    def predict(self, R_eff, m_eff, E_eff, gamma, A, v0, on_out_of_range: str = "warn"):
+    def predict(self, R_eff: ArrayLike, m_eff: ArrayLike, E_eff: ArrayLike, gamma: ArrayLike, A: ArrayLike,
+                v0: ArrayLike, on_out_of_range: str = "warn") -> float | np.ndarray:
         """The target in SI units (J_c, J_eff [kg m/s], t_col [s], a_max [m], v_stick [m/s], e, e_m [-]).
 
         Parameters
@@ -216,7 +219,7 @@ class Closure:
         y = self.dimensionless(x) * np.ravel(np.broadcast_to(quantities.scale_values(self.scale, *args), shape))
         return float(y[0]) if shape == () else y.reshape(shape)
 
-    def kernel_arrays(self):
+    def kernel_arrays(self) -> tuple[np.ndarray, np.ndarray]:
         """(int64 array, float64 array) for :func:`cohesive.closures.kernel.evaluate` / ``in_range``."""
         n_in = len(self.inputs)
         terms = np.array(self.poly_terms, dtype=np.int64).reshape(-1, n_in) if self.form == "poly" else np.zeros((0, n_in), np.int64)

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
+from numpy.typing import ArrayLike
 from numba import njit, prange
 
 from cohesive.physics import jkr
@@ -126,20 +127,20 @@ def validate_inputs(R_eff, m_eff, E_eff, gamma, A, v0):
 
 
 def collide(
-    R_eff,
-    m_eff,
-    E_eff,
-    gamma,
-    A,
-    v0,
+    R_eff: float,
+    m_eff: float,
+    E_eff: float,
+    gamma: float,
+    A: float,
+    v0: float,
     *,
-    method="default",
-    dissipation="consistent",
-    break_point="pull-off",
-    rtol=None,
-    steps_per_hertz_time=None,
-    max_steps=None,
-    partner=True,
+    method: str = "default",
+    dissipation: str = "consistent",
+    break_point: str = "pull-off",
+    rtol: float | None = None,
+    steps_per_hertz_time: float | None = None,
+    max_steps: int | None = None,
+    partner: bool = True,
 ) -> CollisionResult:
     """Integrate one normal collision of two adhesive viscoelastic spheres.
 
@@ -243,24 +244,24 @@ _BATCH_COLUMNS = (
 
 
 def collide_batch(
-    R_eff,
-    m_eff,
-    E_eff,
-    gamma,
-    A,
-    v0,
+    R_eff: ArrayLike,
+    m_eff: ArrayLike,
+    E_eff: ArrayLike,
+    gamma: ArrayLike,
+    A: ArrayLike,
+    v0: ArrayLike,
     *,
-    method="default",
-    dissipation="consistent",
-    break_point="pull-off",
-    rtol=None,
-    steps_per_hertz_time=None,
-    max_steps=None,
-    partner=True,
-    threads=None,
-    progress=False,
-    chunk=4096,
-) -> dict:
+    method: str = "default",
+    dissipation: str = "consistent",
+    break_point: str = "pull-off",
+    rtol: float | None = None,
+    steps_per_hertz_time: float | None = None,
+    max_steps: int | None = None,
+    partner: bool = True,
+    threads: int | None = None,
+    progress: bool = False,
+    chunk: int = 4096,
+) -> dict[str, np.ndarray]:
     """Integrate many collisions in parallel.
 
     Parameters
