@@ -46,7 +46,9 @@ def _closure(tmp_path):
 
 def test_every_writer_honours_the_umask(tmp_path, umask):
     """Under umask 022 a shared cluster's group can read every result (was 0600 from mkstemp)."""
-    from cohesive.cli import _atomic_write_csv
+    import pyarrow as pa
+
+    from cohesive.cli import tables as cli_tables
     from cohesive.scenes.workflow import save_npz, write_json
 
     df = pd.DataFrame({"a": [1.0, 2.0]})
@@ -55,7 +57,8 @@ def test_every_writer_honours_the_umask(tmp_path, umask):
         "table.csv": lambda p: pipeline.write_table(df, p),
         "table.parquet": lambda p: atomic.write_table(df, p),
         "closure.json": lambda p: _closure(tmp_path).save(p),
-        "batch.csv": lambda p: _atomic_write_csv(df, p),
+        "batch.csv": lambda p: cli_tables.write(pa.table({"a": [1.0, 2.0]}), str(p)),
+        "batch.parquet": lambda p: cli_tables.write(pa.table({"a": [1.0, 2.0]}), str(p)),
         "scene.json": lambda p: write_json({"x": 1}, p),
         "scene.npz": lambda p: save_npz(p, x=np.arange(3)),
     }

@@ -60,6 +60,34 @@ def write_text(path, text: str) -> None:
     atomic_write(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
 
 
+def strict_json(obj):
+    """A copy of ``obj`` (dicts, lists, tuples, scalars; numpy scalars too) with every non-finite float as ``None``.
+
+    ``json.dumps(strict_json(obj), allow_nan=False)`` then writes strict (RFC 8259) JSON:
+    Python's default writes NaN/Infinity, which other parsers reject.
+    """
+    import math
+
+    if isinstance(obj, dict):
+        return {k: strict_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [strict_json(v) for v in obj]
+    if isinstance(obj, bool) or obj is None or isinstance(obj, str):
+        return obj
+    if hasattr(obj, "item") and not hasattr(obj, "__len__"):  # a numpy scalar
+        obj = obj.item()
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    return obj
+
+
+def write_json(path, obj, **dumps) -> None:
+    """Write ``obj`` as strict JSON (non-finite numbers as ``null``) to ``path`` atomically."""
+    import json
+
+    write_text(path, json.dumps(strict_json(obj), allow_nan=False, **dumps))
+
+
 def write_table(df, path) -> None:
     """Write a :class:`pandas.DataFrame` as parquet or CSV (by the suffix of ``path``), atomically.
 

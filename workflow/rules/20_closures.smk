@@ -16,7 +16,7 @@ rule fit_closure:
     threads: 1
     params:
         spec=lambda wc: P.canonical(config["closures"][wc.closure]),
-        integrator=INTEGRATOR,
+        integrator=P.canonical(P.integrator_settings(config, ROOT / "workflow" / "schemas" / "config.schema.yaml")),
     script:
         "../scripts/fit_closure.py"
 

@@ -1,9 +1,8 @@
 """Compile the integrator kernels once (numba cache) and record the compile time."""
-import json
 import logging
 import time
 
-from cohesive.closures.model import strict_json
+from cohesive.atomic import write_json
 from cohesive.study import pipeline, simulation
 
 pipeline.setup_logging(snakemake.log[0])
@@ -13,4 +12,4 @@ info = simulation.warm_up(snakemake.params.integrator)
 info["seconds"] = time.perf_counter() - t0
 info["code"] = pipeline.code_digest(snakemake.input.code)
 logging.info("warm-up: %s", info)
-pipeline.write_text(snakemake.output[0], json.dumps(strict_json(info), indent=1, allow_nan=False))
+write_json(snakemake.output[0], info, indent=1)

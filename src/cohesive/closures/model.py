@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
-from cohesive.atomic import write_text
+from cohesive.atomic import strict_json, write_json
 from cohesive.closures import forms, quantities
 
 SCHEMA_ID = "cohesive.closure/1"
@@ -161,7 +161,7 @@ class Closure:
 
     def save(self, path: str | os.PathLike) -> None:
         """Write the JSON file atomically (temp file in the same directory, then rename)."""
-        write_text(path, json.dumps(self.to_dict(), indent=1, allow_nan=False))
+        write_json(path, self.to_dict(), indent=1)
 
     # ------------------------------------------------------------ evaluate
     def input_matrix(self, R_eff, m_eff, E_eff, gamma, A, v0) -> np.ndarray:
@@ -230,30 +230,6 @@ class Closure:
         s = list(self.poly_s) if self.form == "poly" else [1.0] * n_in
         farr = list(self.values) + [v[1] for v in self.validity] + [v[2] for v in self.validity] + mu + s
         return np.array(iarr, dtype=np.int64), np.array(farr, dtype=np.float64)
-
-
-def finite_or_none(x):
-    """JSON-friendly float (NaN/inf -> None)."""
-    x = float(x)
-    return x if math.isfinite(x) else None
-
-
-def strict_json(obj):
-    """A copy of ``obj`` (dicts, lists, tuples, scalars) with every non-finite float replaced by ``None``.
-
-    ``json.dumps(strict_json(obj), allow_nan=False)`` then writes strict JSON.
-    """
-    if isinstance(obj, dict):
-        return {k: strict_json(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [strict_json(v) for v in obj]
-    if isinstance(obj, (float, np.floating)):
-        return finite_or_none(obj)
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    return obj
 
 
 def _none_to_nan(obj):

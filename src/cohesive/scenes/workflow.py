@@ -73,11 +73,10 @@ def gammas(cfg, scene):
 
 
 def write_json(obj, path):
-    """Strict JSON (non-finite numbers as null)."""
-    from cohesive.closures.model import strict_json
+    """Strict JSON (non-finite numbers as null), atomically."""
+    from cohesive.atomic import write_json as _write
 
-    text = json.dumps(strict_json(obj), indent=1, sort_keys=True, allow_nan=False)
-    P.atomic_write(path, lambda t: Path(t).write_text(text))
+    _write(path, obj, indent=1, sort_keys=True)
 
 
 def save_npz(path, **arrays):

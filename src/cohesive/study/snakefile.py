@@ -120,6 +120,18 @@ def integrator_options(config: dict) -> dict:
     return {k: opts[k] for k in INTEGRATOR_OPTIONS if opts.get(k) is not None}
 
 
+def integrator_settings(config: dict, schema_path) -> dict:
+    """Every integrator option a run uses: the schema's defaults (``integrator.*.default`` of
+    ``schema_path``, the one place they are stated) overridden by ``config['integrator']``.
+    Written into each closure file as its ``options``."""
+    import yaml
+
+    with open(schema_path) as fh:
+        props = yaml.safe_load(fh)["properties"]["integrator"]["properties"]
+    defaults = {k: v["default"] for k, v in props.items() if "default" in v}
+    return {**defaults, **integrator_options(config)}
+
+
 # ------------------------------------------------------------ code inputs
 def code_inputs(script, workdir=None) -> list:
     """The library source files ``script`` runs, for a rule's ``input: code=...``.
