@@ -3,24 +3,35 @@
 JSON (``results/closures/<study>/<closure>.json``, ``"schema": "cohesive.closure/1"``)::
 
     name, target, form, scale, inputs, unit
+    formula     text: "<target> [unit] = <scale> * y" and y = f(inputs) with the parameter names
+    definitions {name: {"definition": text, "unit": text}} for every input, delta_H and R*, m*, E*, gamma, A, v0
     parameters  {name: value}          stderr {name: value}   ci95 {name: [lo, hi]}
     validity    {input: [min, max]}    (the fitted range)
     support     {"grid": "log_occupancy", "rows": [..]}   (two-input closures: occupied cells
                                         of the fitted points, :mod:`cohesive.closures.support`)
     poly        {"terms": [[q..]..], "mu": [..], "s": [..]}   (form "poly" only)
     metrics     {n, r2, rms_rel, max_rel, cv_rms_rel, ...}
+    options     {dissipation, break_point, method} of the simulations it was fitted to
     metadata    {study, fit_space, points, where, ...}
+    cohesive_version
+
+Strict JSON (RFC 8259): a value that is not a finite number (a standard error
+with too few points, ci95 without bootstrap) is written ``null`` and read back
+as NaN.  ``formula``, ``definitions`` and ``cohesive_version`` are written
+for a reader of the file and ignored on reading.
 """
 from __future__ import annotations
 
 import json
 import math
+import os
 import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from cohesive.atomic import write_text
+from cohesive.atomic import strict_json, write_json
 from cohesive.closures import forms, layout, quantities, support as _support
 from cohesive.closures.layout import LAYOUT_VERSION  # noqa: F401  (re-exported)
 
@@ -100,7 +111,17 @@ class Closure:
     def values(self) -> np.ndarray:
         return np.array([v for _, v in self.parameters], dtype=float)
 
+    def formula(self) -> str:
+        """The closure as text: ``<target> [unit] = <scale> * y; y = f(inputs)``."""
+        unit = quantities.TARGETS[self.target][2]
+        return (f"{self.target} [{unit}] = ({quantities.SCALE_FORMULAS[self.scale]}) * y; "
+                + forms.formula(self.form, self.inputs, len(self.parameters)))
+
     def to_dict(self) -> dict:
+        """The JSON object of the file (strict: non-finite numbers as ``None``)."""
+        from cohesive import __version__
+
+        names = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0", "delta_H") + tuple(self.inputs)
         d = {
             "schema": SCHEMA_ID,
             "name": self.name,
@@ -109,18 +130,22 @@ class Closure:
             "form": self.form,
             "scale": self.scale,
             "inputs": list(self.inputs),
+            "formula": self.formula(),
+            "definitions": {n: dict(zip(("definition", "unit"), quantities.DEFINITIONS[n])) for n in names},
             "parameters": {k: v for k, v in self.parameters},
             "stderr": self.stderr,
             "ci95": self.ci95,
             "validity": {n: [lo, hi] for n, lo, hi in self.validity},
             "metrics": self.metrics,
+            "options": self.metadata.get("options", {}),
             "metadata": self.metadata,
+            "cohesive_version": __version__,
         }
         if self.form == "poly":
             d["poly"] = {"terms": [list(t) for t in self.poly_terms], "mu": list(self.poly_mu), "s": list(self.poly_s)}
         if self.support:
             d["support"] = {"grid": _support.GRID, "rows": list(self.support)}
-        return d
+        return strict_json(d)
 
     @classmethod
     def from_dict(cls, d: dict) -> "Closure":
@@ -136,19 +161,19 @@ class Closure:
             poly_mu=tuple(float(v) for v in poly.get("mu", ())),
             poly_s=tuple(float(v) for v in poly.get("s", ())),
             support=tuple(d.get("support", {}).get("rows", ())),
-            stderr=d.get("stderr", {}), ci95=d.get("ci95", {}),
-            metrics=d.get("metrics", {}), metadata=d.get("metadata", {}),
+            stderr=_none_to_nan(d.get("stderr", {})), ci95=_none_to_nan(d.get("ci95", {})),
+            metrics=_none_to_nan(d.get("metrics", {})), metadata=_none_to_nan(d.get("metadata", {})),
         )
 
     @classmethod
-    def load(cls, path) -> "Closure":
+    def load(cls, path: str | os.PathLike) -> "Closure":
         """Read a closure JSON file."""
         with open(path) as fh:
             return cls.from_dict(json.load(fh))
 
-    def save(self, path) -> None:
+    def save(self, path: str | os.PathLike) -> None:
         """Write the JSON file atomically (temp file in the same directory, then rename)."""
-        write_text(path, json.dumps(self.to_dict(), indent=1, allow_nan=True))
+        write_json(path, self.to_dict(), indent=1)
 
     # ------------------------------------------------------------ evaluate
     def input_matrix(self, R_eff, m_eff, E_eff, gamma, A, v0) -> np.ndarray:
@@ -175,7 +200,8 @@ class Closure:
             out |= ~_support.inside(x, lo, hi, self.support)
         return out
 
-    def predict(self, R_eff, m_eff, E_eff, gamma, A, v0, on_out_of_range: str = "warn"):
+    def predict(self, R_eff: ArrayLike, m_eff: ArrayLike, E_eff: ArrayLike, gamma: ArrayLike, A: ArrayLike,
+                v0: ArrayLike, on_out_of_range: str = "warn") -> float | np.ndarray:
         """The target in SI units (J_c, J_eff [kg m/s], t_col [s], a_max [m], v_stick [m/s], e, e_m [-]).
 
         Parameters
@@ -212,7 +238,7 @@ class Closure:
         y = self.dimensionless(x) * np.ravel(np.broadcast_to(quantities.scale_values(self.scale, *args), shape))
         return float(y[0]) if shape == () else y.reshape(shape)
 
-    def kernel_arrays(self):
+    def kernel_arrays(self) -> tuple[np.ndarray, np.ndarray]:
         """(int64 array, float64 array) for :func:`cohesive.closures.kernel.evaluate` / ``in_range``.
 
         Positions: :mod:`cohesive.closures.layout`.
@@ -241,7 +267,10 @@ class Closure:
         return iarr, farr
 
 
-def finite_or_none(x):
-    """JSON-friendly float (NaN/inf -> None)."""
-    x = float(x)
-    return x if math.isfinite(x) else None
+def _none_to_nan(obj):
+    """Inverse of :func:`strict_json` for the informational numeric blocks: ``None`` -> NaN."""
+    if isinstance(obj, dict):
+        return {k: _none_to_nan(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_none_to_nan(v) for v in obj]
+    return math.nan if obj is None else obj

@@ -9,7 +9,7 @@
     and its compression/recovery parts (the paper's model), or with
     ``impulse="consistent"`` J_c = J_eff = m* (e_m - e) v0, J_c_comp = 0,
     J_c_rec = J_eff, for which the hard-sphere normal rebound
-    e_m v0 - J_c/m* equals the soft-sphere one, e v0 (SPEC 7).
+    e_m v0 - J_c/m* equals the soft-sphere one, e v0 (docs/model.md §7).
 
 A stuck soft-sphere contact gives J_c = J_c_rec = +inf, which the
 hard-sphere operators treat as certain agglomeration / deposition.  The

@@ -73,7 +73,10 @@ def gammas(cfg, scene):
 
 
 def write_json(obj, path):
-    P.atomic_write(path, lambda t: Path(t).write_text(json.dumps(obj, indent=1, sort_keys=True)))
+    """Strict JSON (non-finite numbers as null), atomically."""
+    from cohesive.atomic import write_json as _write
+
+    _write(path, obj, indent=1, sort_keys=True)
 
 
 def save_npz(path, **arrays):
