@@ -15,11 +15,7 @@ from cohesive.study import codedeps
 LAYERS = {"atomic": 0, "physics": 1, "integrator": 2, "closures": 3, "hardsphere": 4, "providers": 4,
           "collision_map": 4, "scenes": 5, "study": 6, "cli": 7}
 #: imports that break the layering today, each with the change that removes it
-KNOWN = {
-    # the paper's printed fits move into cohesive.closures (issue 14 item 1, providers package)
-    ("cohesive.providers", "cohesive.study.tables"): "issue 14 item 1",
-    ("cohesive.providers", "cohesive.study"): "issue 14 item 1",
-}
+KNOWN: dict = {}
 
 
 def layer(module: str) -> int:

@@ -19,11 +19,12 @@ import pandas as pd
 
 from cohesive.atomic import atomic_write
 from cohesive.integrator import collide_batch
+from cohesive.physics.groups import PRINTED_RANGES_34
 from cohesive.study.designs import random_pi_sample
 from cohesive.study.performance import MethodSetting, measure
 
-#: the Eq. 34 box as printed (SPEC section 6)
-PAPER_BOX = {"Pi1": (1.67e5, 1.167e6), "Pi2": (5.4e12, 2.76e13), "Pi3": (162.0, 1620.0)}
+#: the Eq. 34 box as printed (docs/model.md §6)
+PAPER_BOX = {name: (lo, hi) for name, lo, hi in PRINTED_RANGES_34}
 INPUTS = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 
 
@@ -85,10 +86,7 @@ def pareto_front(t: pd.DataFrame, err: str = "max_rel_err_J") -> pd.Series:
 
 def plot_integrator_tradeoff(t: pd.DataFrame, path) -> None:
     """Error vs cost per method (log-log), Pareto front marked; saved to ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from cohesive.study.plotting.style import plt, save_figure
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     front = pareto_front(t)
@@ -106,8 +104,7 @@ def plot_integrator_tradeoff(t: pd.DataFrame, path) -> None:
         ax.set_ylabel(label)
         ax.grid(True, which="both", lw=0.3)
     axes[0].legend(fontsize=7)
-    atomic_write(path, lambda t: fig.savefig(t, dpi=130, format="png"))
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def extremes_sample(n: int, decades: float, seed: int, box=PAPER_BOX) -> pd.DataFrame:
