@@ -1,7 +1,7 @@
 # The two entry points of the README.  Each installs what it needs first.
 PY ?= python3
 
-.PHONY: install install-peer install-slurm results test test-slurm benchmark
+.PHONY: install install-peer install-slurm results test test-slurm test-floors benchmark
 
 install:
 	$(PY) -m pip install --quiet --upgrade pip
@@ -37,3 +37,17 @@ test: install install-peer install-slurm
 # the tables of a local run (docs/scale-out.md).
 test-slurm: install-slurm
 	COHESIVE_REQUIRE_SLURM=1 $(PY) -m pytest -m slurm -q -s tests/test_slurm.py
+
+# The fast tests on the lowest dependency versions pyproject.toml allows
+# (tools/floors.py turns every `name>=floor` into `name==floor`), in a fresh
+# virtualenv: proves the floors true.  Not part of `make test` (~10 min here,
+# mostly installing; numba's first compile on the old versions).
+FLOORS_VENV ?= .venv-floors
+test-floors:
+	rm -rf $(FLOORS_VENV)
+	$(PY) -m venv $(FLOORS_VENV)
+	$(FLOORS_VENV)/bin/python -m pip install --quiet $$($(PY) tools/floors.py) pytest hypothesis pytest-xdist
+	$(FLOORS_VENV)/bin/python -m pip install --quiet --no-deps -e .
+	$(FLOORS_VENV)/bin/python -m pip list --format=freeze | grep -iE "^($$($(PY) tools/floors.py | sed 's/\[.*\]//; s/==.*//' | paste -sd'|'))=="
+	COHESIVE_SLURM=0 $(FLOORS_VENV)/bin/python -m pytest -n 2 -q -m "not slow"
+

@@ -110,5 +110,6 @@ def test_rules_stay_lean():
         assert not {m for m in mods(s) if m.startswith(("cohesive.integrator", "cohesive.scenes"))}, s
     for s in ("tradeoff_integrator", "tradeoff_extremes"):
         assert not {m for m in mods(s) if m.startswith(("cohesive.scenes", "cohesive.closures"))}, s
-    assert mods("combine_chunks") == {"cohesive", "cohesive.atomic", "cohesive.study", "cohesive.study.pipeline"}
+    root = codedeps.import_graph(ROOT / "src").closure(["cohesive"])  # what importing the package itself runs
+    assert mods("combine_chunks") == root | {"cohesive.atomic", "cohesive.study", "cohesive.study.pipeline"}
     assert "cohesive.study.tables" in mods("closure_tables") & mods("paper_comparison")

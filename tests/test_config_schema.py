@@ -1,5 +1,6 @@
 """Bad configs are rejected with an error naming the offending key (schema or check_config)."""
 import copy
+import re
 from pathlib import Path
 
 import pytest
@@ -75,3 +76,11 @@ def test_restitution_closure_needs_restitution_block():
     cfg = edit(("studies", "tiny", "restitution"), DELETE)
     with pytest.raises(ValueError, match="closures.em_exp.*studies.tiny"):
         validate_config(cfg)
+
+
+def test_scenes_doc_shows_the_shipped_scenes_config():
+    """docs/scenes.md section 9 prints config/config.yaml's scenes section (it had drifted: dt, seeds, providers)."""
+    doc = (ROOT / "docs" / "scenes.md").read_text()
+    block = re.search(r"```yaml\n(scenes:\n.*?)```", doc, re.S).group(1)
+    shipped = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["scenes"]
+    assert yaml.safe_load(block)["scenes"] == shipped

@@ -1,6 +1,6 @@
 """The package's layers: a lower layer never imports a higher one (README, src/cohesive/__init__.py).
 
-    atomic < physics < integrator < closures < {hardsphere, providers, collision_map} < scenes < study < cli
+    {atomic, _numba_cache} < physics < integrator < closures < {hardsphere, providers, collision_map} < scenes < study < cli
 
 Read from the source with ``ast`` (cohesive.study.codedeps): every import
 statement counts, at module level or inside a function.  A new top-level
@@ -12,7 +12,7 @@ import pytest
 from cohesive.study import codedeps
 
 #: rank of each top-level module or package of ``cohesive`` (equal ranks may import each other)
-LAYERS = {"atomic": 0, "physics": 1, "integrator": 2, "closures": 3, "hardsphere": 4, "providers": 4,
+LAYERS = {"atomic": 0, "_numba_cache": 0, "physics": 1, "integrator": 2, "closures": 3, "hardsphere": 4, "providers": 4,
           "collision_map": 4, "scenes": 5, "study": 6, "cli": 7}
 #: imports that break the layering today, each with the change that removes it
 KNOWN = {
@@ -24,8 +24,8 @@ KNOWN = {
 
 def layer(module: str) -> int:
     parts = module.split(".")
-    if len(parts) == 1:  # cohesive/__init__.py: the root, below everything
-        return -1
+    if len(parts) == 1:  # cohesive/__init__.py: the root, with the base utilities below everything
+        return 0
     if parts[1] not in LAYERS:
         pytest.fail(f"{module}: top-level part {parts[1]!r} has no layer; add it to LAYERS in tests/test_layers.py")
     return LAYERS[parts[1]]

@@ -118,7 +118,7 @@ def test_mean_ci_covers_and_shrinks():
 
 
 def test_efficiency_table_from_run_files(tmp_path):
-    runs = [{"efficiency": e, "mean_e_m_first": 0.9, "collisions": 10, "particles_end": 5, "wall_time": 1.0,
+    runs = [{"efficiency": e, "mean_e_m_first": 0.9, "n_first": 7, "collisions": 10, "particles_end": 5, "wall_time": 1.0,
              "agglomerations_at_t_eff": int(10 * e), "collisions_at_t_eff": 10} for e in (0.2, 0.4, 0.3)]
     p = tmp_path / "a.json"
     p.write_text(json.dumps({"provider": "x", "gamma": 0.1, "runs": runs}))
@@ -127,6 +127,10 @@ def test_efficiency_table_from_run_files(tmp_path):
     assert t.loc[0, "seeds"] == 3
     assert 0.0 <= t.loc[0, "ci_low"] < 0.3 < t.loc[0, "ci_high"] <= 1.0
     assert t.loc[0, "pooled_efficiency"] == pytest.approx(0.3)
+    # issue 11 item 9: the e_m column is named for what it is, the count is its own column
+    assert t.loc[0, "mean_e_m_first"] == pytest.approx(0.9) and t.loc[0, "n_first"] == 7
+    assert not [c for c in t.columns if c.startswith("mean_e_m_first") and c != "mean_e_m_first"]
+    assert "mean_e_m_first" not in workflow.efficiency_table([p], e_m_first=False).columns
 
 
 def test_closure_outcome_matches_the_closure_objects():

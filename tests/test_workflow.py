@@ -30,7 +30,7 @@ def snakemake(workdir, *args, configfile=CONFIG, root=ROOT):
     env = dict(os.environ, PYTHONPATH=str(root / "src"))
     cmd = [sys.executable, "-m", "snakemake", "-s", str(root / "Snakefile"), "-d", str(workdir),
            "--configfile", str(configfile), *args]
-    r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=1800)  # a loaded 2-core CI host
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     return r.stdout + r.stderr
 

@@ -7,6 +7,6 @@ from cohesive.scenes import figures, workflow
 pipeline.setup_logging(snakemake.log[0])
 cfg = snakemake.params.cfg
 scene = workflow.channel_scene(cfg)
-eff = workflow.efficiency_table(snakemake.input.json, n_first_col=None)
+eff = workflow.efficiency_table(snakemake.input.json, e_m_first=False)
 pipeline.write_table(eff, snakemake.output.efficiency)
 figures.fig14(eff, dict(np.load(snakemake.input.flow)), snakemake.output.fig14, scene.t_end)

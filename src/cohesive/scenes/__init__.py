@@ -9,5 +9,5 @@ placement  seeded non-overlapping random sphere placement
 system     frozen Domain / CollisionModel / ChannelFluid, ParticleSystem, CollisionRecord
 common     Material, Outcome (named providers), confidence intervals
 pair, clouds, channel   the three scenes
-workflow, figures       glue for workflow/rules/scenes.smk
+workflow, figures       glue for workflow/rules/40_scenes.smk
 """

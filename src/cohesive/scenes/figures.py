@@ -100,7 +100,7 @@ def fig12(eff, path, t_eff):
 
 def fig13(eff, path, n_first):
     fig, ax = plt.subplots(figsize=(6, 4))
-    _errorbars(ax, eff, "mean_e_m_first200", "e_m_ci_low", "e_m_ci_high")
+    _errorbars(ax, eff, "mean_e_m_first", "e_m_ci_low", "e_m_ci_high")
     ax.set_xlabel("$\\gamma$ [J/m$^2$]")
     ax.set_ylabel(f"mean $e_m$ of the first {n_first} collisions [-]")
     ax.set_title("Clouds (paper Fig. 13); bars: 95 % CI over seeds", fontsize=9)

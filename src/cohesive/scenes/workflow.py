@@ -1,4 +1,4 @@
-"""Library side of the scene rules (``workflow/rules/scenes.smk``).
+"""Library side of the scene rules (``workflow/rules/40_scenes.smk``).
 
 The ``workflow/scripts/scene_*.py`` scripts only map the ``snakemake``
 object onto these functions.  Config: the ``scenes:`` section
@@ -128,8 +128,14 @@ def run_clouds_ensemble(cfg, provider, gi, json_path, npz_path):
     save_npz(npz_path, **arrays)
 
 
-def efficiency_table(run_jsons, n_first_col="mean_e_m_first200"):
-    """Ensemble means and 95 % CIs (Student t over seeds) of the run summaries."""
+def efficiency_table(run_jsons, e_m_first=True):
+    """Ensemble means and 95 % CIs (Student t over seeds) of the run summaries.
+
+    With ``e_m_first`` (the clouds), also ``mean_e_m_first`` (mean over seeds of
+    each run's mean e_m of its first collisions, with ``e_m_ci_low``/``e_m_ci_high``)
+    and ``n_first``, the number of collisions that mean covers per run (the
+    config's ``n_first``; the smallest over the seeds if a run had fewer).
+    """
     rows = []
     for path in run_jsons:
         d = json.loads(Path(path).read_text())
@@ -140,9 +146,10 @@ def efficiency_table(run_jsons, n_first_col="mean_e_m_first200"):
         lo, hi = max(0.0, lo), min(1.0, hi)
         row = {"gamma": d["gamma"], "provider": d["provider"], "seeds": len(runs),
                "efficiency": m, "ci_low": lo, "ci_high": hi}
-        if n_first_col and "mean_e_m_first" in runs[0]:
+        if e_m_first and "mean_e_m_first" in runs[0]:
             em, em_lo, em_hi = mean_ci([r["mean_e_m_first"] for r in runs])
-            row.update({n_first_col: em, "e_m_ci_low": em_lo, "e_m_ci_high": em_hi})
+            row.update({"mean_e_m_first": em, "n_first": min(int(r["n_first"]) for r in runs),
+                        "e_m_ci_low": em_lo, "e_m_ci_high": em_hi})
         for key in ("collisions", "particles_end", "wall_time"):
             row[f"mean_{key}"] = float(np.mean([r[key] for r in runs]))
         row["pooled_efficiency"] = (
