@@ -38,7 +38,7 @@ ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "config" / "test.yaml"
 START = ROOT / "tools" / "slurm" / "start.sh"
 STOP = ROOT / "tools" / "slurm" / "stop.sh"
-TIMEOUT = 1200  # s per Snakemake run; the SLURM run takes ~2-3 min here
+TIMEOUT = 3600  # s per Snakemake run: ~1 min (local) and ~3 min (SLURM) on an idle 2-core host, 12-20 min under load 15
 
 RULES = ("warm_numba", "design", "simulate_chunk", "thresholds", "combine_chunks", "fit_closure", "parity_plots",
          "closure_tables", "paper_comparison", "section6_grid", "section6_figures", "tradeoff_integrator",
