@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
+from scipy.integrate import solve_ivp, trapezoid
 
 from cohesive.scenes import engine
 from cohesive.scenes.fluid import bulk_velocity, poiseuille, spin_up, startup_constant_flux, startup_eigenvalues
@@ -24,7 +24,7 @@ def test_series_is_a_plug_at_start_and_holds_the_flow_rate():
     y = np.linspace(0.0, H, 4001)
     for t in (50.0, 500.0, 2000.0):
         u = startup_constant_flux(y, t, H, NU, U)
-        assert np.trapezoid(u, y) / H == pytest.approx(U, rel=1e-6)
+        assert trapezoid(u, y) / H == pytest.approx(U, rel=1e-6)  # scipy: np.trapezoid needs NumPy >= 2.0
     # early: a flat core between Stokes layers of displacement thickness
     # 2 sqrt(nu t/pi) (Stokes' first problem), which the core speeds up to
     # hold the flow rate: u_core = U/(1 - 4 sqrt(nu t/pi)/H)
