@@ -8,7 +8,7 @@ PY ?= $(VENV)/bin/python
 # the optional extras installed into the venv (make EXTRAS=test,slurm ...)
 EXTRAS ?= test
 
-.PHONY: install install-peer install-slurm results test test-slurm benchmark venv
+.PHONY: install install-peer install-slurm results test test-slurm test-floors benchmark venv
 
 # Create the venv.  Debian/Ubuntu ship `venv` without ensurepip in a separate
 # package (python3-venv): installed here when we are root, otherwise a clear
@@ -65,3 +65,17 @@ test: install install-peer install-slurm
 # the tables of a local run (docs/scale-out.md).
 test-slurm: install-slurm
 	COHESIVE_REQUIRE_SLURM=1 $(PY) -m pytest -m slurm -q -s tests/test_slurm.py
+
+# The fast tests on the lowest dependency versions pyproject.toml allows
+# (tools/floors.py turns every `name>=floor` into `name==floor`), in a fresh
+# virtualenv: proves the floors true.  Not part of `make test` (~10 min here,
+# mostly installing; numba's first compile on the old versions).
+FLOORS_VENV ?= .venv-floors
+test-floors: venv
+	rm -rf $(FLOORS_VENV)
+	$(PYTHON) -m venv $(FLOORS_VENV)
+	$(FLOORS_VENV)/bin/python -m pip install --quiet $$($(PY) tools/floors.py) pytest hypothesis pytest-xdist
+	$(FLOORS_VENV)/bin/python -m pip install --quiet --no-deps -e .
+	$(FLOORS_VENV)/bin/python -m pip list --format=freeze | grep -iE "^($$($(PY) tools/floors.py | sed 's/\[.*\]//; s/==.*//' | paste -sd'|'))=="
+	COHESIVE_SLURM=0 $(FLOORS_VENV)/bin/python -m pytest -n 2 -q -m "not slow"
+
