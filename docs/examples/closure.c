@@ -1,14 +1,17 @@
 /* Evaluate a fitted cohesive closure from C (C99, libm only).
  *
  * The closure is given by its two flat arrays, the layout of
- * cohesive.closures.kernel (version 1), written from Python with
+ * cohesive.closures.layout (version 2), written from Python with
  *
  *     ia, fa = Closure.load("results/closures/paper_cases/jc_gbeta.json").kernel_arrays()
  *     with open("jc_gbeta.flat", "w") as fh:
  *         fh.write(" ".join(map(str, ia)) + "\n" + " ".join(map(repr, map(float, fa))) + "\n")
  *
- *   ia = [1, form, scale, n_in, code_1..code_n_in, n_par, n_terms, q_11..q_(n_terms)(n_in)]
- *   fa = [param_1..param_n_par, lo_1..lo_n_in, hi_1..hi_n_in, mu_1..mu_n_in, s_1..s_n_in]
+ *   ia = [2, form, scale, n, code_1..code_n, p, t, q_11..q_tn, b, occ_11..occ_bb]
+ *   fa = [param_1..param_p, lo_1..lo_n, hi_1..hi_n, mu_1..mu_n, s_1..s_n]
+ *
+ * b = 0: no support grid (the validity box alone); otherwise the row-major
+ * occupancy (0/1) of a b x b grid over (ln x_1, ln x_2) spanning the box.
  *
  * Units: R* [m], m* [kg], E* [Pa], gamma [J/m^2] (per surface), A [s], v0 [m/s];
  * the result is the closure's target in SI units (docs/using-closures.md).
@@ -66,7 +69,7 @@ double cohesive_closure_eval(const long *ia, const double *fa,
     long form = ia[1], n_in = ia[3], n_par = ia[4 + n_in], n_terms = ia[5 + n_in];
     const long *q = ia + 6 + n_in;
     double x[16], y;
-    if (ia[0] != 1 || n_in > 16)
+    if (ia[0] != 2 || n_in > 16)
         return NAN;
     for (long i = 0; i < n_in; i++)
         x[i] = input_value(ia[4 + i], R, m, E, gamma, A, v0);
@@ -100,18 +103,31 @@ double cohesive_closure_eval(const long *ia, const double *fa,
     return y * scale_value(ia[2], R, m, E, gamma, A, v0);
 }
 
-/* 1 if every input lies inside the fitted range (relative tolerance 1e-12), else 0 */
+/* support-grid cell of x along one axis (log grid over [lo, hi], clamped) */
+static long grid_cell(double x, double lo, double hi, long bins)
+{
+    double u = (log(x) - log(lo)) / (log(hi) - log(lo)) * bins;
+    long c = (u == u) ? (long)floor(u) : 0;
+    return c < 0 ? 0 : (c > bins - 1 ? bins - 1 : c);
+}
+
+/* 1 if the inputs lie inside the fitted region: the validity box (relative
+ * tolerance 1e-12) and, for closures with a support grid, an occupied cell */
 int cohesive_closure_in_range(const long *ia, const double *fa,
                               double R, double m, double E, double gamma, double A, double v0)
 {
-    long n_in = ia[3], n_par = ia[4 + n_in];
+    long n_in = ia[3], n_par = ia[4 + n_in], n_terms = ia[5 + n_in];
+    long bins = ia[6 + n_in + n_terms * n_in], flat = 0;
+    const long *occ = ia + 7 + n_in + n_terms * n_in;
     for (long i = 0; i < n_in; i++) {
         double x = input_value(ia[4 + i], R, m, E, gamma, A, v0);
         double lo = fa[n_par + i], hi = fa[n_par + n_in + i];
         if (!(x >= lo * (1.0 - 1e-12) && x <= hi * (1.0 + 1e-12)))
             return 0;
+        if (bins > 0)
+            flat = flat * bins + grid_cell(x, lo, hi, bins);
     }
-    return 1;
+    return bins > 0 ? occ[flat] != 0 : 1;
 }
 
 #ifdef CLOSURE_MAIN
@@ -121,7 +137,7 @@ int cohesive_closure_in_range(const long *ia, const double *fa,
 /* read the flat file (ints on line 1, doubles on line 2), then points from stdin */
 int main(int argc, char **argv)
 {
-    long ia[4096];
+    long ia[8192];
     double fa[4096], p[6];
     int ni = 0, nf = 0, c;
     FILE *fh;
@@ -129,7 +145,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: %s CLOSURE.flat < points\n", argv[0]);
         return 2;
     }
-    while (ni < 4096 && fscanf(fh, "%ld", &ia[ni]) == 1) {
+    while (ni < 8192 && fscanf(fh, "%ld", &ia[ni]) == 1) {
         ni++;
         while ((c = fgetc(fh)) == ' ') {}
         if (c == '\n' || c == EOF) break;
