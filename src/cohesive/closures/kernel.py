@@ -4,11 +4,8 @@ Scene kernels call :func:`evaluate` and :func:`in_range` inside ``@njit`` code.
 The inputs and scales come from the numba ufuncs of :mod:`cohesive.physics.groups`,
 :mod:`cohesive.physics.scaling` and :mod:`cohesive.physics.hertz`, the same
 functions :mod:`cohesive.closures.quantities` uses; the array layout is read
-through the named positions of :mod:`cohesive.closures.layout`.
-
-:func:`in_range` tests the validity box and, where the closure has one
-(b > 0 in the layout), the occupancy grid of its fitted points
-(:mod:`cohesive.closures.support`).
+through the named positions of :mod:`cohesive.closures.layout` (which also
+describes the optional support grid of :func:`in_range`).
 
 Codes are those of :mod:`cohesive.closures.forms` (form),
 :mod:`cohesive.closures.quantities` (inputs, scale).  Units: R [m], m [kg],
@@ -133,8 +130,8 @@ def in_range(iarr, farr, R, m, E, gamma, A, v0):
     """
     n_in = iarr[L.I_N_IN]
     n_par = iarr[L.i_n_par(n_in)]
-    ob = L.i_n_bins(n_in, iarr[L.i_n_terms(n_in)])
-    bins = iarr[ob]
+    n_terms = iarr[L.i_n_terms(n_in)]
+    bins = iarr[L.i_n_bins(n_in, n_terms)]
     flat = 0  # row-major support cell (two-input closures)
     for i in range(n_in):
         x = input_value(iarr[L.I_CODES + i], R, m, E, gamma, A, v0)
@@ -145,5 +142,5 @@ def in_range(iarr, farr, R, m, E, gamma, A, v0):
         if bins > 0:
             flat = flat * bins + _cell(x, lo, hi, bins)
     if bins > 0:
-        return iarr[L.i_support(ob) + flat] != 0
+        return iarr[L.i_occupancy(n_in, n_terms) + flat] != 0
     return True

@@ -4,13 +4,14 @@
 :mod:`cohesive.closures.kernel` reads it; no other module knows a position.
 
 Layout (version 2), n = number of inputs, p = number of parameters,
-t = number of polynomial terms, b = support-grid cells per axis (0: none)::
+t = number of polynomial terms, b = support-grid cells per axis::
 
-    iarr = [version, form, scale, n, code_1..code_n, p, t, q_11..q_tn, b, occ_11..occ_bb]
+    iarr = [version, form, scale, n, code_1..code_n, p, t, q_11..q_tn,
+            b, occ_11..occ_bb]
     farr = [param_1..param_p, lo_1..lo_n, hi_1..hi_n, mu_1..mu_n, s_1..s_n]
 
-occ: 0/1 occupancy of the two-input support grid, row-major
-(:mod:`cohesive.closures.support`).
+b = 0: no support grid (the validity box alone); otherwise the row-major
+occupancy of the two-input support grid (:mod:`cohesive.closures.support`).
 
 The fixed positions are constants; the offsets of the variable-length parts
 are functions of (n, p), callable from numba code.
@@ -72,19 +73,19 @@ def f_s(n_par, n_in):
 
 @njit(cache=True)
 def i_n_bins(n_in, n_terms):
-    """Position of b (support-grid cells per axis, 0: no grid) in iarr."""
+    """Position of b (support-grid cells per axis, 0 for none) in iarr."""
     return I_CODES + n_in + 2 + n_terms * n_in
 
 
 @njit(cache=True)
-def i_support(i_bins):
-    """Position of the first occupancy flag occ_11 in iarr, given the position of b."""
-    return i_bins + 1
+def i_occupancy(n_in, n_terms):
+    """Position of the first support-grid flag occ_11 in iarr (row-major, b x b)."""
+    return I_CODES + n_in + 3 + n_terms * n_in
 
 
-def int_size(n_in: int, n_terms: int, n_bins: int = 0) -> int:
-    """Length of iarr."""
-    return i_support(i_n_bins(n_in, n_terms)) + n_bins * n_bins
+def int_size(n_in: int, n_terms: int, n_flags: int = 0) -> int:
+    """Length of iarr with ``n_flags`` = b*b support-grid flags."""
+    return i_occupancy(n_in, n_terms) + n_flags
 
 
 def float_size(n_par: int, n_in: int) -> int:

@@ -5,7 +5,7 @@
   Pi2^0.3706; reading B: Pi1^0.3706 Pi2^0.6172);
 * Eq. 37: e_m = C exp(k X) Y^p.
 
-Their validity is the printed range of the study (SPEC section 6), defined
+Their validity is the printed range of the study (docs/model.md §6), defined
 with the groups themselves: :data:`cohesive.physics.groups.PRINTED_RANGES_34`
 over (Pi1, Pi2, Pi3), :data:`cohesive.physics.groups.PRINTED_RANGES_37` over
 (X, Y).  Used by the providers (``printed:<name>`` closure references) and

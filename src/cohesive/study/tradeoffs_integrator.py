@@ -23,7 +23,7 @@ from cohesive.physics.groups import PRINTED_RANGES_34
 from cohesive.study.designs import random_pi_sample
 from cohesive.study.performance import MethodSetting, measure
 
-#: the Eq. 34 box as printed (SPEC section 6)
+#: the Eq. 34 box as printed (docs/model.md §6)
 PAPER_BOX = {name: (lo, hi) for name, lo, hi in PRINTED_RANGES_34}
 INPUTS = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 
