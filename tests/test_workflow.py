@@ -167,42 +167,58 @@ def rule_scripts(repo):
     return out
 
 
-def updated_library_inputs(dry_run_output):
-    """{rule: set of library modules named in "Updated input files"} from a dry run's job blocks."""
+def _library_modules(files):
+    return {".".join(Path(f.split("src/", 1)[1]).with_suffix("").parts).removesuffix(".__init__")
+            for f in files if "src/cohesive/" in f}
+
+
+def job_library_files(dry_run_output):
+    """{rule: (library modules among the job inputs, those named in "Updated input files")}, per job block."""
     found = {}
     for block in re.split(r"\n(?=(?:local)?rule \w+:)", dry_run_output):
         m = re.match(r"(?:local)?rule (\w+):", block)
+        if not m:
+            continue
+        inputs = re.search(r"^\s*input: (.*)$", block, re.M)
         reason = re.search(r"^\s*reason: (.*)$", block, re.M)
-        if m and reason:
-            upd = re.search(r"Updated input files: ([^;]*)", reason.group(1))
-            files = upd.group(1).split(", ") if upd else []
-            mods = {".".join(Path(f.split("src/", 1)[1]).with_suffix("").parts).removesuffix(".__init__")
-                    for f in files if "src/cohesive/" in f}
-            found.setdefault(m.group(1), set()).update(mods)
+        upd = re.search(r"Updated input files: ([^;]*)", reason.group(1)) if reason else None
+        ins = _library_modules(inputs.group(1).split(", ")) if inputs else set()
+        found.setdefault(m.group(1), []).append((ins, _library_modules(upd.group(1).split(", ")) if upd else None))
     return found
 
 
 def check_every_module_edit_reruns_its_importers(wd, repo):
-    """Edit every library module at once: each job's "Updated input files" must name exactly the
-    modules its script imports (import graph), i.e. an edit of any one module reruns every rule
-    whose script imports it and no other.  Restoring the content reruns nothing (checksums)."""
+    """Every job's inputs hold exactly the library modules its script imports (import graph), so an
+    edit of any module reruns every rule whose script imports it and no other; editing every module
+    at once schedules every rule and, where a job is not already scheduled by an upstream job (which
+    masks its own reason), "Updated input files" names exactly those modules; restoring the content
+    reruns nothing (checksums)."""
     from cohesive.study import codedeps
 
     scripts = rule_scripts(repo)
     assert len(scripts) >= 20, scripts
+    expected = {rule: set(codedeps.script_modules(repo / "workflow" / "scripts" / s, repo / "src"))
+                for rule, s in scripts.items()}
+    listed = job_library_files(snakemake(wd, "--cores", "2", "-n", "--forceall", root=repo))
+    for rule, mods in expected.items():
+        assert listed.get(rule), rule
+        for ins, _ in listed[rule]:
+            assert ins == mods, (rule, sorted(mods ^ ins))
     modules = sorted((repo / "src" / "cohesive").rglob("*.py"))
     original = {p: p.read_bytes() for p in modules}
     try:
         for p in modules:
             p.write_bytes(original[p] + b"\n# edited\n")
-        updated = updated_library_inputs(snakemake(wd, "--cores", "2", "-n", root=repo))
+        out = snakemake(wd, "--cores", "2", "-n", root=repo)
     finally:
         for p in modules:
             p.write_bytes(original[p])
-    expected = {rule: set(codedeps.script_modules(repo / "workflow" / "scripts" / s, repo / "src"))
-                for rule, s in scripts.items()}
-    for rule, mods in expected.items():
-        assert updated.get(rule) == mods, (rule, sorted(mods ^ updated.get(rule, set())))
+    assert expected.keys() <= scheduled(out).keys(), sorted(expected.keys() - scheduled(out).keys())
+    unmasked = {rule for rule, jobs in job_library_files(out).items() for _, upd in jobs if upd is not None}
+    assert {"design", "warm_numba"} <= unmasked, unmasked
+    for rule in unmasked & expected.keys():
+        for _, upd in job_library_files(out)[rule]:
+            assert upd == expected[rule], (rule, sorted(expected[rule] ^ (upd or set())))
     # by hand: the cases of issue 11 item 1
     importers = {m: {r for r, mods in expected.items() if m in mods} for m in {m for v in expected.values() for m in v}}
     assert {"paper_comparison", "closure_tables"} <= importers["cohesive.study.tables"]
