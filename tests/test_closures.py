@@ -244,3 +244,77 @@ def test_stuck_points_excluded_from_j_fits():
                                                "bootstrap": 0}), df)
     assert c.metrics["n"] == 54 and not tab.loc[:9, "used"].any()
     assert "not separated (status != 0)" in c.metadata["dropped"]
+
+
+def _reject_constant(name):
+    raise ValueError(f"non-standard JSON constant {name}")
+
+
+def test_json_is_strict_without_bootstrap(tmp_path):
+    """bootstrap: 0 leaves ci95 undefined: written as null (strict JSON), read back as NaN."""
+    import json
+
+    df = design(n=64)
+    df["J_c"] = 2.0 * df.Pi1**0.5 * df.v0 * df.gamma * df.A**2
+    c, _ = fit(ClosureSpec.from_config("p", {"target": "J_c", "form": "power", "inputs": ["Pi1"],
+                                             "bootstrap": 0}), df)
+    assert math.isnan(c.ci95["C"][0])
+    p = tmp_path / "p.json"
+    c.save(p)
+    d = json.loads(p.read_text(), parse_constant=_reject_constant)
+    assert d["ci95"]["C"] == [None, None]
+    back = Closure.load(p)
+    assert back == c and math.isnan(back.ci95["C"][1])
+
+
+def test_json_file_describes_itself(fitted, tmp_path):
+    """The formula text of the file alone, with its parameters, reproduces predict (power and exp forms)."""
+    import json
+
+    for c, pts in fitted:
+        p = tmp_path / f"{c.name}.json"
+        c.save(p)
+        d = json.loads(p.read_text())
+        assert set(c.inputs) | {"delta_H", "R_eff", "m_eff", "E_eff", "gamma", "A", "v0"} <= set(d["definitions"])
+        assert all(set(v) == {"definition", "unit"} for v in d["definitions"].values())
+        assert d["cohesive_version"] and set(d["validity"]) == set(c.inputs)
+        if c.form not in ("power", "exp"):
+            continue
+        r = pts.iloc[5]
+        args = [float(r[k]) for k in DIMS]
+        lhs, rhs = d["formula"].split("; y = ")
+        env = {"exp": math.exp, "sqrt": math.sqrt, **d["parameters"], **dict(zip(DIMS, args)),
+               "delta_H": (15 * args[1] * args[5] ** 2 / (16 * args[2] * math.sqrt(args[0]))) ** 0.4}
+        env.update({n: float(quantities.input_values(n, *args)) for n in c.inputs})
+        scale = eval(lhs.split(" = ")[1].removesuffix(" * y").replace("^", "**"), env)  # noqa: S307 (our own file)
+        y = eval(rhs.replace("^", "**"), env)  # noqa: S307
+        assert scale * y == pytest.approx(c.predict(*args, on_out_of_range="ignore"), rel=1e-12), c.name
+
+
+def test_two_input_support_is_tighter_than_the_box(fitted):
+    """A Pi-box design covers only part of its (g, beta) box; the occupancy grid of the
+    fitted points marks the rest out of range in the Python and the kernel form (issue 11 item 6)."""
+    from cohesive.physics.hertz import max_overlap
+
+    c = next(c for c, _ in fitted if c.inputs == ("g", "beta"))
+    occ = np.array([[ch == "1" for ch in r] for r in c.support])
+    assert occ.shape == (len(c.support),) * 2 and 0.2 < occ.mean() < 0.9, c.support
+    i, j = np.argwhere(~occ)[0]
+    (_, glo, ghi), (_, blo, bhi) = c.validity
+    b = occ.shape[0]
+    g = math.exp(math.log(glo) + (i + 0.5) / b * math.log(ghi / glo))
+    beta = math.exp(math.log(blo) + (j + 0.5) / b * math.log(bhi / blo))
+    # (R*, m*, E*, v0) fixed: g ~ sqrt(gamma) and beta ~ A
+    R, m, E, v0 = 1e-3, 1e-5, 1e9, 0.1
+    dH = float(max_overlap(R, m, E, v0))
+    gamma = (g / (math.sqrt(4 * math.pi / E) * R**0.25 * dH**-0.75)) ** 2
+    args = (R, m, E, gamma, beta * dH / v0, v0)
+    x = c.input_matrix(*args)
+    np.testing.assert_allclose(x[0], [g, beta], rtol=1e-9)
+    assert c.out_of_range(x)[0]
+    ia, fa = c.kernel_arrays()
+    assert not kernel.in_range(ia, fa, *args)
+    with pytest.raises(ClosureRangeError):
+        c.predict(*args, on_out_of_range="error")
+    # a fitted point's cell is occupied (both forms)
+    assert c.out_of_range(np.array([[glo, blo]]))[0] == (not occ[0, 0])
