@@ -5,7 +5,7 @@
 #   snakemake --profile profiles/slurm --configfile config/scale_1e6.yaml
 # The boxes are the paper's printed ranges (config/config.yaml, paper_printed).
 simulation:
-  chunk_size: 10000
+  chunk_size: 100000
   threads: 1
 integrator:
   dissipation: consistent

@@ -24,12 +24,12 @@ default-resources:
   mem_mb: 1000
   runtime: 20
 set-resources:
-  # a chunk job reads its study's whole design: 0.66 GB peak for 10^4 rows of a
-  # 10^6-point design, 11 s (docs/scale-out.md); 10 min leaves room for slow nodes
+  # a chunk job reads only its rows, one Parquet row group at a time: < 0.3 GB
+  # peak whatever the design and chunk size (docs/scale-out.md); 10 min leaves room for slow nodes
   simulate_chunk:
     mem_mb: 2000
     runtime: 10
-  # a whole study in memory (10^6 rows x ~45 columns = 0.4 GB) plus the CSV writer
+  # streams the chunks (one row group at a time): memory independent of the study size
   combine_chunks:
     mem_mb: 4000
     runtime: 30

@@ -1,10 +1,5 @@
-"""Combine a study's chunks into points.parquet and points.csv."""
-import logging
+"""Combine a study's chunks (in chunk order) into points.parquet and points.csv, streaming."""
+from cohesive.study import chunks, jobs
 
-from cohesive.study import pipeline
-
-pipeline.setup_logging(snakemake.log[0])
-df = pipeline.combine(snakemake.input)
-logging.info("%d points, status %s", len(df), df["status"].value_counts().to_dict())
-pipeline.write_table(df, snakemake.output.parquet)
-pipeline.write_table(df, snakemake.output.csv)
+jobs.setup_logging(snakemake.log[0])
+chunks.combine_chunks(snakemake.input, snakemake.output.parquet, snakemake.output.csv)

@@ -4,8 +4,31 @@ Taken from scipy's implementation (Hairer, Norsett & Wanner, *Solving ODEs I*,
 2nd ed.) and copied into contiguous float64 arrays that numba freezes as
 compile-time constants.
 """
+import importlib.util
+from pathlib import Path
+
 import numpy as np
-from scipy.integrate._ivp import dop853_coefficients as _c
+import scipy
+
+
+def _coefficients():
+    """scipy's ``integrate/_ivp/dop853_coefficients.py`` (numpy only), loaded by itself.
+
+    Importing it as ``scipy.integrate._ivp.dop853_coefficients`` would run
+    ``scipy.integrate``'s ``__init__`` (~0.2 s of CPU in every simulation job).
+    """
+    path = Path(scipy.__file__).parent / "integrate" / "_ivp" / "dop853_coefficients.py"
+    if not path.is_file():  # another layout: the ordinary import
+        from scipy.integrate._ivp import dop853_coefficients
+
+        return dop853_coefficients
+    spec = importlib.util.spec_from_file_location("cohesive_dop853_coefficients", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+_c = _coefficients()
 
 N_STAGES = _c.N_STAGES  # 12 stages; a 13th is the FSAL evaluation at the new point
 A = np.ascontiguousarray(_c.A[:N_STAGES, :N_STAGES], dtype=np.float64)

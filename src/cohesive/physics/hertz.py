@@ -17,10 +17,10 @@ from __future__ import annotations
 import math
 
 from numba import vectorize
-from scipy.special import beta as _beta
 
-#: t_H / (delta_H / v0), exact: 2 (2/5) B(2/5, 1/2).
-HERTZ_TIME_FACTOR = 2.0 * 0.4 * float(_beta(0.4, 0.5))
+#: t_H / (delta_H / v0), exact: 2 (2/5) B(2/5, 1/2), B(a, b) = Gamma(a) Gamma(b)/Gamma(a + b)
+#: (math.gamma, not scipy.special: importing scipy.special costs every simulation job ~0.15 s)
+HERTZ_TIME_FACTOR = 2.0 * 0.4 * math.gamma(0.4) * math.gamma(0.5) / math.gamma(0.9)
 #: t_H / (m*^2/(R* E*^2 v0))^(1/5) = HERTZ_TIME_FACTOR (15/16)^(2/5) = 2.8682...
 HERTZ_TIME_PREFACTOR = HERTZ_TIME_FACTOR * (15.0 / 16.0) ** 0.4
 #: Prefactor of the paper's Eq. 29 time-step estimate (not a contact time).

@@ -10,14 +10,14 @@ from __future__ import annotations
 import hashlib
 import logging
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import pandas as pd
 
 from cohesive.closures.spec import ClosureConfigError, ClosureSpec
+from cohesive.study.chunks import ROW_GROUP_ROWS
 from cohesive.study.designs import DesignError, Study
+from cohesive.study.jobs import atomic_write, set_threads, setup_logging, write_text  # noqa: F401 (re-exported)
 
 log = logging.getLogger(__name__)
 DIM = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
@@ -25,7 +25,8 @@ DIM = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 INTEGRATOR_OPTIONS = ("method", "dissipation", "break_point", "rtol", "steps_per_hertz_time")
 #: the sources whose edits must rerun the simulations
 SIMULATION_SOURCES = ("integrator*.py", "integrator/**/*.py", "physics/jkr.py", "physics/scaling.py", "physics/hertz.py", "physics/groups.py",
-                      "physics/validation.py", "physics/properties.py", "study/designs.py", "study/simulation.py")
+                      "physics/validation.py", "physics/properties.py", "study/designs.py", "study/simulation.py",
+                      "study/chunks.py")
 
 
 class ConfigError(ValueError):
@@ -139,38 +140,16 @@ def code_hash(root, patterns=SIMULATION_SOURCES) -> str:
 
 
 # ------------------------------------------------------------------------ io
-def atomic_write(path, writer) -> None:
-    """Call ``writer(tmp_path)`` and rename the result onto ``path`` (same directory)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".tmp-{path.name}-")
-    os.close(fd)
-    try:
-        writer(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def write_table(df: pd.DataFrame, path) -> None:
     """Write ``df`` as parquet or CSV (by suffix), atomically."""
     path = Path(path)
     if path.suffix == ".parquet":
-        atomic_write(path, lambda t: df.to_parquet(t, index=False))
+        # row groups of ROW_GROUP_ROWS: a chunk job reads only the groups of its rows
+        atomic_write(path, lambda t: df.to_parquet(t, index=False, row_group_size=ROW_GROUP_ROWS))
     elif path.suffix == ".csv":
         atomic_write(path, lambda t: df.to_csv(t, index=False, float_format="%.10g"))
     else:
         raise ValueError(f"unknown table format {path.suffix!r}")
-
-
-def write_text(path, text: str) -> None:
-    """Write ``text`` to ``path`` atomically."""
-    def _w(tmp):
-        with open(tmp, "w") as fh:
-            fh.write(text)
-    atomic_write(path, _w)
 
 
 def benchmark_summary(directory) -> pd.DataFrame:
@@ -189,50 +168,12 @@ def benchmark_summary(directory) -> pd.DataFrame:
             .sort_values("total_s", ascending=False).round(1).reset_index())
 
 
-def setup_logging(path) -> None:
-    """Log INFO and above to ``path`` (the rule's ``log:`` file)."""
-    logging.basicConfig(filename=str(path), level=logging.INFO, force=True,
-                        format="%(asctime)s %(levelname)s %(name)s: %(message)s")
-    logging.captureWarnings(True)
-
-
-def set_threads(threads: int) -> None:
-    """numba's and the BLAS thread counts from the rule's ``threads`` (Snakemake sets neither).
-
-    Without the BLAS limit every parallel job starts one BLAS thread per core
-    and they oversubscribe the machine (lstsq became ~10x slower under -j2).
-    """
-    import numba
-    from threadpoolctl import threadpool_limits
-
-    n = max(1, int(threads))
-    numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
-    # kept alive for the job's lifetime: the limit holds while the returned object exists
-    global _BLAS_LIMIT
-    _BLAS_LIMIT = threadpool_limits(limits=n)
-
-
-_BLAS_LIMIT = None
-
-
 # ------------------------------------------------------------------ chunks
 def integrator_options(config: dict) -> dict:
     """Integrator keyword options from ``config['integrator']`` (unset = integrator default)."""
     opts = config.get("integrator", {})
     return {k: opts[k] for k in INTEGRATOR_OPTIONS if opts.get(k) is not None}
 
-
-
-def chunk_of(design: pd.DataFrame, chunk: int, chunk_size: int) -> pd.DataFrame:
-    """Rows of chunk number ``chunk`` (consecutive point ids)."""
-    return design.iloc[chunk * chunk_size:(chunk + 1) * chunk_size].reset_index(drop=True)
-
-
-
-def combine(paths) -> pd.DataFrame:
-    """Concatenate chunk tables in point order (independent of job scheduling)."""
-    df = pd.concat([pd.read_parquet(p) for p in paths], ignore_index=True)
-    return df.sort_values("point", kind="stable").reset_index(drop=True)
 
 
 # --------------------------------------------------------------- thresholds

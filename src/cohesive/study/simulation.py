@@ -2,45 +2,79 @@
 
 Kept apart from :mod:`cohesive.study.pipeline` so that editing workflow plumbing does
 not invalidate every simulation: :data:`cohesive.study.pipeline.SIMULATION_SOURCES`
-lists this module, the integrator and what it imports.
+lists this module, the integrator and what it imports.  Imports are lean on
+purpose (numpy at the top; pandas, the designs and the integrator where used):
+:mod:`cohesive.study.chunks` runs a chunk job without pandas.
 """
 from __future__ import annotations
 
 import logging
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
-from cohesive.study.designs import add_groups
+if TYPE_CHECKING:
+    import pandas as pd
 
 log = logging.getLogger(__name__)
 DIM = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 
 
-def simulate(points: pd.DataFrame, options: dict, threads: int | None = None, progress: bool = False) -> pd.DataFrame:
-    """Run every row through ``collide_batch`` (with its gamma = 0 partner for e_m).
+def point_outputs(inputs, options: dict, threads: int | None = None, progress: bool = False) -> dict:
+    """The simulated columns of design points, from their dimensional inputs.
 
-    ``progress`` shows collide_batch's tqdm bar (drawn only when stderr is a terminal).
+    Parameters
+    ----------
+    inputs : mapping of str to array_like
+        At least the columns :data:`DIM` (R_eff [m], m_eff [kg], E_eff [Pa],
+        gamma [J/m^2], A [s], v0 [m/s]), all of one length.
+    options : dict
+        Integrator keyword options (``config['integrator']``).
+    threads : int, optional
+        numba threads of ``collide_batch``.
+    progress : bool
+        Show collide_batch's tqdm bar (drawn only when stderr is a terminal).
 
-    Returns the input table with every output of ``collide_batch`` appended
-    plus ``J_eff`` = m* (e_m - e) v0 [kg m/s], ``ok`` (status 0 or 1) and
-    ``status_message`` (the integrator's text for the status code).
+    Returns
+    -------
+    dict of numpy.ndarray
+        Every output of ``collide_batch`` (run with its gamma = 0 partner for
+        e_m), ``J_eff`` = m* (e_m - e) v0 [kg m/s], ``ok`` (status 0 or 1) and
+        ``status_message`` (the integrator's text for the status code), in
+        this order.
     """
     from cohesive.integrator import collide_batch, status_message
 
-    out = collide_batch(*(points[k].to_numpy(float) for k in DIM), partner=True, threads=threads,
-                       progress=progress, **options)
+    dims = [np.asarray(inputs[k], dtype=float) for k in DIM]
+    out = {k: np.asarray(v) for k, v in collide_batch(*dims, partner=True, threads=threads, progress=progress,
+                                                       **options).items()}
+    status = out["status"]
+    out["J_eff"] = dims[1] * (out["e_m"] - out["e"]) * dims[5]
+    out["ok"] = np.isin(status, (0, 1))
+    codes, inverse = np.unique(status, return_inverse=True)
+    out["status_message"] = np.array([status_message(int(c)) for c in codes], dtype=object)[inverse.ravel()]
+    counts = dict(zip(codes.tolist(), np.bincount(inverse.ravel()).tolist()))
+    log.info("simulated %d points; status counts %s", status.size, counts)
+    if not out["ok"].all():
+        bad = np.flatnonzero(~out["ok"])
+        points = np.asarray(inputs["point"])[bad[:20]].tolist() if "point" in inputs else bad[:20].tolist()
+        log.warning("%d points failed (status < 0): %s", bad.size, points)
+    return out
+
+
+def simulate(points: pd.DataFrame, options: dict, threads: int | None = None, progress: bool = False) -> pd.DataFrame:
+    """Run every row of a design table through ``collide_batch`` (see :func:`point_outputs`).
+
+    Returns the input table (a pandas DataFrame) with the columns of
+    :func:`point_outputs` appended.
+    """
+    cols = {k: points[k].to_numpy(float) for k in DIM}
+    if "point" in points:
+        cols["point"] = points["point"].to_numpy()
+    out = point_outputs(cols, options, threads=threads, progress=progress)
     df = points.copy()
     for k, v in out.items():
-        df[k] = np.asarray(v)
-    df["J_eff"] = df["m_eff"] * (df["e_m"] - df["e"]) * df["v0"]
-    df["ok"] = df["status"].isin([0, 1])
-    df["status_message"] = [status_message(int(v)) for v in df["status"]]
-    counts = df["status"].value_counts().to_dict()
-    log.info("simulated %d points; status counts %s", len(df), counts)
-    if (~df["ok"]).any():
-        log.warning("%d points failed (status < 0): %s", int((~df["ok"]).sum()),
-                    df.loc[~df["ok"], "point"].tolist()[:20])
+        df[k] = v
     return df
 
 
@@ -60,6 +94,7 @@ def sticking_thresholds(points: pd.DataFrame, options: dict, threads=None, *, br
     generic fit selection can use it).
     """
     from cohesive.integrator import collide_batch
+    from cohesive.study.designs import add_groups
 
     dims = [points[k].to_numpy(float) for k in ("R_eff", "m_eff", "E_eff", "gamma", "A")]
 
