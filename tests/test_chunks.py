@@ -5,7 +5,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from cohesive.study import chunks, pipeline, simulation
+from cohesive.study import chunks, simulation, snakefile
 
 CFG = {"simulation": {"chunk_size": 7},
        "studies": {"s": {"impulse": {"size": 14, "ranges": {"Pi1": [1e5, 1e6], "Pi2": [1e12, 1e13], "Pi3": [100, 1000]}},
@@ -17,13 +17,13 @@ OPTIONS = {"dissipation": "consistent", "break_point": "pull-off"}
 def design(tmp_path_factory):
     """The 20-point design written in row groups of 3 rows (so chunks of 7 straddle groups)."""
     path = tmp_path_factory.mktemp("design") / "design.parquet"
-    df = pipeline.study(CFG, "s").table()
+    df = snakefile.study(CFG, "s").table()
     pq.write_table(pa.Table.from_pandas(df, preserve_index=False), path, row_group_size=3)
     return path, df
 
 
 def test_chunk_rows_cover_the_table_once():
-    rows = [chunks.chunk_rows(20, c, 7) for c in range(pipeline.n_chunks(CFG, "s"))]
+    rows = [chunks.chunk_rows(20, c, 7) for c in range(snakefile.n_chunks(CFG, "s"))]
     assert rows == [(0, 7), (7, 14), (14, 20)]
     with pytest.raises(ValueError, match="chunk 3 .* allowed: 0..2"):
         chunks.chunk_rows(20, 3, 7)
@@ -41,7 +41,7 @@ def test_iter_rows_reads_only_the_overlapping_row_groups(design):
 
 def test_simulate_chunk_equals_simulating_the_rows_in_memory(design, tmp_path):
     path, df = design
-    info = chunks.simulate_chunk(path, tmp_path / "1.parquet", 1, 7, OPTIONS, threads=1)
+    info = simulation.simulate_chunk(path, tmp_path / "1.parquet", 1, 7, OPTIONS, threads=1)
     assert info == {"start": 7, "stop": 14, "row_groups": 3}
     got = pd.read_parquet(tmp_path / "1.parquet")
     want = simulation.simulate(df.iloc[7:14].reset_index(drop=True), OPTIONS, threads=1)
@@ -55,7 +55,7 @@ def test_combine_streams_chunks_in_point_order_and_csv_reads_back_exactly(design
     path, df = design
     parts = [tmp_path / f"{c}.parquet" for c in range(3)]
     for c, p in enumerate(parts):
-        chunks.simulate_chunk(path, p, c, 7, OPTIONS)
+        simulation.simulate_chunk(path, p, c, 7, OPTIONS)
     n = chunks.combine_chunks(parts, tmp_path / "points.parquet", tmp_path / "points.csv")
     pts = pd.read_parquet(tmp_path / "points.parquet")
     assert n == len(pts) == 20 and pts["point"].tolist() == list(range(20))
@@ -89,7 +89,7 @@ def test_a_chunk_job_does_not_import_pandas(design, tmp_path):
     import subprocess
     import sys
 
-    code = ("import sys; from cohesive.study import chunks; "
-            f"chunks.simulate_chunk({str(design[0])!r}, {str(tmp_path / 'c.parquet')!r}, 0, 5, {OPTIONS!r}); "
+    code = ("import sys; from cohesive.study import simulation; "
+            f"simulation.simulate_chunk({str(design[0])!r}, {str(tmp_path / 'c.parquet')!r}, 0, 5, {OPTIONS!r}); "
             "assert 'pandas' not in sys.modules, 'pandas imported'")
     subprocess.run([sys.executable, "-c", code], check=True)

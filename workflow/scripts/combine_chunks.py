@@ -1,5 +1,5 @@
 """Combine a study's chunks (in chunk order) into points.parquet and points.csv, streaming."""
-from cohesive.study import chunks, jobs
+from cohesive.study import chunks, pipeline
 
-jobs.setup_logging(snakemake.log[0])
-chunks.combine_chunks(snakemake.input, snakemake.output.parquet, snakemake.output.csv)
+pipeline.setup_logging(snakemake.log[0])
+chunks.combine_chunks(snakemake.input.chunks, snakemake.output.parquet, snakemake.output.csv)

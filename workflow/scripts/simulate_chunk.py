@@ -2,13 +2,13 @@
 import logging
 import sys
 
-from cohesive.study import chunks, jobs
+from cohesive.study import pipeline, simulation
 
-jobs.setup_logging(snakemake.log[0])
-jobs.set_threads(snakemake.threads)
+pipeline.setup_logging(snakemake.log[0])
+pipeline.set_threads(snakemake.threads)
 # a bar when Snakemake runs in a terminal (script jobs inherit its stderr); none in SLURM logs
-info = chunks.simulate_chunk(snakemake.input.design, snakemake.output[0], int(snakemake.wildcards.chunk),
-                             int(snakemake.params.chunk_size), snakemake.params.integrator,
-                             threads=snakemake.threads, progress=sys.stderr.isatty())
+info = simulation.simulate_chunk(snakemake.input.design, snakemake.output[0], int(snakemake.wildcards.chunk),
+                                 int(snakemake.params.chunk_size), snakemake.params.integrator,
+                                 threads=snakemake.threads, progress=sys.stderr.isatty())
 logging.info("chunk %s of %s: rows %d..%d (%d row groups)", snakemake.wildcards.chunk, snakemake.wildcards.study,
              info["start"], info["stop"] - 1, info["row_groups"])

@@ -1,18 +1,19 @@
 """Large designs in chunks: each chunk job reads only its rows, the combine streams the chunks.
 
 A design table is written in Parquet row groups of :data:`ROW_GROUP_ROWS`
-rows (:func:`cohesive.study.pipeline.write_table`).  A chunk job
-(:func:`simulate_chunk`) reads the row groups that hold its rows, one at a
-time, runs them through the integrator and appends them to its output, so
-its memory is one row group of inputs and outputs, independent of the design
-size and of the chunk size.  :func:`combine_chunks` streams every row group
+rows (:func:`write_design`).  A chunk job
+(:func:`cohesive.study.simulation.simulate_chunk`) reads the row groups that
+hold its rows (:func:`iter_rows`), one at a time, runs them through the
+integrator and appends them to its output, so its memory is one row group of
+inputs and outputs, independent of the design size and of the chunk size.  :func:`combine_chunks` streams every row group
 of every chunk, in chunk order, into ``points.parquet`` and ``points.csv``
 (pyarrow's CSV writer: every float as the shortest decimal that reads back
 to the same double), so it is independent of the design size too.
 
-Only numpy and pyarrow are imported here, the integrator when a chunk runs;
-a chunk job never imports pandas (see :func:`column`, :func:`arrow_array`).  Start-up cost of a chunk job is what decides the chunk size
-(docs/scale-out.md, benchmarks/bench_scaling.py).
+Only numpy and pyarrow are imported here (no integrator: the combine stays
+lean); a chunk job never imports pandas (see :func:`column`, :func:`arrow_array`).
+The start-up cost of a chunk job decides the chunk size (docs/scale-out.md,
+benchmarks/bench_scaling.py).
 """
 from __future__ import annotations
 
@@ -23,7 +24,7 @@ import pyarrow as pa
 import pyarrow.csv as pacsv
 import pyarrow.parquet as pq
 
-from cohesive.study.jobs import atomic_write
+from cohesive.atomic import atomic_write
 
 log = logging.getLogger(__name__)
 #: rows per Parquet row group of design tables (and of the chunk tables: at most this)
@@ -73,6 +74,11 @@ def arrow_array(x) -> pa.Array:
     raise ValueError(f"arrow_array: dtype {x.dtype} is not supported; allowed: float64, int64, bool, str")
 
 
+def write_design(df, path) -> None:
+    """Write a design table (pandas DataFrame) as Parquet in row groups of :data:`ROW_GROUP_ROWS`, atomically."""
+    atomic_write(path, lambda t: df.to_parquet(t, index=False, row_group_size=ROW_GROUP_ROWS))
+
+
 def chunk_rows(n_rows: int, chunk: int, chunk_size: int) -> tuple:
     """Rows ``[start, stop)`` of chunk number ``chunk`` of a table of ``n_rows`` rows.
 
@@ -91,6 +97,11 @@ def chunk_rows(n_rows: int, chunk: int, chunk_size: int) -> tuple:
     return start, min(start + int(chunk_size), int(n_rows))
 
 
+def n_rows(path) -> int:
+    """Rows of a Parquet file (from its metadata)."""
+    return pq.ParquetFile(path).metadata.num_rows
+
+
 def iter_rows(path, start: int, stop: int, columns=None):
     """Rows ``[start, stop)`` of a Parquet file, as one pyarrow Table per overlapping row group.
 
@@ -106,71 +117,6 @@ def iter_rows(path, start: int, stop: int, columns=None):
         first += n
         if first >= stop:
             break
-
-
-def simulate_rows(rows: pa.Table, chunk: int, options: dict, threads=None) -> pa.Table:
-    """Design rows with a ``chunk`` column (second) and the outputs of
-    :func:`cohesive.study.simulation.point_outputs` appended."""
-    from cohesive.study.simulation import DIM, point_outputs
-
-    out = point_outputs({k: column(rows, k) for k in (*DIM, "point")}, options, threads=threads)
-    table = rows.replace_schema_metadata(None)
-    table = table.add_column(1, "chunk", arrow_array(np.full(rows.num_rows, int(chunk), dtype=np.int64)))
-    for k, v in out.items():
-        table = table.append_column(k, arrow_array(v))
-    return table
-
-
-def simulate_chunk(design, output, chunk: int, chunk_size: int, options: dict, threads=None,
-                   progress: bool = False) -> dict:
-    """Simulate the rows of chunk ``chunk`` of ``design`` (Parquet) into ``output`` (Parquet), atomically.
-
-    Parameters
-    ----------
-    design, output : path
-        The study's design table and the chunk's table.
-    chunk, chunk_size : int
-        Chunk number and rows per chunk (``config['simulation']['chunk_size']``).
-    options : dict
-        Integrator options.
-    threads : int, optional
-        numba threads.
-    progress : bool
-        A tqdm bar over the chunk's rows (only when stderr is a terminal).
-
-    Returns
-    -------
-    dict
-        ``start``, ``stop`` (the rows) and ``row_groups`` (how many were read).
-    """
-    start, stop = chunk_rows(pq.ParquetFile(design).metadata.num_rows, chunk, chunk_size)
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=stop - start, unit="point", disable=None)
-    groups = 0
-
-    def write(tmp):
-        nonlocal groups
-        writer = None
-        try:
-            for rows in iter_rows(design, start, stop):
-                table = simulate_rows(rows, chunk, options, threads=threads)
-                if writer is None:
-                    writer = pq.ParquetWriter(tmp, table.schema)
-                writer.write_table(table)
-                groups += 1
-                if bar is not None:
-                    bar.update(rows.num_rows)
-        finally:
-            if writer is not None:
-                writer.close()
-
-    atomic_write(output, write)
-    if bar is not None:
-        bar.close()
-    return {"start": start, "stop": stop, "row_groups": groups}
 
 
 def combine_chunks(paths, parquet, csv=None) -> int:

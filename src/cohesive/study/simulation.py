@@ -1,10 +1,9 @@
-"""Running design tables through the soft-sphere integrator (its code hash reruns these jobs).
+"""Running design tables through the soft-sphere integrator.
 
-Kept apart from :mod:`cohesive.study.pipeline` so that editing workflow plumbing does
-not invalidate every simulation: :data:`cohesive.study.pipeline.SIMULATION_SOURCES`
-lists this module, the integrator and what it imports.  Imports are lean on
-purpose (numpy at the top; pandas, the designs and the integrator where used):
-:mod:`cohesive.study.chunks` runs a chunk job without pandas.
+The simulation rules rerun when this module, or anything it or their scripts
+import, changes (rule inputs from the import graph, :mod:`cohesive.study.codedeps`).
+Imports are lean on purpose (numpy and pyarrow at the top; pandas, the designs
+and the integrator where used): :func:`simulate_chunk` runs a chunk job without pandas.
 """
 from __future__ import annotations
 
@@ -12,6 +11,10 @@ import logging
 from typing import TYPE_CHECKING
 
 import numpy as np
+import pyarrow.parquet as pq
+
+from cohesive.atomic import atomic_write
+from cohesive.study import chunks
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -76,6 +79,69 @@ def simulate(points: pd.DataFrame, options: dict, threads: int | None = None, pr
     for k, v in out.items():
         df[k] = v
     return df
+
+
+def simulate_rows(rows, chunk: int, options: dict, threads=None):
+    """Design rows (a pyarrow Table) with a ``chunk`` column (second) and the
+    outputs of :func:`point_outputs` appended (built without pandas)."""
+    out = point_outputs({k: chunks.column(rows, k) for k in (*DIM, "point")}, options, threads=threads)
+    table = rows.replace_schema_metadata(None)
+    table = table.add_column(1, "chunk", chunks.arrow_array(np.full(rows.num_rows, int(chunk), dtype=np.int64)))
+    for k, v in out.items():
+        table = table.append_column(k, chunks.arrow_array(v))
+    return table
+
+
+def simulate_chunk(design, output, chunk: int, chunk_size: int, options: dict, threads=None,
+                   progress: bool = False) -> dict:
+    """Simulate the rows of chunk ``chunk`` of ``design`` (Parquet) into ``output`` (Parquet), atomically.
+
+    Parameters
+    ----------
+    design, output : path
+        The study's design table and the chunk's table.
+    chunk, chunk_size : int
+        Chunk number and rows per chunk (``config['simulation']['chunk_size']``).
+    options : dict
+        Integrator options.
+    threads : int, optional
+        numba threads.
+    progress : bool
+        A tqdm bar over the chunk's rows (only when stderr is a terminal).
+
+    Returns
+    -------
+    dict
+        ``start``, ``stop`` (the rows) and ``row_groups`` (how many were read).
+    """
+    start, stop = chunks.chunk_rows(chunks.n_rows(design), chunk, chunk_size)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=stop - start, unit="point", disable=None)
+    groups = 0
+
+    def write(tmp):
+        nonlocal groups
+        writer = None
+        try:
+            for rows in chunks.iter_rows(design, start, stop):
+                table = simulate_rows(rows, chunk, options, threads=threads)
+                if writer is None:
+                    writer = pq.ParquetWriter(tmp, table.schema)
+                writer.write_table(table)
+                groups += 1
+                if bar is not None:
+                    bar.update(rows.num_rows)
+        finally:
+            if writer is not None:
+                writer.close()
+
+    atomic_write(output, write)
+    if bar is not None:
+        bar.close()
+    return {"start": start, "stop": stop, "row_groups": groups}
 
 
 def sticking_thresholds(points: pd.DataFrame, options: dict, threads=None, *, bracket_factor=10.0,
