@@ -1,4 +1,4 @@
-"""Command-line interface: ``cohesive collide``.
+"""Command-line interface: ``cohesive collide`` and ``cohesive scene`` (:mod:`cohesive.scenes.cli`).
 
 One collision from effective properties (``--R-eff --m-eff --E-eff``) or from
 particle properties (``--r1 [--r2 | --wall] --rho --E --nu``), or a batch
@@ -14,6 +14,7 @@ import sys
 import numpy as np
 
 from cohesive.physics.validation import InputError
+from cohesive.scenes import cli as scene_cli
 
 _OUT_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max", "stuck", "status")
 _UNITS = {"J_c": "kg m/s", "J_c_comp": "kg m/s", "J_c_rec": "kg m/s", "e": "-", "e_m": "-", "t_col": "s",
@@ -51,6 +52,7 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--from", dest="infile", metavar="IN.csv", help="batch input with columns R_eff, m_eff, E_eff, gamma, A, v0")
     c.add_argument("--out", metavar="OUT.csv", help="batch output (required with --from)")
     c.add_argument("--threads", type=int, default=None, help="numba threads for a batch")
+    scene_cli.add_parser(sub)
     return p
 
 
@@ -187,6 +189,8 @@ def main(argv=None) -> int:
     try:
         if args.command == "collide":
             return _batch(args) if args.infile else _single(args)
+        if args.command == "scene":
+            return scene_cli.run(args)
     except InputError as err:
         print(f"cohesive: error: {err}", file=sys.stderr)
         return 2

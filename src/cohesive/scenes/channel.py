@@ -141,8 +141,10 @@ def initial_state(scene: ChannelScene, u, seed):
     return pos, vel
 
 
-def run_channel(scene: ChannelScene, outcome: Outcome, gamma, seed, u0=None):
+def run_channel(scene: ChannelScene, outcome: Outcome, gamma, seed, u0=None, progress=None):
     """One channel run: spin-up (or the given u0), insertion, t_end seconds.
+
+    ``progress``: a callback of the simulated time (see ``ParticleSystem.run``).
 
     Returns
     -------
@@ -159,7 +161,7 @@ def run_channel(scene: ChannelScene, outcome: Outcome, gamma, seed, u0=None):
                           fluid=scene.fluid, gravity=scene.gravity, u=u0.copy())
     m0 = sys_.total_mass()
     wall = time.perf_counter()
-    sys_.run(scene.t_end, scene.dt)
+    sys_.run(scene.t_end, scene.dt, progress=progress)
     wall = time.perf_counter() - wall
     rec = sys_.record
     pp = rec.particle_mask()

@@ -105,8 +105,8 @@ def initial_state(scene: CloudsScene, seed):
     return pos, vel
 
 
-def run_clouds(scene: CloudsScene, outcome: Outcome, gamma, seed):
-    """One clouds run.
+def run_clouds(scene: CloudsScene, outcome: Outcome, gamma, seed, progress=None):
+    """One clouds run (``progress``: a callback of the simulated time, see ``ParticleSystem.run``).
 
     Returns
     -------
@@ -125,7 +125,7 @@ def run_clouds(scene: CloudsScene, outcome: Outcome, gamma, seed):
     stops = sorted(set(scene.snapshots) | {scene.t_end})
     wall = time.perf_counter()
     for ts in stops:
-        sys_.run(ts, scene.dt)
+        sys_.run(ts, scene.dt, progress=progress)
         if ts in scene.snapshots:
             a = sys_.alive
             snaps[ts] = (sys_.pos[a].copy(), sys_.radius[a].copy())

@@ -329,11 +329,16 @@ class ParticleSystem:
         f = self.fluid
         return spin_up(self.u, n, dt, f.H, f.nu, f.U_bulk)
 
-    def run(self, t_end, dt):
+    def run(self, t_end, dt, progress=None):
         """Advance to t_end [s] with steps of (at most) dt [s].
 
         The number of steps is ceil((t_end - t)/dt - 1e-9); the step used is
         (t_end - t)/steps, so t_end is reached exactly.
+
+        ``progress``, if given, is called with the time reached [s] after
+        every block of about 1 % of the steps (the engine then runs block by
+        block: the same steps and states; a recorded collision time may
+        differ in the last bit, as the block's start time is rounded).
         """
         check_positive("dt", dt)
         span = t_end - self.t
@@ -341,17 +346,30 @@ class ParticleSystem:
             return
         nsteps = max(1, int(np.ceil(span / dt - 1e-9)))
         h = span / nsteps
+        block = nsteps if progress is None else max(1, -(-nsteps // 100))
+        t0 = self.t
+        done = 0
+        while done < nsteps:
+            k = min(block, nsteps - done)
+            self._advance(t0 + done * h, h, k)
+            done += k
+            if self.status != engine.STATUS_OK:
+                break
+            if progress is not None:
+                progress(t0 + done * h)
+        self.t = t_end
+        self._raise_status(t_end)
+
+    def _advance(self, t0, h, nsteps):
         lo, hi, per, walls = self._dom
         matf, mati, ip, fp = self._mod
         out = engine.advance(
             self.pos, self.vel, self.omega, self.radius, self.mass, self.alive, self.cnt,
             lo, hi, per, walls, matf, mati, ip, fp, self.u, self._fl,
-            self.t, h, nsteps, self._rec_f, self._rec_i, self._n_rec,
+            t0, h, nsteps, self._rec_f, self._rec_i, self._n_rec,
         )
         self._rec_f, self._rec_i, self._n_rec, self.status, nev = out
         self.n_events += int(nev)
-        self.t = t_end
-        self._raise_status(t_end)
 
     def _raise_status(self, t_end):
         if self.status == engine.STATUS_EVENT_CAP:
