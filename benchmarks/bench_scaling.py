@@ -60,7 +60,7 @@ def clouds_run(n_total, threads, t_end=10.0, seed=1):
     import numba
 
     from cohesive.scenes.clouds import CloudsScene, initial_state, run_clouds
-    from cohesive.scenes.common import Outcome
+    from cohesive.providers import make_provider
 
     n = max(1, n_total // 2)
     k = (n / PAPER_PER_CLOUD) ** (1.0 / 3.0)
@@ -68,7 +68,7 @@ def clouds_run(n_total, threads, t_end=10.0, seed=1):
                         snapshots=())
     numba.set_num_threads(threads)
     c0 = time.process_time()
-    out = run_clouds(scene, Outcome.from_config("direct", DIRECT), 0.37, seed)
+    out = run_clouds(scene, make_provider(DIRECT, name="direct"), 0.37, seed)
     c1 = time.process_time()
     initial_state(scene, seed)
     cpu = (c1 - c0) - (time.process_time() - c1)

@@ -8,9 +8,9 @@ import pytest
 from cohesive.cli import main
 from cohesive.hardsphere import friction_load_code
 from cohesive.scenes.clouds import CloudsScene, run_clouds
-from cohesive.scenes.common import Material, Outcome
+from cohesive.providers import make_provider
 from cohesive.scenes.pair import PairScene, agglomeration_threshold
-from cohesive.scenes.system import Domain, ParticleSystem
+from cohesive.scenes.system import CollisionModel, Domain, ParticleSystem
 
 CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
 KEYS = {"n_particles", "n_collisions", "n_agglomerations", "efficiency", "wall_time_s"}
@@ -31,7 +31,7 @@ def test_clouds_flags_reach_the_scene_and_the_summary_counts_the_whole_run(capsy
     s = json.loads(out.read_text())
     assert KEYS <= set(s) and s["scene"] == "clouds" and s["provider"] == "direct" and s["threads"] == 1
     # the same run through the library, with the flags' values (config/config.yaml for the rest)
-    direct = Outcome.from_config("direct", {"kind": "direct", "impulse": "paper"})
+    direct = make_provider({"kind": "direct", "impulse": "paper"}, name="direct")
     lib = run_clouds(CloudsScene(n_per_cloud=64, size=(0.08, 0.08, 0.08), gap=0.02, t_end=3.0, t_efficiency=3.0,
                                  snapshots=(), friction_load=NET), direct, 0.37, 7)
     rec = lib["record"]
@@ -44,8 +44,8 @@ def test_clouds_flags_reach_the_scene_and_the_summary_counts_the_whole_run(capsy
 
 
 def test_pair_agglomerates_below_the_threshold_and_rebounds_above(capsys):
-    U = agglomeration_threshold(PairScene(friction_load=NET), Outcome.from_config("direct", {"kind": "direct",
-                                                                                         "impulse": "paper"}), 0.37)
+    U = agglomeration_threshold(PairScene(friction_load=NET), make_provider({"kind": "direct", "impulse": "paper"},
+                                                                            name="direct"), 0.37)
     assert np.isfinite(U)
     for speed, agg in ((0.5 * U, 1), (2.0 * U, 0)):
         rc, out, err = scene(capsys, "pair", "--speed", repr(speed), "--gamma", "0.37")
@@ -93,7 +93,7 @@ def test_progress_blocks_give_the_same_run():
     vel = rng.normal(0, 0.01, (40, 3))
     out = []
     for progress in (None, []):
-        model = Outcome.fixed(0.8).model(Material(), 0.0, 0.1)
+        model = CollisionModel.fixed(0.8, friction=0.1)
         s = ParticleSystem(pos, vel, 0.005, 1000.0, Domain(), model)
         s.run(5.0, 0.01, progress=None if progress is None else progress.append)
         out.append((s.pos.copy(), s.record, progress))

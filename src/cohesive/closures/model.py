@@ -3,27 +3,39 @@
 JSON (``results/closures/<study>/<closure>.json``, ``"schema": "cohesive.closure/1"``)::
 
     name, target, form, scale, inputs, unit
+    formula     text: "<target> [unit] = <scale> * y" and y = f(inputs) with the parameter names
+    definitions {name: {"definition": text, "unit": text}} for every input, delta_H and R*, m*, E*, gamma, A, v0
     parameters  {name: value}          stderr {name: value}   ci95 {name: [lo, hi]}
     validity    {input: [min, max]}    (the fitted range)
+    support     {"grid": "log_occupancy", "rows": [..]}   (two-input closures: occupied cells
+                                        of the fitted points, :mod:`cohesive.closures.support`)
     poly        {"terms": [[q..]..], "mu": [..], "s": [..]}   (form "poly" only)
     metrics     {n, r2, rms_rel, max_rel, cv_rms_rel, ...}
+    options     {dissipation, break_point, method} of the simulations it was fitted to
     metadata    {study, fit_space, points, where, ...}
+    cohesive_version
+
+Strict JSON (RFC 8259): a value that is not a finite number (a standard error
+with too few points, ci95 without bootstrap) is written ``null`` and read back
+as NaN.  ``formula``, ``definitions`` and ``cohesive_version`` are written
+for a reader of the file and ignored on reading.
 """
 from __future__ import annotations
 
 import json
 import math
+import os
 import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from cohesive.atomic import write_text
-from cohesive.closures import forms, quantities
+from cohesive.atomic import strict_json, write_json
+from cohesive.closures import forms, layout, quantities, support as _support
+from cohesive.closures.layout import LAYOUT_VERSION  # noqa: F401  (re-exported)
 
 SCHEMA_ID = "cohesive.closure/1"
-#: version of the flat-array layout read by :mod:`cohesive.closures.kernel`
-LAYOUT_VERSION = 1
 OUT_OF_RANGE = ("warn", "error", "ignore")
 
 
@@ -52,6 +64,9 @@ class Closure:
     parameters : tuple of (str, float)
     validity : tuple of (str, float, float)
         (input, min, max) of the fitted data.
+    support : tuple of str
+        Occupancy grid of the fitted points over the log validity box (two
+        inputs only; :mod:`cohesive.closures.support`); () for none.
     poly_terms, poly_mu, poly_s : tuple
         Polynomial exponents and log-input centring ("poly" form only).
     stderr, ci95, metrics, metadata : dict
@@ -68,6 +83,7 @@ class Closure:
     poly_terms: tuple = ()
     poly_mu: tuple = ()
     poly_s: tuple = ()
+    support: tuple = ()
     stderr: dict = field(default_factory=dict, compare=False, hash=False)
     ci95: dict = field(default_factory=dict, compare=False, hash=False)
     metrics: dict = field(default_factory=dict, compare=False, hash=False)
@@ -85,13 +101,27 @@ class Closure:
                 raise ValueError(f"input {n!r} is unknown; allowed: {quantities.INPUTS}")
         if [v[0] for v in self.validity] != list(self.inputs):
             raise ValueError("validity must list the inputs in order")
+        if self.support:
+            b = len(self.support)
+            if len(self.inputs) != 2 or any(len(r) != b or set(r) - {"0", "1"} for r in self.support):
+                raise ValueError("support must be a square grid of '0'/'1' rows for a two-input closure")
 
     # ------------------------------------------------------------------ io
     @property
     def values(self) -> np.ndarray:
         return np.array([v for _, v in self.parameters], dtype=float)
 
+    def formula(self) -> str:
+        """The closure as text: ``<target> [unit] = <scale> * y; y = f(inputs)``."""
+        unit = quantities.TARGETS[self.target][2]
+        return (f"{self.target} [{unit}] = ({quantities.SCALE_FORMULAS[self.scale]}) * y; "
+                + forms.formula(self.form, self.inputs, len(self.parameters)))
+
     def to_dict(self) -> dict:
+        """The JSON object of the file (strict: non-finite numbers as ``None``)."""
+        from cohesive import __version__
+
+        names = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0", "delta_H") + tuple(self.inputs)
         d = {
             "schema": SCHEMA_ID,
             "name": self.name,
@@ -100,16 +130,22 @@ class Closure:
             "form": self.form,
             "scale": self.scale,
             "inputs": list(self.inputs),
+            "formula": self.formula(),
+            "definitions": {n: dict(zip(("definition", "unit"), quantities.DEFINITIONS[n])) for n in names},
             "parameters": {k: v for k, v in self.parameters},
             "stderr": self.stderr,
             "ci95": self.ci95,
             "validity": {n: [lo, hi] for n, lo, hi in self.validity},
             "metrics": self.metrics,
+            "options": self.metadata.get("options", {}),
             "metadata": self.metadata,
+            "cohesive_version": __version__,
         }
         if self.form == "poly":
             d["poly"] = {"terms": [list(t) for t in self.poly_terms], "mu": list(self.poly_mu), "s": list(self.poly_s)}
-        return d
+        if self.support:
+            d["support"] = {"grid": _support.GRID, "rows": list(self.support)}
+        return strict_json(d)
 
     @classmethod
     def from_dict(cls, d: dict) -> "Closure":
@@ -124,19 +160,20 @@ class Closure:
             poly_terms=tuple(tuple(int(q) for q in t) for t in poly.get("terms", ())),
             poly_mu=tuple(float(v) for v in poly.get("mu", ())),
             poly_s=tuple(float(v) for v in poly.get("s", ())),
-            stderr=d.get("stderr", {}), ci95=d.get("ci95", {}),
-            metrics=d.get("metrics", {}), metadata=d.get("metadata", {}),
+            support=tuple(d.get("support", {}).get("rows", ())),
+            stderr=_none_to_nan(d.get("stderr", {})), ci95=_none_to_nan(d.get("ci95", {})),
+            metrics=_none_to_nan(d.get("metrics", {})), metadata=_none_to_nan(d.get("metadata", {})),
         )
 
     @classmethod
-    def load(cls, path) -> "Closure":
+    def load(cls, path: str | os.PathLike) -> "Closure":
         """Read a closure JSON file."""
         with open(path) as fh:
             return cls.from_dict(json.load(fh))
 
-    def save(self, path) -> None:
+    def save(self, path: str | os.PathLike) -> None:
         """Write the JSON file atomically (temp file in the same directory, then rename)."""
-        write_text(path, json.dumps(self.to_dict(), indent=1, allow_nan=True))
+        write_json(path, self.to_dict(), indent=1)
 
     # ------------------------------------------------------------ evaluate
     def input_matrix(self, R_eff, m_eff, E_eff, gamma, A, v0) -> np.ndarray:
@@ -151,12 +188,20 @@ class Closure:
                               mu=np.array(self.poly_mu), s=np.array(self.poly_s))
 
     def out_of_range(self, x: np.ndarray) -> np.ndarray:
-        """Boolean mask of rows of ``x`` outside the validity range (same tolerance as the kernel)."""
-        lo = np.array([v[1] for v in self.validity]) * (1.0 - 1e-12)
-        hi = np.array([v[2] for v in self.validity]) * (1.0 + 1e-12)
-        return ~np.all((x >= lo) & (x <= hi), axis=1)
+        """Boolean mask of rows of ``x`` outside the fitted region (same test as the kernel).
 
-    def predict(self, R_eff, m_eff, E_eff, gamma, A, v0, on_out_of_range: str = "warn"):
+        Outside the validity box (relative tolerance 1e-12), or in an empty
+        cell of the support grid where the closure has one.
+        """
+        lo = np.array([v[1] for v in self.validity])
+        hi = np.array([v[2] for v in self.validity])
+        out = ~np.all((x >= lo * (1.0 - 1e-12)) & (x <= hi * (1.0 + 1e-12)), axis=1)
+        if self.support:
+            out |= ~_support.inside(x, lo, hi, self.support)
+        return out
+
+    def predict(self, R_eff: ArrayLike, m_eff: ArrayLike, E_eff: ArrayLike, gamma: ArrayLike, A: ArrayLike,
+                v0: ArrayLike, on_out_of_range: str = "warn") -> float | np.ndarray:
         """The target in SI units (J_c, J_eff [kg m/s], t_col [s], a_max [m], v_stick [m/s], e, e_m [-]).
 
         Parameters
@@ -193,20 +238,39 @@ class Closure:
         y = self.dimensionless(x) * np.ravel(np.broadcast_to(quantities.scale_values(self.scale, *args), shape))
         return float(y[0]) if shape == () else y.reshape(shape)
 
-    def kernel_arrays(self):
-        """(int64 array, float64 array) for :func:`cohesive.closures.kernel.evaluate` / ``in_range``."""
-        n_in = len(self.inputs)
+    def kernel_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """(int64 array, float64 array) for :func:`cohesive.closures.kernel.evaluate` / ``in_range``.
+
+        Positions: :mod:`cohesive.closures.layout`.
+        """
+        n_in, n_par = len(self.inputs), len(self.parameters)
         terms = np.array(self.poly_terms, dtype=np.int64).reshape(-1, n_in) if self.form == "poly" else np.zeros((0, n_in), np.int64)
-        iarr = [LAYOUT_VERSION, forms.FORM_CODES[self.form], quantities.SCALE_CODES[self.scale], n_in]
-        iarr += [quantities.INPUT_CODES[n] for n in self.inputs]
-        iarr += [len(self.parameters), terms.shape[0]] + terms.ravel().tolist()
-        mu = list(self.poly_mu) if self.form == "poly" else [0.0] * n_in
-        s = list(self.poly_s) if self.form == "poly" else [1.0] * n_in
-        farr = list(self.values) + [v[1] for v in self.validity] + [v[2] for v in self.validity] + mu + s
-        return np.array(iarr, dtype=np.int64), np.array(farr, dtype=np.float64)
+        flags = _support.as_flags(self.support)
+        iarr = np.zeros(layout.int_size(n_in, terms.shape[0], len(flags)), dtype=np.int64)
+        iarr[layout.I_VERSION] = layout.LAYOUT_VERSION
+        iarr[layout.I_FORM] = forms.FORM_CODES[self.form]
+        iarr[layout.I_SCALE] = quantities.SCALE_CODES[self.scale]
+        iarr[layout.I_N_IN] = n_in
+        iarr[layout.I_CODES:layout.I_CODES + n_in] = [quantities.INPUT_CODES[n] for n in self.inputs]
+        iarr[layout.i_n_par(n_in)] = n_par
+        iarr[layout.i_n_terms(n_in)] = terms.shape[0]
+        iarr[layout.i_terms(n_in):layout.i_n_bins(n_in, terms.shape[0])] = terms.ravel()
+        iarr[layout.i_n_bins(n_in, terms.shape[0])] = len(self.support)
+        iarr[layout.i_occupancy(n_in, terms.shape[0]):] = flags
+        farr = np.zeros(layout.float_size(n_par, n_in), dtype=np.float64)
+        farr[:n_par] = self.values
+        for start, vals in ((layout.f_lo(n_par, n_in), [v[1] for v in self.validity]),
+                            (layout.f_hi(n_par, n_in), [v[2] for v in self.validity]),
+                            (layout.f_mu(n_par, n_in), list(self.poly_mu) if self.form == "poly" else [0.0] * n_in),
+                            (layout.f_s(n_par, n_in), list(self.poly_s) if self.form == "poly" else [1.0] * n_in)):
+            farr[start:start + n_in] = vals
+        return iarr, farr
 
 
-def finite_or_none(x):
-    """JSON-friendly float (NaN/inf -> None)."""
-    x = float(x)
-    return x if math.isfinite(x) else None
+def _none_to_nan(obj):
+    """Inverse of :func:`strict_json` for the informational numeric blocks: ``None`` -> NaN."""
+    if isinstance(obj, dict):
+        return {k: _none_to_nan(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_none_to_nan(v) for v in obj]
+    return math.nan if obj is None else obj

@@ -33,7 +33,7 @@ def scene_dt_study(cfg: dict, spec: dict) -> pd.DataFrame:
     from cohesive.scenes.channel import run_channel, spun_up_flow
     from cohesive.scenes.clouds import run_clouds
 
-    oc = SW.outcome(cfg, spec["provider"])
+    oc = SW.provider(cfg, spec["provider"])
     rows = []
     for scene in ("clouds", "channel"):
         c = {k: v for k, v in cfg.items()}
@@ -150,5 +150,6 @@ def plot_scene_provider_comparison(t: pd.DataFrame, efficiencies: dict, path) ->
     ax.set_ylabel("largest agglomerating U_init [m/s] (dashed: direct)")
     ax.set_title("pair, gamma > 0")
     ax.tick_params(axis="x", labelsize=7)
-    atomic_write(path, lambda t: fig.savefig(t, dpi=130, format="png"))
-    plt.close(fig)
+    from cohesive.study.plotting.style import save_figure
+
+    save_figure(fig, path)

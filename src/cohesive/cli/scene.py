@@ -51,6 +51,7 @@ def add_parser(sub) -> None:
     """Register ``scene`` and its ``clouds``, ``pair``, ``channel`` commands on ``cohesive``'s subparsers."""
     s = sub.add_parser("scene", help="run one scene: clouds, pair or channel",
                        description="One run of a hard-sphere scene of the paper's Section 8. SI units throughout.")
+    s.set_defaults(func=run)
     ss = s.add_subparsers(dest="scene", required=True)
     common = _common()
     c = ss.add_parser("clouds", parents=[common], help="two particle clouds that fly into each other",
@@ -98,8 +99,8 @@ def _scenes_config(path) -> dict:
     return cfg["scenes"]
 
 
-def _outcome(cfg, name, config_path):
-    from cohesive.scenes.common import Outcome, closure_files
+def _provider(cfg, name, config_path):
+    from cohesive.providers import closure_files, make_provider
 
     providers = cfg.get("providers", {})
     if name not in providers:
@@ -108,7 +109,7 @@ def _outcome(cfg, name, config_path):
     if missing:
         raise InputError(f"--provider {name!r} reads {', '.join(missing)}, which does not exist; the workflow makes it "
                          f"(snakemake -j2 {missing[0]})")
-    return Outcome.from_config(name, providers[name])
+    return make_provider(providers[name], name=name)
 
 
 def _threads(a, cfg) -> int:
@@ -141,7 +142,7 @@ def _seed(a, scene_cfg) -> int:
 # -------------------------------------------------------------------- runs
 @dataclasses.dataclass(frozen=True)
 class _Run:
-    """What a scene command runs: ``run(outcome, gamma, seed, progress)`` -> {summary, record}."""
+    """What a scene command runs: ``run(provider, gamma, seed, progress)`` -> {summary, record}."""
 
     material: object
     n_particles: int
@@ -167,11 +168,11 @@ class _Progress:
         self.bar.close()
 
 
-def _warm_up(material, outcome, gamma):
+def _warm_up(material, provider, gamma):
     """One two-particle collision: loads the engine's and the provider's compiled kernels."""
     from cohesive.scenes.pair import PairScene, run_pair
 
-    run_pair(PairScene(material=material), outcome, gamma, 0.01, 0.0)
+    run_pair(PairScene(material=material), provider, gamma, 0.01, 0.0)
 
 
 def _clouds(a, cfg):
@@ -236,7 +237,7 @@ def _json_safe(obj):
 def run(a) -> int:
     """Run the scene of the parsed arguments ``a`` and write its JSON summary."""
     cfg = _scenes_config(a.config)
-    oc = _outcome(cfg, a.provider, a.config)
+    oc = _provider(cfg, a.provider, a.config)
     threads = _threads(a, cfg)
     job = a.handler(a, cfg)
     gamma, seed = _gamma(a, job.scene_cfg), _seed(a, job.scene_cfg)
