@@ -111,5 +111,6 @@ def test_rules_stay_lean():
     for s in ("tradeoff_integrator", "tradeoff_extremes"):
         assert not {m for m in mods(s) if m.startswith(("cohesive.scenes", "cohesive.closures"))}, s
     root = codedeps.import_graph(ROOT / "src").closure(["cohesive"])  # what importing the package itself runs
-    assert mods("combine_chunks") == root | {"cohesive.atomic", "cohesive.study", "cohesive.study.pipeline"}
+    assert mods("combine_chunks") == root | {"cohesive.atomic", "cohesive.study", "cohesive.study.chunks",
+                                             "cohesive.study.pipeline"}
     assert "cohesive.study.tables" in mods("closure_tables") & mods("paper_comparison")

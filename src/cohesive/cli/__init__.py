@@ -18,7 +18,7 @@ EXIT_OK, EXIT_BAD_INPUT, EXIT_FAILED = 0, 2, 3
 EXIT_CODES = {EXIT_OK: "ok", EXIT_BAD_INPUT: "bad input (the message names the flag, row or column)",
               EXIT_FAILED: "an integration failed (status < 0; the result still written, with its status)"}
 #: subcommand modules of this package, in the order of ``cohesive --help``
-SUBCOMMANDS = ("collide",)
+SUBCOMMANDS = ("collide", "scene")
 
 
 def exit_codes_text() -> str:
