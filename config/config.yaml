@@ -214,3 +214,13 @@ scenes:
     gravity: [0.0, 0.0, 0.0]
     seeds: 2
     seed_base: 2000
+# The collision map (docs/collision_map.md): every soft-sphere output over (g, beta)
+# at integrator accuracy; results/collision_map/<dissipation>_<break point>.npz
+collision_map:
+  maps: [{dissipation: consistent, break_point: pull-off}]
+  domain: {g_min: 1.0e-6, g_max: 1.0e+3, beta_min: 1.0e-8, beta_max: 100.0}
+  degree: 10
+  tol: 1.0e-8
+  rtol: 1.0e-13
+  threads: 2
+  validation: {size: 100000, seed: 31, rtol: 1.0e-12, boundary_points: 200}

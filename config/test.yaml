@@ -103,3 +103,11 @@ scenes:
     gravity: [0.0, 0.0, 0.0]
     seeds: 2
     seed_base: 2000
+collision_map:
+  maps: [{dissipation: consistent, break_point: pull-off}]
+  domain: {g_min: 1.0e-6, g_max: 1.0e+3, beta_min: 1.0e-8, beta_max: 100.0}
+  degree: 8
+  tol: 1.0e-5
+  rtol: 1.0e-11
+  threads: 2
+  validation: {size: 2000, seed: 31, rtol: 1.0e-12, boundary_points: 10}

@@ -53,6 +53,8 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--from", dest="infile", metavar="IN.csv", help="batch input with columns R_eff, m_eff, E_eff, gamma, A, v0")
     c.add_argument("--out", metavar="OUT.csv", help="batch output (required with --from)")
     c.add_argument("--threads", type=int, default=None, help="numba threads for a batch")
+    c.add_argument("--map", dest="cmap", metavar="PATH", help="take the outputs from a collision map file "
+                   "(docs/collision_map.md; points outside its domain fall back to the integrator)")
     return p
 
 
@@ -96,6 +98,8 @@ def _single(a) -> int:
     missing = [n for n, v in (("--gamma", a.gamma), ("--A", a.A), ("--v0", a.v0)) if v is None]
     if missing:
         raise InputError(f"missing {', '.join(missing)}")
+    if a.cmap:
+        return _single_map(a, R, m, E)
     r = collide(R, m, E, a.gamma, a.A, a.v0, method=a.method, dissipation=a.dissipation, break_point=a.break_point,
                 rtol=a.rtol, steps_per_hertz_time=a.steps_per_hertz_time)
     if a.json:
@@ -109,6 +113,37 @@ def _single(a) -> int:
         print(f"  stuck      = {str(r.stuck).lower()}")
         print(f"  status     = {r.status} ({r.message}; {r.n_steps} steps, {r.n_eval} force evaluations)")
     return 0 if r.status >= 0 else 3
+
+
+def _load_map(a):
+    """The collision map of ``--map``, checked against --dissipation/--break."""
+    from cohesive.collision_map import CollisionMap, MapFileError
+
+    try:
+        cm = CollisionMap.load(a.cmap)
+    except MapFileError as err:
+        raise InputError(str(err)) from None
+    if (a.dissipation, a.break_point) != (cm.dissipation, cm.break_point):
+        raise InputError(f"--map {a.cmap} is for dissipation {cm.dissipation!r}, break {cm.break_point!r}; "
+                         f"got --dissipation {a.dissipation!r} --break {a.break_point!r}")
+    return cm
+
+
+def _single_map(a, R, m, E) -> int:
+    out = _load_map(a).evaluate(R, m, E, a.gamma, a.A, a.v0)
+    r = {k: (bool(v[0]) if v.dtype == bool else (int(v[0]) if k == "status" else float(v[0]))) for k, v in out.items()}
+    source = "the integrator (outside the map's domain)" if r["fallback"] else f"the collision map {a.cmap}"
+    if a.json:
+        obj = {k: _json_value(r[k]) for k in _OUT_KEYS + ("J_eff", "fallback")}
+        obj["message"] = f"from {source}"
+        print(json.dumps(obj, allow_nan=False))
+    else:
+        print(f"collision R*={R:.6g} m, m*={m:.6g} kg, E*={E:.6g} Pa, gamma={a.gamma:g} J/m^2, A={a.A:g} s, v0={a.v0:g} m/s")
+        for k in _OUT_KEYS[:8]:
+            print(f"  {k:<10s} = {r[k]:.10g} [{_UNITS[k]}]")
+        print(f"  stuck      = {str(r['stuck']).lower()}")
+        print(f"  status     = {r['status']} (from {source})")
+    return 0 if r["status"] >= 0 else 3
 
 
 _REQUIRED = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
@@ -176,10 +211,15 @@ def _batch(a) -> int:
         if getattr(a, flag) is not None:
             raise InputError(f"--{flag.replace('_', '-')} cannot be combined with --from (the CSV gives the inputs)")
     df, v = read_batch(a.infile)
-    res = collide_batch(v["R_eff"], v["m_eff"], v["E_eff"], v["gamma"], v["A"], v["v0"], method=a.method,
-                        dissipation=a.dissipation, break_point=a.break_point, rtol=a.rtol,
-                        steps_per_hertz_time=a.steps_per_hertz_time, threads=a.threads,
-                        progress=sys.stderr.isatty())  # fmt: skip
+    if a.cmap:
+        cm = _load_map(a)
+        res = cm.evaluate(v["R_eff"], v["m_eff"], v["E_eff"], v["gamma"], v["A"], v["v0"], threads=a.threads)
+        print(f"collision map {a.cmap}: {cm.n_fallback} of {len(df)} rows outside its domain (integrator)", file=sys.stderr)
+    else:
+        res = collide_batch(v["R_eff"], v["m_eff"], v["E_eff"], v["gamma"], v["A"], v["v0"], method=a.method,
+                            dissipation=a.dissipation, break_point=a.break_point, rtol=a.rtol,
+                            steps_per_hertz_time=a.steps_per_hertz_time, threads=a.threads,
+                            progress=sys.stderr.isatty())  # fmt: skip
     out = df.copy()
     for k in _OUT_KEYS:
         col = res[k]

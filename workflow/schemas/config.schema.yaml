@@ -140,6 +140,43 @@ properties:
         cv_folds: {type: integer, minimum: 2}
         bootstrap: {type: integer, minimum: 0}
         seed: {type: integer, minimum: 0}
+  collision_map:
+    type: object
+    additionalProperties: false
+    description: "the collision map (issue 10, docs/collision_map.md): one map per (dissipation, break point)"
+    required: [maps]
+    properties:
+      maps:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [dissipation, break_point]
+          properties:
+            dissipation: {enum: [consistent, paper]}
+            break_point: {enum: [pull-off]}
+      domain:
+        type: object
+        additionalProperties: false
+        properties:
+          g_min: {type: number, exclusiveMinimum: 0}
+          g_max: {type: number, exclusiveMinimum: 0}
+          beta_min: {type: number, exclusiveMinimum: 0}
+          beta_max: {type: number, exclusiveMinimum: 0}
+      degree: {type: integer, minimum: 4, maximum: 32, description: "Chebyshev points per patch and direction"}
+      tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.001, description: "tail tolerance (relative; absolute in e)"}
+      rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.001, description: "integrator rtol of the build samples"}
+      threads: {type: integer, minimum: 1, default: 2}
+      validation:
+        type: object
+        additionalProperties: false
+        required: [size, seed]
+        properties:
+          size: {type: integer, minimum: 10, description: "random points with g > 0 (plus size/10 on g = 0)"}
+          seed: {type: integer, minimum: 0}
+          rtol: {type: number, exclusiveMinimum: 0, default: 1.0e-12}
+          boundary_points: {type: integer, minimum: 1, default: 200}
   scenes: {$ref: "scenes.schema.yaml"}
   tradeoffs:
     type: object

@@ -1,0 +1,91 @@
+"""Cost of the collision map against the integrator, one core, same run.
+
+Times are process CPU time of one thread (best of N, interleaved).
+Workload: random collisions log-uniform over the map's domain in (g, beta)
+(dimensional inputs of the paper's ice pair, gamma and v0 solved for each
+(g, beta)).  Times, best of ``--repeats``, interleaved:
+
+* ``map``: :meth:`CollisionMap.evaluate` (vectorised, one thread) and the
+  numba kernel ``map_collide`` in a plain loop called from another kernel;
+* ``integrator``: ``collide_batch`` per batch row (with its gamma = 0 partner
+  for e_m, as a design row needs) at the default rtol = 1e-10.
+
+    python benchmarks/bench_collision_map.py results/collision_map/consistent_pull-off.npz [--n 20000]
+"""
+import argparse
+import math
+import time
+
+import numba
+import numpy as np
+from numba import njit
+
+from cohesive.collision_map import CollisionMap, map_collide
+from cohesive.integrator import collide_batch
+
+
+@njit(cache=True)
+def _loop(data, R, m, E, gamma, A, v0):
+    s = 0.0
+    for i in range(R.shape[0]):
+        s += map_collide(data, R[i], m[i], E[i], gamma[i], A[i], v0[i])[3]
+    return s
+
+
+def inputs_for(g, beta, R=0.0025, m=2.6179938779914945e-4, E=3.7333333333333335e9):
+    """Dimensional inputs with the given (g, beta): v0 from g^2 = 4 pi gamma R^(1/2)/(E delta_H^(3/2)) at gamma
+    fixed would couple them; instead fix v0 = 0.1 m/s (delta_H fixed) and solve gamma and A."""
+    v0 = 0.1
+    d = (15.0 * m * v0 * v0 / (16.0 * E * math.sqrt(R))) ** 0.4
+    gamma = g * g * E * d**1.5 / (4.0 * math.pi * math.sqrt(R))
+    A = beta * d / v0
+    n = g.size
+    return (np.full(n, R), np.full(n, m), np.full(n, E), gamma, A, np.full(n, v0))
+
+
+def best(f, repeats, clock=time.process_time):
+    """Best of ``repeats`` on ``clock``: process CPU time by default (one thread), so
+    that a loaded machine inflates the numbers less than wall-clock time would."""
+    t = math.inf
+    for _ in range(repeats):
+        t0 = clock()
+        f()
+        t = min(t, clock() - t0)
+    return t
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("map")
+    ap.add_argument("--n", type=int, default=20000)
+    ap.add_argument("--n-integrator", type=int, default=2000)
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--seed", type=int, default=0)
+    a = ap.parse_args(argv)
+    numba.set_num_threads(1)
+    cm = CollisionMap.load(a.map, outside="refuse")
+    d = cm.header["domain"]
+    rng = np.random.default_rng(a.seed)
+    g = np.exp(rng.uniform(math.log(d["g_min"]), math.log(d["g_max"]), a.n))
+    beta = np.exp(rng.uniform(math.log(d["beta_min"]), math.log(d["beta_max"]), a.n))
+    args = inputs_for(g, beta)
+    sub = tuple(x[: a.n_integrator] for x in args)
+    cm.evaluate(*sub, threads=1)
+    _loop(cm.data, *sub)
+    collide_batch(*(x[:10] for x in sub), threads=1)
+    t_map = t_kernel = t_int = math.inf
+    for _ in range(a.repeats):  # interleaved: the machine's load hits all three alike
+        t_map = min(t_map, best(lambda: cm.evaluate(*args, threads=1), 1) / a.n)
+        t_kernel = min(t_kernel, best(lambda: _loop(cm.data, *args), 1) / a.n)
+        t_int = min(t_int, best(lambda: collide_batch(*sub, threads=1), 1) / a.n_integrator)
+    stuck = cm.evaluate(*args, threads=1)["stuck"].mean()
+    print(f"collision map {a.map}: {a.n} random collisions over the domain ({100 * stuck:.0f} % stuck)")
+    print("| path | µs / collision | speed-up vs integrator row |")
+    print("|---|---:|---:|")
+    print(f"| map, numba kernel in a loop | {1e6 * t_kernel:.3f} | {t_int / t_kernel:.0f} |")
+    print(f"| map, CollisionMap.evaluate | {1e6 * t_map:.3f} | {t_int / t_map:.0f} |")
+    print(f"| integrator, collide_batch row (rtol 1e-10, with e_m partner) | {1e6 * t_int:.2f} | 1 |")
+
+
+if __name__ == "__main__":
+    main()

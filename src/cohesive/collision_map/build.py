@@ -1,0 +1,202 @@
+"""Building a collision map from the integrator (docs/collision_map.md).
+
+Three adaptive Chebyshev trees (:mod:`cohesive.collision_map.chebyshev`):
+
+1. the sticking boundary ln g_s(ln beta), every sample located by bisection
+   with the integrator (:func:`cohesive.collision_map.sampling.sticking_boundary`);
+2. the separated side in (ln beta, u) with u = sqrt(ln g_s(beta) - ln g):
+   near the boundary e, t_col and J_c vary like sqrt(ln g_s - ln g) (the pair
+   reaches the break point with vanishing speed), so they are smooth in u;
+   the stuck side needs no patches (J_c = t_col = inf, e = 0);
+3. the line g = 0 over ln beta (e_m and the gamma = 0 outputs).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from cohesive.collision_map.chebyshev import build_tree
+from cohesive.collision_map.sampling import scaled_outputs, sticking_boundary
+from cohesive.physics import jkr
+
+#: names of the strip outputs (as stored: logarithms except e)
+STRIP_OUTPUTS = ("ln_J_over_g", "ln_J_comp_over_g", "e", "ln_t_col", "ln_x_max", "ln_delta_max")
+ZERO_OUTPUTS = ("ln_e_m", "ln_t_col", "ln_x_max", "ln_delta_max")
+BOUNDARY_OUTPUTS = ("ln_g_s",)
+#: noise allowances (:func:`build_tree`): the integrator's stuck/separated
+#: decision is reproducible only to ~1e-7 in ln g for beta > 3 (overdamped
+#: exits with e ~ 1e-10), its outputs to ~1e-10 relative
+NOISE_BOUNDARY = 300.0
+NOISE = 30.0
+#: the map calls a pair stuck from ln g_s - BAND on (half the 1e-6 band of
+#: issue 10 in which the stuck flag may disagree): the separated samples then
+#: stay clear of the boundary's own noise
+BAND = 3e-7
+
+
+class BuildError(RuntimeError):
+    """The integrator did not give what the map needs at a sample point."""
+
+
+@dataclass(frozen=True)
+class MapSpec:
+    """What to build.
+
+    Attributes
+    ----------
+    dissipation : {"consistent", "paper"}
+    break_point : {"pull-off"}
+        Only the pull-off break has the energy-based sticking test that makes
+        the boundary sharp (docs/collision_map.md).
+    g_min, g_max : float
+        Adhesion-parameter range (g = 0 is always included) [-].
+    beta_min, beta_max : float
+        Damping-parameter range [-].
+    degree : int
+        Chebyshev points per patch and direction.
+    tol : float
+        Tolerance on the trailing coefficients (relative for the logarithmic
+        outputs, absolute for e).
+    tol_boundary : float
+        Tolerance on ln g_s.
+    rtol : float
+        Integrator tolerance of the samples.
+    """
+
+    dissipation: str = "consistent"
+    break_point: str = "pull-off"
+    g_min: float = 1e-6
+    g_max: float = 1e3
+    beta_min: float = 1e-8
+    beta_max: float = 100.0
+    degree: int = 10
+    tol: float = 1e-8
+    tol_boundary: float = 1e-9
+    rtol: float = 1e-13
+
+    def __post_init__(self):
+        jkr.dissipation_code(self.dissipation)
+        if self.break_point != "pull-off":
+            raise ValueError(f"break_point = {self.break_point!r}: the collision map supports 'pull-off' only")
+        if not (0 < self.g_min < 1.0 < 10.0 < self.g_max):
+            raise ValueError(f"g range [{self.g_min}, {self.g_max}] must satisfy 0 < g_min < 1 and g_max > 10")
+        if not (0 < self.beta_min < self.beta_max):
+            raise ValueError(f"beta range [{self.beta_min}, {self.beta_max}] must satisfy 0 < beta_min < beta_max")
+        if not (4 <= self.degree <= 32):
+            raise ValueError(f"degree = {self.degree}; allowed: 4..32")
+        for name in ("tol", "tol_boundary", "rtol"):
+            v = getattr(self, name)
+            if not (0 < v < 1e-3):
+                raise ValueError(f"{name} = {v}; allowed: 0 < {name} < 1e-3")
+
+    @property
+    def codes(self) -> tuple:
+        return jkr.dissipation_code(self.dissipation), jkr.break_code(self.break_point)
+
+
+def _tree_eval_1d(tree, x):
+    """Vectorised output 0 of a 1-D tree (Python side, for the builder)."""
+    from cohesive.collision_map.chebyshev import eval_tree
+
+    return np.array([eval_tree(tree["nodes"], tree["split"], tree["box"], tree["coef"], 0, float(v), 0.0) for v in x])
+
+
+def _end_of_boundary(spec: MapSpec) -> float:
+    """ln beta at which g = g_min e^-0.2 starts to stick (beyond it the whole
+    domain sticks), by bisection in ln beta; ln beta_max if it never does."""
+    law, brk = spec.codes
+    g = spec.g_min * math.exp(-0.2)
+    lo, hi = math.log(spec.beta_min), math.log(spec.beta_max)
+    if scaled_outputs([g], [math.exp(hi)], law, brk, spec.rtol)[0, 6] != 1:
+        return hi
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        if scaled_outputs([g], [math.exp(mid)], law, brk, spec.rtol)[0, 6] == 1:
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
+def _check(out, where, g, beta):
+    bad = out[:, 6] != 0
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise BuildError(f"{where}: {int(bad.sum())} samples did not separate (first: status {int(out[i, 6])} at "
+                         f"g = {g[i]!r}, beta = {beta[i]!r}); the boundary or the domain is wrong")
+
+
+def build(spec: MapSpec, log=print) -> dict:
+    """Build the three trees of a collision map.
+
+    Returns
+    -------
+    dict
+        ``meta`` (float64 array, see :mod:`cohesive.collision_map.kernel`),
+        ``strip``, ``boundary``, ``zero`` (tree dicts) and ``stats``.
+    """
+    law, brk = spec.codes
+    n = spec.degree
+    X0, X1 = math.log(spec.beta_min), math.log(spec.beta_max)
+    L0, L1 = math.log(spec.g_min), math.log(spec.g_max)
+    t0 = time.perf_counter()
+    X_end = _end_of_boundary(spec)
+
+    def boundary_f(X, _Y):
+        # the boundary needs the integrator's sharpest stuck/separated decision
+        return sticking_boundary(np.exp(X), law, brk, min(spec.rtol, 1e-13))[:, None]
+
+    bnd = build_tree(boundary_f, (X0, X_end, 0.0, 0.0), 2 * n, 1, [spec.tol_boundary], max_depth=(8, 0),
+                     noise=NOISE_BOUNDARY)
+    if (np.diff(bnd["coef"][np.argsort(bnd["box"][:, 0]), 0, 0, 0]) > 0).any():
+        raise BuildError("the sticking boundary ln g_s(ln beta) is not decreasing; the strip coordinates need it")
+    t1 = time.perf_counter()
+    log(f"boundary: {bnd['box'].shape[0]} patches ({bnd['noise_limited']} noise-limited), "
+        f"{bnd['n_samples']} bisections, {t1 - t0:.1f} s")
+    B0 = _tree_eval_1d(bnd, [X0])[0] - BAND
+    u_max = math.sqrt(B0 - L0) + 0.05
+
+    def strip_f(X, U):
+        B = _tree_eval_1d(bnd, X)
+        g = np.exp(B - BAND - U * U)
+        out = scaled_outputs(g, np.exp(X), law, brk, spec.rtol)
+        _check(out, "separated strip", g, np.exp(X))
+        with np.errstate(divide="ignore"):
+            return np.column_stack([np.log(out[:, 0] / g), np.log(out[:, 1] / g), out[:, 2],
+                                    np.log(out[:, 3]), np.log(out[:, 4]), np.log(out[:, 5])])
+
+    def keep(boxes):
+        # ln g = B(X) - u^2 is largest at the patch's low X and low u (B decreases)
+        return _tree_eval_1d(bnd, boxes[:, 0]) - BAND - boxes[:, 2] ** 2 >= L0 - 0.1
+
+    strip = build_tree(strip_f, (X0, X_end, 0.0, u_max), n, n, [spec.tol] * len(STRIP_OUTPUTS), keep=keep,
+                       max_depth=(14, 10), min_width=(1e-3, 1e-3), noise=NOISE)
+    t2 = time.perf_counter()
+    log(f"strip: {strip['box'].shape[0]} patches, {strip['n_samples']} collisions, "
+        f"{strip['unresolved']} unresolved, {strip['noise_limited']} noise-limited, {t2 - t1:.1f} s")
+
+    def zero_f(X, _Y):
+        out = scaled_outputs(np.zeros(X.size), np.exp(X), law, brk, spec.rtol)
+        _check(out, "g = 0 line", np.zeros(X.size), np.exp(X))
+        return np.column_stack([np.log(out[:, 2]), np.log(out[:, 3]), np.log(out[:, 4]), np.log(out[:, 5])])
+
+    zero = build_tree(zero_f, (X0, X1, 0.0, 0.0), 2 * n, 1, [spec.tol] * len(ZERO_OUTPUTS), max_depth=(12, 0),
+                      noise=NOISE)
+    t3 = time.perf_counter()
+    log(f"g = 0 line: {zero['box'].shape[0]} patches, {t3 - t2:.1f} s")
+    meta = np.array([L0, L1, X0, X1, X_end, u_max, BAND])
+    stats = {
+        "build_seconds": round(t3 - t0, 2),
+        "patches": {"strip": int(strip["box"].shape[0]), "boundary": int(bnd["box"].shape[0]),
+                    "zero": int(zero["box"].shape[0])},
+        "unresolved_patches": {"strip": strip["unresolved"], "boundary": bnd["unresolved"], "zero": zero["unresolved"]},
+        "noise_limited_patches": {"strip": strip["noise_limited"], "boundary": bnd["noise_limited"],
+                                  "zero": zero["noise_limited"]},
+        "integrator_samples": strip["n_samples"] + zero["n_samples"],
+        "bisections": bnd["n_samples"],
+        "spec": asdict(spec),
+    }
+    return {"meta": meta, "strip": strip, "boundary": bnd, "zero": zero, "stats": stats}

@@ -1,0 +1,279 @@
+"""The :class:`CollisionMap`: file round trip, vectorised evaluation, domain
+check and fall-back to the integrator.
+
+File format (docs/collision_map.md): an uncompressed ``.npz`` (a zip of
+``.npy`` arrays, readable with numpy alone or from C/Fortran with any unzip
+and the 10-line ``.npy`` header) holding ``header`` (a JSON string) and the
+arrays ``meta``, ``{strip,boundary,zero}_{nodes,split,box,coef}``.
+"""
+from __future__ import annotations
+
+import json
+import os
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numba
+import numpy as np
+from numba import njit, prange
+
+from cohesive.collision_map.chebyshev import eval_tree
+from cohesive.collision_map.kernel import STATUS_OUTSIDE, in_domain_scaled, map_collide, map_scaled
+from cohesive.physics import scaling
+from cohesive.physics.validation import InputError, check_array
+
+FORMAT = "cohesive-collision-map"
+FORMAT_VERSION = 1
+TREES = ("strip", "boundary", "zero")
+TREE_ARRAYS = ("nodes", "split", "box", "coef")
+#: keys of :meth:`CollisionMap.evaluate` (those of ``collide_batch`` plus J_eff and fallback)
+EVAL_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max", "stuck", "status", "J_eff",
+             "fallback")
+SCALED_KEYS = ("status", "J", "J_comp", "e", "t_col", "x_max", "delta_max", "e_m")
+OUTSIDE_POLICIES = ("integrator", "warn", "refuse")
+INPUT_KINDS = (("R_eff", "positive"), ("m_eff", "positive"), ("E_eff", "positive"), ("gamma", "nonnegative"),
+               ("A", "nonnegative"), ("v0", "positive"))
+
+
+class MapFileError(ValueError):
+    """A file that is not a readable collision map; the message names the file."""
+
+
+@njit(cache=True)
+def pack(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3):
+    """The ``data`` tuple from its 13 arrays (numba's parallel loops cannot take
+    tuples as arguments: pass :meth:`CollisionMap.flat` and pack inside the loop)."""
+    return (meta, (s0, s1, s2, s3), (b0, b1, b2, b3), (z0, z1, z2, z3))
+
+
+@njit(parallel=True, cache=True)
+def _eval_kernel(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3, R, m, E, gamma, A, v0, out):
+    for i in prange(R.shape[0]):
+        data = pack(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3)
+        r = map_collide(data, R[i], m[i], E[i], gamma[i], A[i], v0[i])
+        for j in range(10):
+            out[i, j] = r[j]
+
+
+@njit(parallel=True, cache=True)
+def _e_m_kernel(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3, beta, out):
+    for i in prange(beta.shape[0]):
+        data = pack(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3)
+        out[i] = map_scaled(data, 0.0, beta[i])[7]
+
+
+@njit(parallel=True, cache=True)
+def _scaled_kernel(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3, g, beta, out):
+    for i in prange(g.shape[0]):
+        data = pack(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3)
+        r = map_scaled(data, g[i], beta[i])
+        for j in range(8):
+            out[i, j] = r[j]
+
+
+@njit(parallel=True, cache=True)
+def _boundary_kernel(meta, b0, b1, b2, b3, beta, out):
+    for i in prange(beta.shape[0]):
+        X = np.log(beta[i])
+        if X < meta[2] or X > meta[4]:
+            out[i] = np.nan
+        else:
+            out[i] = eval_tree(b0, b1, b2, b3, 0, X, 0.0)
+
+
+@njit(parallel=True, cache=True)
+def _domain_kernel(meta, g, beta, out):
+    for i in prange(g.shape[0]):
+        out[i] = in_domain_scaled(meta, g[i], beta[i])
+
+
+def _inputs(R_eff, m_eff, E_eff, gamma, A, v0):
+    arrays = np.broadcast_arrays(*(np.atleast_1d(np.asarray(q, dtype=float)) for q in (R_eff, m_eff, E_eff, gamma, A, v0)))
+    cols = [np.ascontiguousarray(a.ravel()) for a in arrays]
+    for (name, kind), arr in zip(INPUT_KINDS, cols):
+        check_array(name, arr, kind)
+    return cols
+
+
+@dataclass
+class CollisionMap:
+    """A tabulated soft-sphere collision law for one (dissipation, break point).
+
+    Attributes
+    ----------
+    header : dict
+        Self-description (domain, variables, law, version, build and
+        validation summaries).
+    arrays : dict of numpy.ndarray
+        ``meta`` and the three trees.
+    outside : {"integrator", "warn", "refuse"}
+        What :meth:`evaluate` does with points outside the domain: run the
+        integrator (default), return NaN with a warning, or raise.
+    n_fallback : int
+        Points sent to the integrator so far (cumulative over calls).
+    """
+
+    header: dict
+    arrays: dict
+    outside: str = "integrator"
+    n_fallback: int = 0
+    _data: tuple = field(default=None, repr=False)
+
+    def __post_init__(self):
+        if self.outside not in OUTSIDE_POLICIES:
+            raise InputError(f"outside = {self.outside!r} is unknown; allowed: {OUTSIDE_POLICIES}")
+        a = self.arrays
+        self._data = (np.ascontiguousarray(a["meta"], dtype=float),) + tuple(
+            tuple(np.ascontiguousarray(a[f"{t}_{k}"]) for k in TREE_ARRAYS) for t in TREES
+        )
+
+    # ---------------------------------------------------------------- I/O
+    @classmethod
+    def from_build(cls, built: dict, header: dict, **kw) -> "CollisionMap":
+        arrays = {"meta": built["meta"]}
+        for t in TREES:
+            for k in TREE_ARRAYS:
+                arrays[f"{t}_{k}"] = built[t][k]
+        return cls(header=header, arrays=arrays, **kw)
+
+    def save(self, path) -> Path:
+        """Write the map atomically (uncompressed .npz, JSON header)."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(path.name + ".tmp.npz")
+        np.savez(tmp, header=np.array(json.dumps(self.header, sort_keys=True, allow_nan=False)), **self.arrays)
+        os.replace(tmp, path)
+        return path
+
+    @classmethod
+    def load(cls, path, *, outside: str = "integrator") -> "CollisionMap":
+        """Read a map written by :meth:`save` (numpy only, no pickle)."""
+        path = Path(path)
+        if not path.is_file():
+            raise MapFileError(f"collision map {str(path)!r} does not exist")
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                header = json.loads(str(z["header"]))
+                arrays = {k: z[k] for k in z.files if k != "header"}
+        except (OSError, ValueError, KeyError) as err:
+            raise MapFileError(f"{str(path)!r} is not a collision map file: {err}") from None
+        if header.get("format") != FORMAT or header.get("format_version") != FORMAT_VERSION:
+            raise MapFileError(f"{str(path)!r}: format {header.get('format')!r} v{header.get('format_version')!r}; "
+                               f"expected {FORMAT!r} v{FORMAT_VERSION}")
+        missing = [k for k in ["meta"] + [f"{t}_{a}" for t in TREES for a in TREE_ARRAYS] if k not in arrays]
+        if missing:
+            raise MapFileError(f"{str(path)!r} lacks arrays {missing}")
+        return cls(header=header, arrays=arrays, outside=outside)
+
+    # ---------------------------------------------------------- properties
+    @property
+    def data(self) -> tuple:
+        """The tuple passed to :func:`cohesive.collision_map.kernel.map_collide` in a numba kernel."""
+        return self._data
+
+    @property
+    def flat(self) -> tuple:
+        """The 13 arrays of :attr:`data` in order (for numba parallel loops: rebuild with :func:`pack`)."""
+        return (self._data[0],) + self._data[1] + self._data[2] + self._data[3]
+
+    @property
+    def dissipation(self) -> str:
+        return self.header["dissipation"]
+
+    @property
+    def break_point(self) -> str:
+        return self.header["break_point"]
+
+    # ---------------------------------------------------------- evaluation
+    def in_domain(self, R_eff, m_eff, E_eff, gamma, A, v0) -> np.ndarray:
+        """Bool array: the collisions whose (g, beta) lie in the map's domain."""
+        R, m, E, gam, Ad, v = _inputs(R_eff, m_eff, E_eff, gamma, A, v0)
+        return self.in_domain_scaled(scaling.adhesion_parameter(R, m, E, gam, v), scaling.damping_parameter(R, m, E, Ad, v))
+
+    def in_domain_scaled(self, g, beta) -> np.ndarray:
+        """Bool array: (g, beta) in the domain."""
+        g, beta = (np.ascontiguousarray(a.ravel(), dtype=float) for a in np.broadcast_arrays(np.atleast_1d(g), np.atleast_1d(beta)))
+        out = np.empty(g.size, dtype=np.bool_)
+        _domain_kernel(self._data[0], g, beta, out)
+        return out
+
+    def evaluate(self, R_eff, m_eff, E_eff, gamma, A, v0, *, threads=None) -> dict:
+        """Collision outputs from the map (broadcast 1-D arrays, SI units).
+
+        Returns
+        -------
+        dict of numpy.ndarray
+            :data:`EVAL_KEYS`: the keys of ``collide_batch`` (a stuck pair has
+            J_c = J_c_rec = t_col = inf, e = 0 and J_c_comp = a_max =
+            delta_max = NaN), ``J_eff`` = m*(e_m - e) v0 [kg m/s] (NaN when
+            stuck) and ``fallback`` (the row came from the integrator).
+            Outside the domain: see :attr:`outside`.
+        """
+        R, m, E, gam, Ad, v = _inputs(R_eff, m_eff, E_eff, gamma, A, v0)
+        out = np.empty((R.size, 10))
+        old = numba.get_num_threads()
+        if threads is not None:
+            numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+        try:
+            _eval_kernel(*self.flat, R, m, E, gam, Ad, v, out)
+        finally:
+            numba.set_num_threads(old)
+        keys = EVAL_KEYS[:10]
+        res = {k: out[:, j].copy() for j, k in enumerate(keys)}
+        res["status"] = res["status"].astype(np.int64)
+        outside = res["status"] == STATUS_OUTSIDE
+        res["fallback"] = np.zeros(R.size, dtype=bool)
+        if outside.any():
+            self._outside(res, outside, (R, m, E, gam, Ad, v), threads)
+        res["stuck"] = res["stuck"].astype(bool)
+        with np.errstate(invalid="ignore"):
+            res["J_eff"] = np.where(res["stuck"], np.nan, m * (res["e_m"] - res["e"]) * v)
+        return res
+
+    def _outside(self, res, mask, cols, threads):
+        n = int(mask.sum())
+        if self.outside == "refuse":
+            i = int(np.flatnonzero(mask)[0])
+            raise InputError(f"{n} collisions lie outside the collision map's domain (first: row {i}); "
+                             f"domain {self.header['domain']}")
+        if self.outside == "warn":
+            warnings.warn(f"{n} collisions outside the collision map's domain: NaN", stacklevel=3)
+            return
+        from cohesive.integrator import collide_batch
+
+        sub = collide_batch(*(c[mask] for c in cols), dissipation=self.dissipation, break_point=self.break_point,
+                            rtol=self.header.get("fallback_rtol", 1e-10), threads=threads)
+        for k in EVAL_KEYS[:10]:
+            res[k][mask] = sub[k]
+        res["fallback"][mask] = True
+        self.n_fallback += n
+
+    def e_m_scaled(self, beta) -> np.ndarray:
+        """e_m(beta) from the map's 1-D e_m(beta) (the g = 0 line); NaN outside the beta range."""
+        beta = np.ascontiguousarray(np.atleast_1d(np.asarray(beta, dtype=float)).ravel())
+        out = np.empty(beta.size)
+        _e_m_kernel(*self.flat, beta, out)
+        return out
+
+    def scaled_batch(self, g, beta) -> dict:
+        """Scaled outputs at (g, beta) arrays: status, J, J_comp, e, t_col, x_max, delta_max, e_m
+        (units of :func:`cohesive.collision_map.kernel.map_scaled`)."""
+        g, beta = (np.ascontiguousarray(a.ravel(), dtype=float) for a in np.broadcast_arrays(np.atleast_1d(g), np.atleast_1d(beta)))
+        out = np.empty((g.size, 8))
+        _scaled_kernel(*self.flat, g, beta, out)
+        res = {k: out[:, j] for j, k in enumerate(SCALED_KEYS)}
+        res["status"] = res["status"].astype(np.int64)
+        return res
+
+    def boundary_ln_g(self, beta) -> np.ndarray:
+        """ln g_s(beta), the sticking boundary (NaN outside its beta range; beyond it every pair sticks)."""
+        beta = np.ascontiguousarray(np.atleast_1d(np.asarray(beta, dtype=float)).ravel())
+        out = np.empty(beta.size)
+        _boundary_kernel(self._data[0], *self._data[2], beta, out)
+        return out
+
+    def summary(self) -> str:
+        d = self.header["domain"]
+        return (f"collision map {self.dissipation}/{self.break_point}: g in [{d['g_min']:.3g}, {d['g_max']:.3g}] "
+                f"(and g = 0), beta in [{d['beta_min']:.3g}, {d['beta_max']:.3g}]")

@@ -1,0 +1,142 @@
+"""Study glue of the collision map: build + validate one map, the validation
+table and the error map over (g, beta) with the sticking boundary and every
+study's box (results/collision_map/, docs/collision_map.md).
+"""
+from __future__ import annotations
+
+import itertools
+import logging
+import math
+import time
+
+import numpy as np
+import pandas as pd
+
+from cohesive.collision_map import CollisionMap, MapSpec, make
+from cohesive.collision_map import validate as V
+from cohesive.physics import groups, scaling
+from cohesive.study.designs import Study
+
+log = logging.getLogger(__name__)
+#: outputs drawn in the error map (relative, except e absolute)
+ERROR_OUTPUTS = ("J_c", "e", "t_col", "a_max", "delta_max")
+
+
+def spec_from_config(block: dict, dissipation: str, break_point: str) -> MapSpec:
+    """The :class:`MapSpec` of one map from the ``collision_map`` config block."""
+    d = block.get("domain", {})
+    kw = {k: float(d[k]) for k in ("g_min", "g_max", "beta_min", "beta_max") if k in d}
+    for k in ("degree", "tol", "rtol"):
+        if k in block:
+            kw[k] = block[k]
+    return MapSpec(dissipation=dissipation, break_point=break_point, **kw)
+
+
+def _num(v):
+    """A float for strict JSON (None for NaN)."""
+    return None if not math.isfinite(float(v)) else float(v)
+
+
+def build_and_validate(spec: MapSpec, validation: dict) -> tuple:
+    """Build a map, validate it on fresh random points; the validation summary
+    goes into the map's header.  Returns (map, per-point table, validation table)."""
+    cm = make(spec, log=log.info)
+    t0 = time.perf_counter()
+    n = int(validation["size"])
+    seed = int(validation["seed"])
+    rtol = float(validation.get("rtol", 1e-12))
+    points = V.compare(cm, V.sample(cm, n, seed), rtol=rtol)
+    bnd = V.boundary_check(cm, int(validation.get("boundary_points", 200)), seed, rtol=rtol)
+    table = V.table(points, bnd)
+    log.info("validation (%d points) in %.1f s:\n%s", len(points), time.perf_counter() - t0, table.to_string())
+    cm.header["validation"] = {
+        "points": int(len(points)), "seed": seed, "reference_rtol": rtol,
+        "max_error": {r.output: _num(r.max) for r in table.itertuples()},
+        "bound": {r.output: _num(r.bound) for r in table.itertuples()},
+        "reference_noise": {r.output: _num(r.ref_noise) for r in table.itertuples()},
+    }
+    return cm, points, table
+
+
+def study_boxes(studies: dict) -> pd.DataFrame:
+    """(g, beta) extent of every study's impulse box (the corners: g, beta are power laws in the Pi groups)."""
+    rows = []
+    for name, cfg in sorted(studies.items()):
+        st = Study.from_config(name, cfg)
+        if st.impulse is None:
+            continue
+        corners = np.array(list(itertools.product(*[(lo, hi) for _, lo, hi in st.impulse.ranges])))
+        d = groups.from_impulse_groups(corners[:, 0], corners[:, 1], corners[:, 2],
+                                       st.mapping["R_eff"], st.mapping["v0"], st.mapping["gamma"])
+        R, m, E, gam, A, v = (np.broadcast_to(np.asarray(d[k], float), (len(corners),))
+                              for k in ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0"))
+        g = scaling.adhesion_parameter(R, m, E, gam, v)
+        b = scaling.damping_parameter(R, m, E, A, v)
+        rows.append({"study": name, "g_min": g.min(), "g_max": g.max(), "beta_min": b.min(), "beta_max": b.max()})
+    return pd.DataFrame(rows)
+
+
+def coverage(cm: CollisionMap, boxes: pd.DataFrame) -> pd.DataFrame:
+    """Whether each study box lies inside the map's domain."""
+    d = cm.header["domain"]
+    out = boxes.copy()
+    out["inside"] = ((out["g_min"] >= d["g_min"]) & (out["g_max"] <= d["g_max"])
+                     & (out["beta_min"] >= d["beta_min"]) & (out["beta_max"] <= d["beta_max"]))
+    return out
+
+
+def error_grid(points: pd.DataFrame, n_bins: int = 40) -> pd.DataFrame:
+    """Largest error per (ln g, ln beta) bin and output (the data of errors.png)."""
+    p = points[points["g"] > 0]
+    lg, lb = np.log10(p["g"].to_numpy()), np.log10(p["beta"].to_numpy())
+    ge = np.linspace(lg.min(), lg.max() + 1e-12, n_bins + 1)
+    be = np.linspace(lb.min(), lb.max() + 1e-12, n_bins + 1)
+    i = np.clip(np.searchsorted(ge, lg, side="right") - 1, 0, n_bins - 1)
+    j = np.clip(np.searchsorted(be, lb, side="right") - 1, 0, n_bins - 1)
+    df = pd.DataFrame({"i": i, "j": j})
+    for k in ERROR_OUTPUTS:
+        df[k] = p[f"err_{k}"].to_numpy()
+    agg = df.groupby(["i", "j"]).max().reset_index()
+    agg["log10_g_low"], agg["log10_g_high"] = ge[agg["i"]], ge[agg["i"] + 1]
+    agg["log10_beta_low"], agg["log10_beta_high"] = be[agg["j"]], be[agg["j"] + 1]
+    return agg.drop(columns=["i", "j"])
+
+
+def error_figure(cm: CollisionMap, grid: pd.DataFrame, boxes: pd.DataFrame, png, pdf) -> None:
+    """errors.png/.pdf: the largest error of J_c, t_col, a_max, delta_max (relative) and e
+    (absolute) per bin, the sticking boundary and each study's (g, beta) box."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import LogNorm
+    from matplotlib.patches import Rectangle
+
+    from cohesive.study.pipeline import atomic_write
+
+    err = grid[list(ERROR_OUTPUTS)].max(axis=1).clip(lower=1e-13)
+    fig, ax = plt.subplots(figsize=(6.4, 4.8), constrained_layout=True)
+    x0, x1 = grid["log10_beta_low"].to_numpy(), grid["log10_beta_high"].to_numpy()
+    y0, y1 = grid["log10_g_low"].to_numpy(), grid["log10_g_high"].to_numpy()
+    norm = LogNorm(vmin=1e-12, vmax=1e-6)
+    cmap = plt.get_cmap("viridis")
+    for a, b, c, d, v in zip(x0, x1, y0, y1, err.to_numpy()):
+        ax.add_patch(Rectangle((a, c), b - a, d - c, color=cmap(norm(v)), lw=0))
+    dom = cm.header["domain"]
+    beta = np.logspace(math.log10(dom["beta_min"]), math.log10(dom["beta_end"]), 400)
+    ax.plot(np.log10(beta), cm.boundary_ln_g(beta) / math.log(10), "r-", lw=1.5, label="sticking boundary $g_s(\\beta)$")
+    for k, r in enumerate(boxes.itertuples()):
+        ax.add_patch(Rectangle((math.log10(r.beta_min), math.log10(r.g_min)), math.log10(r.beta_max / r.beta_min),
+                               math.log10(r.g_max / r.g_min), fill=False, ec=f"C{k + 1}", lw=1.2, label=f"study {r.study}"))
+    ax.set_xlim(math.log10(dom["beta_min"]), math.log10(dom["beta_max"]))
+    ax.set_ylim(math.log10(dom["g_min"]), math.log10(dom["g_max"]))
+    ax.set_xlabel(r"$\log_{10}\beta$")
+    ax.set_ylabel(r"$\log_{10} g$")
+    sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
+    fig.colorbar(sm, ax=ax, label="largest error per bin (J_c, t_col, a_max, delta_max rel.; e abs.)")
+    ax.set_title(f"collision map {cm.dissipation}/{cm.break_point}: error vs the integrator (rtol 1e-12)\n"
+                 "stuck side (above the boundary): flag only", fontsize=8)
+    ax.legend(fontsize=7, loc="lower left")
+    atomic_write(png, lambda p: fig.savefig(p, dpi=130, format="png"))
+    atomic_write(pdf, lambda p: fig.savefig(p, format="pdf"))
+    plt.close(fig)

@@ -1,0 +1,196 @@
+"""The collision map (issue 10): error bound on fresh points, boundary against
+bisection, continuity across patch edges, fall-back outside the domain, file
+round trip, the kernel called from numba."""
+import json
+import math
+import warnings
+
+import numpy as np
+import pytest
+from numba import njit
+
+from cohesive.collision_map import CollisionMap, MapFileError, MapSpec, make, map_collide
+from cohesive.collision_map import validate as V
+from cohesive.collision_map.chebyshev import eval_output
+from cohesive.integrator import collide_batch
+from cohesive.physics.validation import InputError
+
+#: a reduced domain (test time); the default pipeline validates the full one
+SPEC = MapSpec(g_min=1e-3, g_max=1e2, beta_min=1e-4, beta_max=3.0, degree=10, tol=1e-8, rtol=1e-13)
+
+
+@pytest.fixture(scope="module")
+def cmap(tmp_path_factory):
+    cm = make(SPEC, log=lambda *_: None)
+    path = tmp_path_factory.mktemp("cmap") / "consistent_pull-off.npz"
+    cm.save(path)
+    return CollisionMap.load(path)
+
+
+def _ice(v0, gamma, A=1e-6):
+    """The paper's ice pair (r = 5 mm) at speed v0 [m/s], gamma [J/m^2]."""
+    R, m, E = 0.0025, 2.6179938779914945e-4, 3.7333333333333335e9
+    n = np.broadcast(v0, gamma, A).shape
+    return tuple(np.broadcast_to(np.asarray(q, float), n) for q in (R, m, E, gamma, A, v0))
+
+
+def test_error_bound_on_fresh_points(cmap):
+    df = V.compare(cmap, V.sample(cmap, 3000, seed=987), n_noise=10)
+    t = V.table(df, V.boundary_check(cmap, 3, seed=987)).set_index("output")
+    for k in ("J_c", "J_c_comp", "J_c_rec", "t_col", "a_max", "delta_max", "e_m", "e", "J_eff"):
+        assert t.loc[k, "n"] > 500, k
+        assert t.loc[k, "max"] <= 1e-6, (k, t.loc[k, "max"])
+    assert t.loc["stuck", "max"] == 0  # disagreements outside the 1e-6 band
+    assert t.loc["reference_failed", "max"] == 0
+
+
+def test_boundary_against_bisection(cmap):
+    # beta <= 1: the integrator's own stuck/separated decision is reproducible to < 1e-9 there
+    # against bisection with the integrator's sharpest decision (rtol 1e-14); the boundary
+    # is built at rtol 1e-13, with noise allowances: docs/collision_map.md
+    err, noise = V.boundary_check(cmap, 8, seed=5)
+    assert err.max() <= max(1e-9, 3.0 * noise.max())
+    beta_ok = np.exp(np.random.default_rng(6).uniform(math.log(1e-4), math.log(0.01), 6))
+    from cohesive.collision_map.sampling import sticking_boundary
+
+    exact = sticking_boundary(beta_ok, 0, 0, 1e-14)
+    assert np.abs(cmap.boundary_ln_g(beta_ok) - exact).max() <= 1e-9
+    # the map sticks just above the boundary and separates just below it (1e-6 band)
+    g_s = np.exp(exact)
+    hi = cmap.scaled_batch(g_s * (1 + 1e-6), beta_ok)["status"]
+    lo = cmap.scaled_batch(g_s * (1 - 1e-6), beta_ok)["status"]
+    assert (hi == 1).all() and (lo == 0).all()
+
+
+def test_continuity_across_patch_edges(cmap):
+    nodes, split, box, coef = cmap.data[1]
+    inner = np.flatnonzero(nodes[:, 0] >= 0)[:60]
+    rng = np.random.default_rng(3)
+    checked = 0
+    for i in inner:
+        d, s = nodes[i, 0], split[i]
+        # a point on the edge, inside the parent: the patches on both sides
+        left, right = nodes[i, 1], nodes[i, 2]
+        lb, rb = _leaf_box(nodes, box, left, d, s, -1), _leaf_box(nodes, box, right, d, s, +1)
+        if lb is None or rb is None:
+            continue
+        (pl, bl), (pr, br) = lb, rb
+        lo, hi = max(bl[2 - 2 * d], br[2 - 2 * d]), min(bl[3 - 2 * d], br[3 - 2 * d])
+        if not lo < hi:
+            continue
+        other = rng.uniform(lo, hi)
+        x, y = (s, other) if d == 0 else (other, s)
+        for k in range(coef.shape[1]):
+            a, b = eval_output(coef, box, pl, k, x, y), eval_output(coef, box, pr, k, x, y)
+            assert abs(a - b) <= 1e-7 * max(1.0, abs(a)), (i, k, a, b)
+        checked += 1
+    assert checked > 10
+
+
+def _leaf_box(nodes, box, i, d, s, side):
+    """The leaf below node i that touches the split s along d from ``side`` (None if empty)."""
+    while nodes[i, 0] >= 0:
+        i = nodes[i, 2] if (side < 0) == (nodes[i, 0] == d) else nodes[i, 1]
+    p = nodes[i, 1]
+    return None if p < 0 else (p, box[p])
+
+
+def test_fallback_outside_domain(cmap):
+    v0 = np.array([0.1, 0.1, 1e-9])  # last: g far beyond g_max (outside)
+    gam = np.array([0.37, 0.0, 0.37])
+    args = _ice(v0, gam)
+    out = cmap.evaluate(*args)
+    assert out["fallback"].tolist() == [False, False, True]
+    assert cmap.n_fallback == 1
+    ref = collide_batch(*args, rtol=1e-12)
+    for k in ("J_c", "e", "e_m", "t_col", "a_max", "delta_max"):
+        assert np.allclose(out[k][:2], ref[k][:2], rtol=1e-6, atol=1e-9), k
+    assert out["status"][2] == ref["status"][2] and out["stuck"][2]
+    refuse = CollisionMap(cmap.header, cmap.arrays, outside="refuse")
+    with pytest.raises(InputError, match="outside the collision map's domain"):
+        refuse.evaluate(*args)
+    warn = CollisionMap(cmap.header, cmap.arrays, outside="warn")
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        res = warn.evaluate(*args)
+    assert any("outside" in str(x.message) for x in w) and math.isnan(res["e"][2]) and warn.n_fallback == 0
+    assert cmap.in_domain(*args).tolist() == [True, True, False]
+    with pytest.raises(InputError, match="v0"):
+        cmap.evaluate(*_ice(np.array([-1.0]), 0.37))
+
+
+def test_stuck_and_gamma_zero_outputs(cmap):
+    out = cmap.evaluate(*_ice(np.array([1e-4, 0.1]), np.array([0.37, 0.0])))
+    assert out["stuck"][0] and out["status"][0] == 1
+    assert math.isinf(out["J_c"][0]) and math.isinf(out["t_col"][0]) and out["e"][0] == 0.0
+    assert math.isnan(out["a_max"][0]) and math.isnan(out["J_eff"][0])
+    assert out["J_c"][1] == 0.0 and out["e"][1] == out["e_m"][1] and out["J_eff"][1] == 0.0
+
+
+def test_file_round_trip(cmap, tmp_path):
+    p = cmap.save(tmp_path / "m.npz")
+    back = CollisionMap.load(p)
+    assert back.header == cmap.header
+    for k, a in cmap.arrays.items():
+        assert np.array_equal(a, back.arrays[k]), k
+    with np.load(p, allow_pickle=False) as z:  # numpy alone, no pickle
+        h = json.loads(str(z["header"]))
+        assert h["format"] == "cohesive-collision-map" and h["dissipation"] == "consistent"
+        assert set(h["variables"]) >= {"g", "beta", "delta_H", "a_H", "t_H"}
+    args = _ice(np.geomspace(1e-3, 1.0, 50), 0.1)
+    a, b = cmap.evaluate(*args), back.evaluate(*args)
+    assert all(np.array_equal(a[k], b[k], equal_nan=True) for k in a)
+    bad = tmp_path / "bad.npz"
+    bad.write_text("not a map")
+    with pytest.raises(MapFileError, match="bad.npz"):
+        CollisionMap.load(bad)
+    with pytest.raises(MapFileError, match="does not exist"):
+        CollisionMap.load(tmp_path / "missing.npz")
+
+
+@njit
+def _user_kernel(data, R, m, E, gamma, A, v0):
+    s = 0.0
+    for i in range(v0.shape[0]):
+        s += map_collide(data, R[i], m[i], E[i], gamma[i], A[i], v0[i])[3]
+    return s
+
+
+def test_kernel_called_from_numba(cmap):
+    args = _ice(np.geomspace(1e-2, 1.0, 20), 0.05)
+    assert _user_kernel(cmap.data, *args) == pytest.approx(cmap.evaluate(*args)["e"].sum(), rel=1e-14)
+
+
+def test_spec_guards():
+    with pytest.raises(ValueError, match="pull-off"):
+        MapSpec(break_point="stable-branch-end")
+    with pytest.raises(ValueError, match="dissipation"):
+        MapSpec(dissipation="viscous")
+    with pytest.raises(ValueError, match="degree"):
+        MapSpec(degree=2)
+
+
+def test_cli_map_single_and_batch(cmap, tmp_path, capsys):
+    from cohesive.cli import main
+
+    path = cmap.save(tmp_path / "consistent_pull-off.npz")
+    args = ["collide", "--R-eff", "0.0025", "--m-eff", "2.618e-4", "--E-eff", "3.733e9", "--gamma", "0.37",
+            "--A", "1e-6", "--v0", "0.1"]
+    assert main(args + ["--map", str(path), "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    assert main(args + ["--json", "--rtol", "1e-12"]) == 0
+    ref = json.loads(capsys.readouterr().out)
+    assert got["fallback"] is False and got["e"] == pytest.approx(ref["e"], abs=1e-6)
+    assert got["J_c"] == pytest.approx(ref["J_c"], rel=1e-6)
+    inp = tmp_path / "in.csv"
+    inp.write_text("R_eff,m_eff,E_eff,gamma,A,v0,tag\n0.0025,2.618e-4,3.733e9,0.37,1e-6,0.1,a\n"
+                   "0.0025,2.618e-4,3.733e9,0.37,1e-6,1e-9,b\n")
+    out = tmp_path / "out.csv"
+    assert main(["collide", "--from", str(inp), "--out", str(out), "--map", str(path)]) == 0
+    assert "1 of 2 rows outside" in capsys.readouterr().err
+    import pandas as pd
+
+    df = pd.read_csv(out)
+    assert df["tag"].tolist() == ["a", "b"] and df["e"][0] == pytest.approx(ref["e"], abs=1e-6)
+    assert main(args + ["--map", str(path), "--dissipation", "paper"]) == 2
+    assert "is for dissipation 'consistent'" in capsys.readouterr().err
