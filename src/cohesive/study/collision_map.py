@@ -140,3 +140,76 @@ def error_figure(cm: CollisionMap, grid: pd.DataFrame, boxes: pd.DataFrame, png,
     atomic_write(png, lambda p: fig.savefig(p, dpi=130, format="png"))
     atomic_write(pdf, lambda p: fig.savefig(p, format="pdf"))
     plt.close(fig)
+
+
+# ------------------------------------------------- the map beside the closures
+#: closure targets the map is compared on (v_stick lives in the threshold table)
+MAP_TARGETS = ("J_c", "J_eff", "e", "t_col", "a_max", "e_m")
+
+
+def map_on_points(cm: CollisionMap, points: pd.DataFrame) -> pd.DataFrame:
+    """The map's outputs at every design point (``point`` plus ``<target>_map``)."""
+    cols = [points[k].to_numpy(float) for k in ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")]
+    out = cm.evaluate(*cols)
+    df = pd.DataFrame({"point": points["point"].to_numpy()})
+    for k in MAP_TARGETS:
+        df[f"{k}_map"] = out[k]
+    df["fallback"] = out["fallback"]
+    return df
+
+
+def map_metrics(study: str, points: pd.DataFrame, mapped: pd.DataFrame, used: dict) -> pd.DataFrame:
+    """closure_metrics.csv rows of closure ``map``: one per target, on the points the fitted
+    closures of that target use (``used[target]``: point ids), so that fits and map are
+    compared on the same points.  r2 in ln space; cv_rms_rel = rms_rel (nothing is fitted)."""
+    rows = []
+    sim = points.set_index("point")
+    got = mapped.set_index("point")
+    if "J_eff" not in sim:
+        sim = sim.assign(J_eff=sim["m_eff"] * (sim["e_m"] - sim["e"]) * sim["v0"])
+    for target, ids in sorted(used.items()):
+        if target not in MAP_TARGETS or not len(ids):
+            continue
+        y = sim.loc[ids, target].to_numpy(float)
+        p = got.loc[ids, f"{target}_map"].to_numpy(float)
+        rel = p / y - 1.0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            a, b = np.log(np.abs(y)), np.log(np.abs(p))
+        ss = np.sum((a - a.mean()) ** 2)
+        rms = float(np.sqrt(np.mean(rel**2)))
+        rows.append({"study": study, "closure": "map", "target": target, "form": "map", "inputs": "g beta",
+                     "n": int(y.size), "r2": float(1 - np.sum((b - a) ** 2) / ss) if ss > 0 else math.nan,
+                     "rms_rel": rms, "max_rel": float(np.max(np.abs(rel))), "cv_rms_rel": rms,
+                     "fallback": int(got.loc[ids, "fallback"].sum())})
+    return pd.DataFrame(rows)
+
+
+def map_parity_plot(study: str, points: pd.DataFrame, mapped: pd.DataFrame, used: dict, metrics: pd.DataFrame,
+                    png) -> None:
+    """Parity plot of the map: simulated vs map value of each target on the closures' points."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from cohesive.study.pipeline import atomic_write
+
+    targets = [t for t in MAP_TARGETS if t in used and len(used[t])]
+    fig, axes = plt.subplots(1, max(1, len(targets)), figsize=(3.0 * max(1, len(targets)), 3.2),
+                             constrained_layout=True, squeeze=False)
+    sim = points.set_index("point")
+    if "J_eff" not in sim:
+        sim = sim.assign(J_eff=sim["m_eff"] * (sim["e_m"] - sim["e"]) * sim["v0"])
+    got = mapped.set_index("point")
+    for ax, t in zip(axes[0], targets):
+        y = np.abs(sim.loc[used[t], t].to_numpy(float))
+        p = np.abs(got.loc[used[t], f"{t}_map"].to_numpy(float))
+        ax.loglog(y, p, ".", ms=2.5, color="C2")
+        lo, hi = np.nanmin(y), np.nanmax(y)
+        ax.plot([lo, hi], [lo, hi], "k-", lw=0.8)
+        m = metrics.set_index("target").loc[t]
+        ax.set_title(f"{study}/map: {t}\nn={m['n']}, rms={m['rms_rel']:.2g}, max={m['max_rel']:.2g}", fontsize=8)
+        ax.set_xlabel(f"simulated |{t}|")
+        ax.set_ylabel(f"collision map |{t}|")
+    atomic_write(png, lambda p: fig.savefig(p, dpi=130, format="png"))
+    plt.close(fig)
