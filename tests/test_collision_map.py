@@ -48,7 +48,7 @@ def test_boundary_against_bisection(cmap):
     # beta <= 1: the integrator's own stuck/separated decision is reproducible to < 1e-9 there
     # against bisection with the integrator's sharpest decision (rtol 1e-14); the boundary
     # is built at rtol 1e-13, with noise allowances: docs/collision_map.md
-    err, noise = V.boundary_check(cmap, 8, seed=5)
+    err, noise, _ = V.boundary_check(cmap, 8, seed=5)
     assert err.max() <= max(1e-9, 3.0 * noise.max())
     beta_ok = np.exp(np.random.default_rng(6).uniform(math.log(1e-4), math.log(0.01), 6))
     from cohesive.collision_map.sampling import sticking_boundary
@@ -194,3 +194,16 @@ def test_cli_map_single_and_batch(cmap, tmp_path, capsys):
     assert df["tag"].tolist() == ["a", "b"] and df["e"][0] == pytest.approx(ref["e"], abs=1e-6)
     assert main(args + ["--map", str(path), "--dissipation", "paper"]) == 2
     assert "is for dissipation 'consistent'" in capsys.readouterr().err
+
+
+def test_collide_batch_takes_e_m_from_the_map(cmap):
+    args = _ice(np.geomspace(1e-3, 1.0, 30), np.where(np.arange(30) % 3 == 0, 0.0, 0.2))
+    ref = collide_batch(*args, rtol=1e-12)
+    got = collide_batch(*args, rtol=1e-12, e_m_from=cmap)
+    assert np.allclose(got["e_m"], ref["e_m"], rtol=1e-6, atol=0)
+    assert np.array_equal(got["J_c"], ref["J_c"]) and np.array_equal(got["e"], ref["e"])
+    # beyond the map's beta range the partner is integrated
+    far = _ice(np.array([0.1]), 0.2, A=1e-2)
+    assert np.allclose(collide_batch(*far, e_m_from=cmap)["e_m"], collide_batch(*far)["e_m"], rtol=1e-12)
+    with pytest.raises(InputError, match="e_m_from"):
+        collide_batch(*args, dissipation="paper", e_m_from=cmap)

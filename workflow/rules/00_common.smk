@@ -15,6 +15,11 @@ def code(script):
 
 
 INTEGRATOR = P.canonical(P.integrator_options(config))
+# the collision map matching the studies' integrator options (docs/collision_map.md), shown
+# beside the fitted closures as closure `map`; None without one
+_CMAP_STEMS = [f"{m['dissipation']}_{m['break_point']}" for m in config.get("collision_map", {}).get("maps", [])]
+_OWN_STEM = f"{INTEGRATOR.get('dissipation', 'consistent')}_{INTEGRATOR.get('break_point', 'pull-off')}"
+CMAP_CLOSURE_STEM = _OWN_STEM if _OWN_STEM in _CMAP_STEMS else None
 SIM_THREADS = int(config["simulation"].get("threads", 1))
 
 

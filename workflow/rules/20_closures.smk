@@ -45,6 +45,7 @@ rule parity_plots:
 rule closure_tables:
     input:
         closures=expand("results/closures/{study}/{closure}.json", study=STUDIES, closure=CLOSURES),
+        map_metrics=expand("results/closures/{study}/map.metrics.csv", study=STUDIES) if CMAP_CLOSURE_STEM else [],
         code=code("closure_tables.py"),
     output:
         parameters=report("results/closures.csv", category="Tables", caption="../report/closures.rst"),

@@ -12,13 +12,13 @@ if CMAP:
     rule collision_map:
         input:
             warm=rules.warm_numba.output,
+            code=code("collision_map_build.py"),
         output:
             map="results/collision_map/{stem}.npz",
             points="results/collision_map/{stem}.validation.parquet",
             table="results/collision_map/{stem}.validation.csv",
         params:
             spec=P.canonical({k: v for k, v in CMAP.items() if k != "maps"}),
-            code=SIM_HASH,
         log:
             "results/logs/collision_map/{stem}.log",
         benchmark:
@@ -32,6 +32,7 @@ if CMAP:
             maps=expand("results/collision_map/{stem}.npz", stem=CMAP_STEMS),
             points=expand("results/collision_map/{stem}.validation.parquet", stem=CMAP_STEMS),
             tables=expand("results/collision_map/{stem}.validation.csv", stem=CMAP_STEMS),
+            code=code("collision_map_figure.py"),
         output:
             table=report("results/collision_map/validation.csv", category="Collision map", caption="../report/collision_map.rst"),
             png=report("results/collision_map/errors.png", category="Collision map", caption="../report/collision_map.rst"),
@@ -40,7 +41,6 @@ if CMAP:
         params:
             stems=CMAP_STEMS,
             boxes=P.canonical(config["studies"]),
-            code=FIG_HASH,
         log:
             "results/logs/collision_map/validation.log",
         benchmark:
@@ -48,6 +48,30 @@ if CMAP:
         threads: 1
         script:
             "../scripts/collision_map_figure.py"
+
+    if CMAP_CLOSURE_STEM:
+
+        rule collision_map_closures:
+            """The map beside the fitted closures of one study (closure `map` in closure_metrics.csv)."""
+            input:
+                map=f"results/collision_map/{CMAP_CLOSURE_STEM}.npz",
+                points="results/{study}/points.parquet",
+                json=expand("results/closures/{{study}}/{closure}.json", closure=CLOSURES),
+                predictions=expand("results/closures/{{study}}/{closure}.predictions.parquet", closure=CLOSURES),
+                code=code("collision_map_closures.py"),
+            output:
+                metrics="results/closures/{study}/map.metrics.csv",
+                png=report("results/figures/parity/{study}/map.png", category="Parity plots", subcategory="{study}",
+                           caption="../report/parity.rst"),
+            log:
+                "results/logs/collision_map/closures_{study}.log",
+            benchmark:
+                "results/benchmarks/collision_map/closures_{study}.tsv"
+            threads: 1
+            script:
+                "../scripts/collision_map_closures.py"
+
+        ALL_TARGETS.extend(expand("results/figures/parity/{study}/map.png", study=STUDIES))
 
     ALL_TARGETS.extend(expand("results/collision_map/{stem}.npz", stem=CMAP_STEMS))
     ALL_TARGETS.extend(rules.collision_map_validation.output)

@@ -228,3 +228,35 @@ def eval_tree(nodes, split, box, coef, k, x, y):
     if p < 0:
         return math.nan
     return eval_output(coef, box, p, k, x, y)
+
+
+@njit(cache=True)
+def eval_patch(coef, box, p, x, y, k0, k1, out):
+    """Outputs k0..k1-1 of patch p at (x, y) into out[0:k1-k0] (2-D patches).
+
+    The Chebyshev polynomials are formed once per direction and every output
+    is an independent sum of products (no dependency chain per term), which
+    the compiler vectorises: several times faster than :func:`eval_output`
+    per output.
+    """
+    nx = coef.shape[2]
+    ny = coef.shape[3]
+    xi = (2.0 * x - box[p, 0] - box[p, 1]) / (box[p, 1] - box[p, 0])
+    eta = (2.0 * y - box[p, 2] - box[p, 3]) / (box[p, 3] - box[p, 2])
+    T = np.empty(nx + ny)
+    T[0] = 1.0
+    T[1] = xi
+    for i in range(2, nx):
+        T[i] = 2.0 * xi * T[i - 1] - T[i - 2]
+    T[nx] = 1.0
+    T[nx + 1] = eta
+    for j in range(2, ny):
+        T[nx + j] = 2.0 * eta * T[nx + j - 1] - T[nx + j - 2]
+    for k in range(k0, k1):
+        acc = 0.0
+        for i in range(nx):
+            s = 0.0
+            for j in range(ny):
+                s += coef[p, k, i, j] * T[nx + j]
+            acc += T[i] * s
+        out[k - k0] = acc

@@ -9,7 +9,6 @@ arrays ``meta``, ``{strip,boundary,zero}_{nodes,split,box,coef}``.
 from __future__ import annotations
 
 import json
-import os
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,6 +17,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
+from cohesive.atomic import atomic_write
 from cohesive.collision_map.chebyshev import eval_tree
 from cohesive.collision_map.kernel import STATUS_OUTSIDE, in_domain_scaled, map_collide, map_scaled
 from cohesive.physics import scaling
@@ -139,12 +139,14 @@ class CollisionMap:
 
     def save(self, path) -> Path:
         """Write the map atomically (uncompressed .npz, JSON header)."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(path.name + ".tmp.npz")
-        np.savez(tmp, header=np.array(json.dumps(self.header, sort_keys=True, allow_nan=False)), **self.arrays)
-        os.replace(tmp, path)
-        return path
+        header = np.array(json.dumps(self.header, sort_keys=True, allow_nan=False))
+
+        def write(tmp):
+            with open(tmp, "wb") as fh:  # a file object: numpy adds no suffix
+                np.savez(fh, header=header, **self.arrays)
+
+        atomic_write(path, write)
+        return Path(path)
 
     @classmethod
     def load(cls, path, *, outside: str = "integrator") -> "CollisionMap":

@@ -21,9 +21,10 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
-from cohesive.collision_map.chebyshev import eval_output, eval_tree, find_patch
+from cohesive.collision_map.chebyshev import eval_output, eval_patch, eval_tree, find_patch
 from cohesive.physics import hertz, scaling
 
 #: status of a point outside the map's domain
@@ -80,15 +81,10 @@ def map_scaled(data, g, beta):
     p = find_patch(strip[0], strip[1], X, u)
     if p < 0:
         return (STATUS_OUTSIDE, nan, nan, nan, nan, nan, nan, nan)
-    c = strip[3]
-    b = strip[2]
-    J = g * math.exp(eval_output(c, b, p, 0, X, u))
-    Jc = g * math.exp(eval_output(c, b, p, 1, X, u))
-    e = eval_output(c, b, p, 2, X, u)
-    t = math.exp(eval_output(c, b, p, 3, X, u))
-    xm = math.exp(eval_output(c, b, p, 4, X, u))
-    dm = math.exp(eval_output(c, b, p, 5, X, u))
-    return (STATUS_SEPARATED, J, Jc, e, t, xm, dm, e_m)
+    v = np.empty(6)
+    eval_patch(strip[3], strip[2], p, X, u, 0, 6, v)
+    return (STATUS_SEPARATED, g * math.exp(v[0]), g * math.exp(v[1]), v[2], math.exp(v[3]), math.exp(v[4]),
+            math.exp(v[5]), e_m)
 
 
 @njit(cache=True)

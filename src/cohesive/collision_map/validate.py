@@ -18,6 +18,9 @@ from cohesive.collision_map.sampling import scaled_outputs, sticking_boundary
 #: accuracy bounds of issue 10 (relative unless the output is e, e_m abs, J_eff)
 BOUNDS = {"J_c": 1e-6, "J_c_comp": 1e-6, "J_c_rec": 1e-6, "t_col": 1e-6, "a_max": 1e-6, "delta_max": 1e-6,
           "e_m": 1e-6, "e": 1e-6, "J_eff": 1e-6, "boundary": 1e-9}
+#: beyond this beta the integrator's own e_m and gamma = 0 contact time are reproducible only
+#: to ~1e-6 (rtol 1e-12 vs 1e-14; creeping, overdamped exits)
+RELIABLE_BETA = 30.0
 #: points within this relative distance of the boundary may disagree on the stuck flag
 BOUNDARY_BAND = 1e-6
 
@@ -103,26 +106,36 @@ def boundary_check(cm, n: int, seed: int, rtol: float = 1e-12, rtol_noise: float
     law, brk = jkr.dissipation_code(cm.dissipation), jkr.break_code(cm.break_point)
     exact = sticking_boundary(np.exp(lb), law, brk, rtol)
     fine = sticking_boundary(np.exp(lb), law, brk, rtol_noise)
-    return np.abs(cm.boundary_ln_g(np.exp(lb)) - fine), np.abs(exact - fine)
+    return np.abs(cm.boundary_ln_g(np.exp(lb)) - fine), np.abs(exact - fine), np.exp(lb)
 
 
 def table(df: pd.DataFrame, boundary: tuple) -> pd.DataFrame:
     """The validation table: one row per output (``validation.csv``); ``ref_noise`` is the
     largest difference of the reference itself between rtol 1e-12 and 1e-14."""
-    boundary_err, boundary_noise = boundary
+    boundary_err, boundary_noise, boundary_beta = boundary
     rows = []
-    for k in ("J_c", "J_c_comp", "J_c_rec", "e", "t_col", "a_max", "delta_max", "e_m", "J_eff"):
-        err = df[f"err_{k}"].to_numpy(float)
+    g0 = (df["g"] == 0).to_numpy()
+    beta_ok = (df["beta"] <= RELIABLE_BETA).to_numpy()
+    parts = [(k, k, ~g0) for k in ("J_c", "J_c_comp", "J_c_rec", "e", "t_col", "a_max", "delta_max")]
+    parts += [(f"{k} (g = 0)", k, g0) for k in ("t_col", "a_max", "delta_max")]
+    parts += [("e_m", "e_m", np.ones(len(df), bool)), (f"e_m (beta <= {RELIABLE_BETA:g})", "e_m", beta_ok),
+              ("J_eff", "J_eff", ~g0)]
+    for label, k, sel in parts:
+        err = df[f"err_{k}"].to_numpy(float)[sel]
         err = err[np.isfinite(err)]
+        noise = df[f"noise_{k}"].to_numpy(float)[sel]
         kind = "absolute" if k in ("e", "J_eff") else "relative"
-        rows.append({"output": k, "error": kind, "n": err.size, "max": float(err.max()) if err.size else math.nan,
+        rows.append({"output": label, "error": kind, "n": err.size, "max": float(err.max()) if err.size else math.nan,
                      "p99": float(np.quantile(err, 0.99)) if err.size else math.nan,
                      "rms": float(np.sqrt(np.mean(err**2))) if err.size else math.nan, "bound": BOUNDS[k],
-                     "ref_noise": float(np.nanmax(df[f"noise_{k}"])) if df[f"noise_{k}"].notna().any() else math.nan})
-    rows.append({"output": "boundary", "error": "absolute in ln g, vs bisection at rtol 1e-14", "n": boundary_err.size,
-                 "max": float(boundary_err.max()), "p99": float(np.quantile(boundary_err, 0.99)),
-                 "rms": float(np.sqrt(np.mean(boundary_err**2))), "bound": BOUNDS["boundary"],
-                 "ref_noise": float(boundary_noise.max())})
+                     "ref_noise": float(np.nanmax(noise)) if np.isfinite(noise).any() else math.nan})
+    for label, sel in (("boundary", boundary_beta > 0), ("boundary (beta <= 1)", boundary_beta <= 1.0)):
+        err, noise = boundary_err[sel], boundary_noise[sel]
+        rows.append({"output": label, "error": "absolute in ln g, vs bisection at rtol 1e-14", "n": err.size,
+                     "max": float(err.max()) if err.size else math.nan,
+                     "p99": float(np.quantile(err, 0.99)) if err.size else math.nan,
+                     "rms": float(np.sqrt(np.mean(err**2))) if err.size else math.nan, "bound": BOUNDS["boundary"],
+                     "ref_noise": float(noise.max()) if err.size else math.nan})
     ok = df["status_ref"].isin([0, 1])
     near = np.abs(df["boundary_distance"].to_numpy(float)) < BOUNDARY_BAND
     dis = ok & (df["status_ref"] != df["status_map"])

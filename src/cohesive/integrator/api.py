@@ -13,7 +13,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from cohesive.physics import jkr
+from cohesive.physics import jkr, scaling
 from cohesive.physics.validation import InputError, check_array, check_nonnegative, check_positive
 from cohesive.integrator import kernels
 from cohesive.integrator.kernels import METHODS, STATUS_MESSAGES, STATUS_STUCK, collide_kernel
@@ -236,6 +236,18 @@ def _batch_kernel(R, m, E, gamma, A, v0, method, law, brk, rtol, nsteps, cap, pa
             out[i, 4] = np.nan
 
 
+@njit(parallel=True, cache=True)
+def _fill_e_m(R, m, E, gamma, A, v0, method, law, brk, rtol, nsteps, cap, e_m, out):
+    """e_m column from given values; the partner is integrated where they are NaN."""
+    for i in prange(R.shape[0]):
+        if gamma[i] == 0.0:
+            out[i, 4] = out[i, 3]
+        elif math.isnan(e_m[i]):
+            out[i, 4] = collide_kernel(R[i], m[i], E[i], 0.0, A[i], v0[i], method, law, brk, rtol, nsteps, cap)[3]
+        else:
+            out[i, 4] = e_m[i]
+
+
 _BATCH_COLUMNS = (
     "J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max",
     "stuck", "status", "n_steps", "n_eval", "J_el", "J_dis",
@@ -257,6 +269,7 @@ def collide_batch(
     steps_per_hertz_time=None,
     max_steps=None,
     partner=True,
+    e_m_from=None,
     threads=None,
     progress=False,
     chunk=4096,
@@ -269,6 +282,13 @@ def collide_batch(
         Inputs as in :func:`collide` (broadcast to a common 1-D shape).
     method, dissipation, break_point, rtol, steps_per_hertz_time, max_steps, partner
         As in :func:`collide`.
+    e_m_from : object, optional
+        Take e_m from a collision map's 1-D e_m(beta) instead of integrating
+        the gamma = 0 partner (half the cost of a row): any object with
+        ``dissipation``, ``break_point`` and ``e_m_scaled(beta) -> array`` (NaN
+        outside its range), e.g. a :class:`cohesive.collision_map.CollisionMap`;
+        rows outside its range integrate their partner.  Error: that of the
+        map's e_m, <= 2.2e-8 relative for beta <= 30 (results/collision_map/validation.csv).
     threads : int, optional
         numba thread count for this call.
     progress : bool
@@ -288,6 +308,12 @@ def collide_batch(
         check_array(name, arr, kind)
     mc, lc, bc = _codes(method, dissipation, break_point)
     rtol, n, cap = _knobs(method, rtol, steps_per_hertz_time, max_steps)
+    e_m_map = None
+    if partner and e_m_from is not None:
+        if (e_m_from.dissipation, e_m_from.break_point) != (dissipation, break_point):
+            raise InputError(f"e_m_from is a map for {e_m_from.dissipation!r}/{e_m_from.break_point!r}; "
+                             f"the batch runs {dissipation!r}/{break_point!r}")
+        e_m_map = np.asarray(e_m_from.e_m_scaled(scaling.damping_parameter(R, m, E, Ad, v)), dtype=float)
     out = np.empty((R.shape[0], len(_BATCH_COLUMNS)))
     old = numba.get_num_threads()
     if threads is not None:
@@ -300,7 +326,10 @@ def collide_batch(
             bar = tqdm(total=R.shape[0], unit="collision", disable=None)
         for s in starts:
             sl = slice(s, s + chunk)
-            _batch_kernel(R[sl], m[sl], E[sl], g[sl], Ad[sl], v[sl], mc, lc, bc, rtol, n, cap, bool(partner), out[sl])
+            _batch_kernel(R[sl], m[sl], E[sl], g[sl], Ad[sl], v[sl], mc, lc, bc, rtol, n, cap,
+                          bool(partner) and e_m_map is None, out[sl])
+            if e_m_map is not None:
+                _fill_e_m(R[sl], m[sl], E[sl], g[sl], Ad[sl], v[sl], mc, lc, bc, rtol, n, cap, e_m_map[sl], out[sl])
             if progress:
                 bar.update(out[sl].shape[0])
         if progress:

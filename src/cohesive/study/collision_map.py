@@ -112,7 +112,7 @@ def error_figure(cm: CollisionMap, grid: pd.DataFrame, boxes: pd.DataFrame, png,
     from matplotlib.colors import LogNorm
     from matplotlib.patches import Rectangle
 
-    from cohesive.study.pipeline import atomic_write
+    from cohesive.atomic import atomic_write
 
     err = grid[list(ERROR_OUTPUTS)].max(axis=1).clip(lower=1e-13)
     fig, ax = plt.subplots(figsize=(6.4, 4.8), constrained_layout=True)
@@ -192,7 +192,7 @@ def map_parity_plot(study: str, points: pd.DataFrame, mapped: pd.DataFrame, used
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from cohesive.study.pipeline import atomic_write
+    from cohesive.atomic import atomic_write
 
     targets = [t for t in MAP_TARGETS if t in used and len(used[t])]
     fig, axes = plt.subplots(1, max(1, len(targets)), figsize=(3.0 * max(1, len(targets)), 3.2),
