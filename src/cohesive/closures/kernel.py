@@ -4,7 +4,8 @@ Scene kernels call :func:`evaluate` and :func:`in_range` inside ``@njit`` code.
 The inputs and scales come from the numba ufuncs of :mod:`cohesive.physics.groups`,
 :mod:`cohesive.physics.scaling` and :mod:`cohesive.physics.hertz`, the same
 functions :mod:`cohesive.closures.quantities` uses; the array layout is read
-through the named positions of :mod:`cohesive.closures.layout`.
+through the named positions of :mod:`cohesive.closures.layout` (which also
+describes the optional support grid of :func:`in_range`).
 
 Codes are those of :mod:`cohesive.closures.forms` (form),
 :mod:`cohesive.closures.quantities` (inputs, scale).  Units: R [m], m [kg],
@@ -113,14 +114,33 @@ def evaluate(iarr, farr, R, m, E, gamma, A, v0):
 
 
 @njit(cache=True)
+def _cell(x, lo, hi, bins):
+    """Support-grid cell of x along one axis (log grid over [lo, hi], clamped)."""
+    u = (math.log(x) - math.log(lo)) / (math.log(hi) - math.log(lo)) * bins
+    c = int(math.floor(u)) if u == u else 0
+    return min(max(c, 0), bins - 1)
+
+
+@njit(cache=True)
 def in_range(iarr, farr, R, m, E, gamma, A, v0):
-    """True if every input lies inside the closure's fitted validity range."""
+    """True if the inputs lie inside the closure's fitted region.
+
+    Inside the validity box (relative tolerance 1e-12) and, where the
+    closure has a support grid, in an occupied cell.
+    """
     n_in = iarr[L.I_N_IN]
     n_par = iarr[L.i_n_par(n_in)]
+    n_terms = iarr[L.i_n_terms(n_in)]
+    bins = iarr[L.i_n_bins(n_in, n_terms)]
+    flat = 0  # row-major support cell (two-input closures)
     for i in range(n_in):
         x = input_value(iarr[L.I_CODES + i], R, m, E, gamma, A, v0)
         lo = farr[L.f_lo(n_par, n_in) + i]
         hi = farr[L.f_hi(n_par, n_in) + i]
         if not (x >= lo * (1.0 - 1e-12) and x <= hi * (1.0 + 1e-12)):
             return False
+        if bins > 0:
+            flat = flat * bins + _cell(x, lo, hi, bins)
+    if bins > 0:
+        return iarr[L.i_occupancy(n_in, n_terms) + flat] != 0
     return True

@@ -33,7 +33,7 @@ def scene_dt_study(cfg: dict, spec: dict) -> pd.DataFrame:
     from cohesive.scenes.channel import run_channel, spun_up_flow
     from cohesive.scenes.clouds import run_clouds
 
-    oc = SW.outcome(cfg, spec["provider"])
+    oc = SW.provider(cfg, spec["provider"])
     rows = []
     for scene in ("clouds", "channel"):
         c = {k: v for k, v in cfg.items()}
