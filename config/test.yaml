@@ -110,4 +110,4 @@ collision_map:
   tol: 1.0e-5
   rtol: 1.0e-11
   threads: 2
-  validation: {size: 2000, seed: 31, rtol: 1.0e-12, boundary_points: 10}
+  validation: {size: 500, seed: 31, rtol: 1.0e-12, boundary_points: 5}

@@ -100,17 +100,23 @@ def _single(a) -> int:
         return _single_map(a, R, m, E)
     r = collide(R, m, E, a.gamma, a.A, a.v0, method=a.method, dissipation=a.dissipation, break_point=a.break_point,
                 rtol=a.rtol, steps_per_hertz_time=a.steps_per_hertz_time)
+    return _report(a, R, m, E, r.as_dict(), _OUT_KEYS, r.message,
+                   f"{r.message}; {r.n_steps} steps, {r.n_eval} force evaluations")
+
+
+def _report(a, R, m, E, r: dict, keys, message, detail) -> int:
+    """Print one collision's outputs ``r`` (JSON with ``keys`` or text); exit code from its status."""
     if a.json:
-        obj = {k: _json_value(getattr(r, k)) for k in _OUT_KEYS}
-        obj["message"] = r.message
+        obj = {k: _json_value(r[k]) for k in keys}
+        obj["message"] = message
         print(json.dumps(obj, allow_nan=False))
     else:
         print(f"collision R*={R:.6g} m, m*={m:.6g} kg, E*={E:.6g} Pa, gamma={a.gamma:g} J/m^2, A={a.A:g} s, v0={a.v0:g} m/s")
         for k in _OUT_KEYS[:8]:
-            print(f"  {k:<10s} = {getattr(r, k):.10g} [{_UNITS[k]}]")
-        print(f"  stuck      = {str(r.stuck).lower()}")
-        print(f"  status     = {r.status} ({r.message}; {r.n_steps} steps, {r.n_eval} force evaluations)")
-    return 0 if r.status >= 0 else 3
+            print(f"  {k:<10s} = {r[k]:.10g} [{_UNITS[k]}]")
+        print(f"  stuck      = {str(r['stuck']).lower()}")
+        print(f"  status     = {r['status']} ({detail})")
+    return 0 if r["status"] >= 0 else 3
 
 
 def _load_map(a):
@@ -131,17 +137,7 @@ def _single_map(a, R, m, E) -> int:
     out = _load_map(a).evaluate(R, m, E, a.gamma, a.A, a.v0)
     r = {k: (bool(v[0]) if v.dtype == bool else (int(v[0]) if k == "status" else float(v[0]))) for k, v in out.items()}
     source = "the integrator (outside the map's domain)" if r["fallback"] else f"the collision map {a.cmap}"
-    if a.json:
-        obj = {k: _json_value(r[k]) for k in _OUT_KEYS + ("J_eff", "fallback")}
-        obj["message"] = f"from {source}"
-        print(json.dumps(obj, allow_nan=False))
-    else:
-        print(f"collision R*={R:.6g} m, m*={m:.6g} kg, E*={E:.6g} Pa, gamma={a.gamma:g} J/m^2, A={a.A:g} s, v0={a.v0:g} m/s")
-        for k in _OUT_KEYS[:8]:
-            print(f"  {k:<10s} = {r[k]:.10g} [{_UNITS[k]}]")
-        print(f"  stuck      = {str(r['stuck']).lower()}")
-        print(f"  status     = {r['status']} (from {source})")
-    return 0 if r["status"] >= 0 else 3
+    return _report(a, R, m, E, r, _OUT_KEYS + ("J_eff", "fallback"), f"from {source}", f"from {source}")
 
 
 _REQUIRED = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")

@@ -92,18 +92,8 @@ def map_collide(data, R, m, E, gamma, A, v0):
     """One collision from the map in SI units (the map's analogue of
     :func:`cohesive.integrator.collide_kernel`; inputs assumed valid).
 
-    Parameters
-    ----------
-    data : tuple
-        :attr:`CollisionMap.data`.
-    R, m, E : float
-        R* [m], m* [kg], E* [Pa].
-    gamma : float
-        Surface energy per surface [J/m^2].
-    A : float
-        Dissipation constant [s].
-    v0 : float
-        Normal approach speed [m/s].
+    ``data`` is :attr:`CollisionMap.data`; R*, m*, E*, gamma, A, v0 in SI units as for
+    :func:`cohesive.integrator.collide_kernel`.
 
     Returns
     -------
