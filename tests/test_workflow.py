@@ -7,6 +7,7 @@ again; edits one closure and checks that only it is refitted; edits every
 library module and checks that each edit reruns every rule whose script
 imports it, and only those.
 """
+import json
 import os
 import re
 import shutil
@@ -30,7 +31,7 @@ def snakemake(workdir, *args, configfile=CONFIG, root=ROOT):
     env = dict(os.environ, PYTHONPATH=str(root / "src"))
     cmd = [sys.executable, "-m", "snakemake", "-s", str(root / "Snakefile"), "-d", str(workdir),
            "--configfile", str(configfile), *args]
-    r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=1800)  # a loaded 2-core CI host
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     return r.stdout + r.stderr
 
@@ -109,6 +110,23 @@ def check_tables(wd):
     for d in ("logs", "benchmarks"):
         assert any((wd / "results" / d).rglob("*"))
     assert not list((wd / "results").rglob(".tmp-*"))
+    check_every_json_is_strict(wd)
+
+
+def _reject_constant(name):
+    raise ValueError(f"non-standard JSON constant {name}")
+
+
+def check_every_json_is_strict(wd):
+    """Every JSON file the pipeline writes parses with a strict (RFC 8259) parser: no NaN/Infinity."""
+    files = sorted((wd / "results").rglob("*.json"))
+    assert any("closures" in p.parts for p in files) and any("scenes" in p.parts for p in files), files
+    for p in files:
+        json.loads(p.read_text(), parse_constant=_reject_constant)
+    d = json.loads((wd / "results/closures/tiny/jc_gbeta.json").read_text())
+    assert {"formula", "definitions", "validity", "options", "cohesive_version"} <= set(d)
+    assert {"g", "beta", "delta_H", "R_eff", "v0"} <= set(d["definitions"])
+    assert d["options"]["dissipation"] in ("consistent", "paper") and d["options"]["break_point"]
 
 
 def check_j1_equals_j2(a, b):

@@ -9,13 +9,14 @@ rule fit_closure:
     output:
         json="results/closures/{study}/{closure}.json",
         predictions="results/closures/{study}/{closure}.predictions.parquet",
-    params:
-        spec=lambda wc: P.canonical(config["closures"][wc.closure]),
     log:
         "results/logs/fit/{study}/{closure}.log",
     benchmark:
         "results/benchmarks/fit/{study}/{closure}.tsv"
     threads: 1
+    params:
+        spec=lambda wc: P.canonical(config["closures"][wc.closure]),
+        integrator=P.canonical(P.integrator_settings(config, ROOT / "workflow" / "schemas" / "config.schema.yaml")),
     script:
         "../scripts/fit_closure.py"
 
@@ -27,12 +28,13 @@ rule parity_plots:
         predictions=expand("results/closures/{{study}}/{closure}.predictions.parquet", closure=CLOSURES),
         code=code("parity_plots.py"),
     output:
-        report(
+        png=report(
             expand("results/figures/parity/{{study}}/{closure}.png", closure=CLOSURES),
             category="Parity plots",
             subcategory="{study}",
             caption="../report/parity.rst",
         ),
+        extra=expand("results/figures/parity/{{study}}/{closure}.{ext}", closure=CLOSURES, ext=["pdf", "csv"]),
     log:
         "results/logs/parity/{study}.log",
     benchmark:
@@ -66,18 +68,20 @@ rule paper_comparison:
         code=code("paper_comparison.py"),
     output:
         report("results/paper_comparison.csv", category="Tables", caption="../report/paper.rst"),
-    params:
-        studies=STUDIES,
     log:
         "results/logs/paper_comparison.log",
     benchmark:
         "results/benchmarks/paper_comparison.tsv"
     threads: 1
+    params:
+        studies=STUDIES,
     script:
         "../scripts/paper_comparison.py"
 
 
 ALL_TARGETS.extend(
     ["results/closures.csv", "results/closure_metrics.csv", "results/paper_comparison.csv"]
-    + expand("results/figures/parity/{study}/{closure}.png", study=STUDIES, closure=CLOSURES)
+    + expand(
+        "results/figures/parity/{study}/{closure}.{ext}", study=STUDIES, closure=CLOSURES, ext=["png", "pdf", "csv"]
+    )
 )

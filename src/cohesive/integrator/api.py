@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
+from numpy.typing import ArrayLike
 from numba import njit, prange
 
 from cohesive.physics import jkr, scaling
@@ -126,20 +127,20 @@ def validate_inputs(R_eff, m_eff, E_eff, gamma, A, v0):
 
 
 def collide(
-    R_eff,
-    m_eff,
-    E_eff,
-    gamma,
-    A,
-    v0,
+    R_eff: float,
+    m_eff: float,
+    E_eff: float,
+    gamma: float,
+    A: float,
+    v0: float,
     *,
-    method="default",
-    dissipation="consistent",
-    break_point="pull-off",
-    rtol=None,
-    steps_per_hertz_time=None,
-    max_steps=None,
-    partner=True,
+    method: str = "default",
+    dissipation: str = "consistent",
+    break_point: str = "pull-off",
+    rtol: float | None = None,
+    steps_per_hertz_time: float | None = None,
+    max_steps: int | None = None,
+    partner: bool = True,
 ) -> CollisionResult:
     """Integrate one normal collision of two adhesive viscoelastic spheres.
 
@@ -163,9 +164,9 @@ def collide(
         with ``steps_per_hertz_time`` steps per t_H; ``paper``: RK4 at the
         paper's dt = t_est/10^4 (the baseline).
     dissipation : {"consistent", "paper"}
-        Dissipation law (SPEC section 3).
+        Dissipation law (docs/model.md §3).
     break_point : {"pull-off", "stable-branch-end"}
-        Where the contact breaks (SPEC section 2).
+        Where the contact breaks (docs/model.md §2).
     rtol : float, optional
         Relative tolerance of the default method (default 1e-10).
     steps_per_hertz_time : float, optional
@@ -238,25 +239,25 @@ def _fill_e_m(R, m, E, gamma, A, v0, method, law, brk, rtol, nsteps, cap, e_m, o
 
 
 def collide_batch(
-    R_eff,
-    m_eff,
-    E_eff,
-    gamma,
-    A,
-    v0,
+    R_eff: ArrayLike,
+    m_eff: ArrayLike,
+    E_eff: ArrayLike,
+    gamma: ArrayLike,
+    A: ArrayLike,
+    v0: ArrayLike,
     *,
-    method="default",
-    dissipation="consistent",
-    break_point="pull-off",
-    rtol=None,
-    steps_per_hertz_time=None,
-    max_steps=None,
-    partner=True,
+    method: str = "default",
+    dissipation: str = "consistent",
+    break_point: str = "pull-off",
+    rtol: float | None = None,
+    steps_per_hertz_time: float | None = None,
+    max_steps: int | None = None,
+    partner: bool = True,
     e_m_from=None,
-    threads=None,
-    progress=False,
-    chunk=4096,
-) -> dict:
+    threads: int | None = None,
+    progress: bool = False,
+    chunk: int = 4096,
+) -> dict[str, np.ndarray]:
     """Integrate many collisions in parallel.
 
     Parameters
