@@ -79,6 +79,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     io.add_argument("--out", metavar="OUT", help="batch output (.parquet/.pq: Parquet, else CSV; '-': CSV on stdout); "
                                                  "required with --from; written atomically")
     io.add_argument("--threads", type=int, default=None, help="numba threads for a batch")
+    io.add_argument("--map", dest="cmap", metavar="PATH", help="take the outputs from a collision map file "
+                    "(docs/collision_map.md; points outside its domain fall back to the integrator)")
     c.set_defaults(func=run)
     return c
 
@@ -143,18 +145,43 @@ def single(a) -> int:
     missing = [n for n, v in (("--gamma", a.gamma), ("--A", a.A), ("--v0", a.v0)) if v is None]
     if missing:
         raise InputError(f"missing {', '.join(missing)}")
+    if a.cmap:
+        out = load_map(a).evaluate(R, m, E, a.gamma, a.A, a.v0)
+        r = {k: (bool(v[0]) if v.dtype == bool else (int(v[0]) if k == "status" else float(v[0]))) for k, v in out.items()}
+        source = "the integrator (outside the map's domain)" if r["fallback"] else f"the collision map {a.cmap}"
+        return report(a, R, m, E, r, OUT_KEYS + ("J_eff", "fallback"), f"from {source}", f"from {source}")
     r = collide(R, m, E, a.gamma, a.A, a.v0, **_options(a))
+    return report(a, R, m, E, r.as_dict(), OUT_KEYS, r.message,
+                  f"{r.message}; {r.n_steps} steps, {r.n_eval} force evaluations")
+
+
+def report(a, R, m, E, r: dict, keys, message, detail) -> int:
+    """Print one collision's outputs ``r`` (JSON with ``keys``, or text); exit code from its status."""
     if a.json:
-        obj = {k: json_value(getattr(r, k)) for k in OUT_KEYS}
-        obj["message"] = r.message
+        obj = {k: json_value(r[k]) for k in keys}
+        obj["message"] = message
         print(json.dumps(obj, allow_nan=False))
     else:
         print(f"collision R*={R:.6g} m, m*={m:.6g} kg, E*={E:.6g} Pa, gamma={a.gamma:g} J/m^2, A={a.A:g} s, v0={a.v0:g} m/s")
         for k in OUT_KEYS[:8]:
-            print(f"  {k:<10s} = {getattr(r, k):.10g} [{UNITS[k]}]")
-        print(f"  stuck      = {str(r.stuck).lower()}")
-        print(f"  status     = {r.status} ({r.message}; {r.n_steps} steps, {r.n_eval} force evaluations)")
-    return EXIT_OK if r.status >= 0 else EXIT_FAILED
+            print(f"  {k:<10s} = {r[k]:.10g} [{UNITS[k]}]")
+        print(f"  stuck      = {str(r['stuck']).lower()}")
+        print(f"  status     = {r['status']} ({detail})")
+    return EXIT_OK if r["status"] >= 0 else EXIT_FAILED
+
+
+def load_map(a):
+    """The collision map of ``--map``, checked against --dissipation/--break."""
+    from cohesive.collision_map import CollisionMap, MapFileError
+
+    try:
+        cm = CollisionMap.load(a.cmap)
+    except MapFileError as err:
+        raise InputError(str(err)) from None
+    if (a.dissipation, a.break_point) != (cm.dissipation, cm.break_point):
+        raise InputError(f"--map {a.cmap} is for dissipation {cm.dissipation!r}, break {cm.break_point!r}; "
+                         f"got --dissipation {a.dissipation!r} --break {a.break_point!r}")
+    return cm
 
 
 def batch(a) -> int:
@@ -171,8 +198,14 @@ def batch(a) -> int:
         raise InputError(f"{'--wall' if a.wall else '--json'} cannot be combined with --from")
     tables.check_out(a.out)
     table, v = tables.read(a.infile, tables.REQUIRED)
-    res = collide_batch(*(v[c] for c in tables.REQUIRED), **_options(a), threads=a.threads,
-                        progress=sys.stderr.isatty())
+    if a.cmap:
+        cm = load_map(a)
+        res = cm.evaluate(*(v[c] for c in tables.REQUIRED), threads=a.threads)
+        print(f"collision map {a.cmap}: {cm.n_fallback} of {table.num_rows} rows outside its domain (integrator)",
+              file=sys.stderr)
+    else:
+        res = collide_batch(*(v[c] for c in tables.REQUIRED), **_options(a), threads=a.threads,
+                            progress=sys.stderr.isatty())
     tables.write(tables.with_columns(table, {k: res[k] for k in OUT_KEYS}), a.out)
     n_bad = int((res["status"] < 0).sum())
     where = "stdout" if a.out == "-" else a.out
