@@ -17,7 +17,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from cohesive.atomic import atomic_write
 from cohesive.integrator import collide_batch
 from cohesive.physics.groups import PRINTED_RANGES_34
 from cohesive.study.designs import random_pi_sample
@@ -85,11 +84,8 @@ def pareto_front(t: pd.DataFrame, err: str = "max_rel_err_J") -> pd.Series:
 
 
 def plot_integrator_tradeoff(t: pd.DataFrame, path) -> None:
-    """Error vs cost per method (log-log), Pareto front marked; saved to ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    """Error vs cost per method (log-log), Pareto front marked; saved to ``path`` (PNG) and its PDF."""
+    from cohesive.study.plotting.style import plt, save_figure
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     front = pareto_front(t)
@@ -107,8 +103,7 @@ def plot_integrator_tradeoff(t: pd.DataFrame, path) -> None:
         ax.set_ylabel(label)
         ax.grid(True, which="both", lw=0.3)
     axes[0].legend(fontsize=7)
-    atomic_write(path, lambda t: fig.savefig(t, dpi=130, format="png"))
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def extremes_sample(n: int, decades: float, seed: int, box=PAPER_BOX) -> pd.DataFrame:
