@@ -16,12 +16,12 @@ from cohesive.integrator import collide_batch
 from cohesive.physics.validation import InputError
 
 #: a reduced domain (test time); the default pipeline validates the full one
-SPEC = MapSpec(g_min=1e-3, g_max=1e2, beta_min=1e-4, beta_max=3.0, degree=10, tol=1e-8, rtol=1e-13)
+MAP_SPEC = MapSpec(g_min=1e-3, g_max=1e2, beta_min=1e-4, beta_max=3.0, degree=10, tol=1e-8, rtol=1e-13)
 
 
 @pytest.fixture(scope="module")
 def cmap(tmp_path_factory):
-    cm = make(SPEC, log=lambda *_: None)
+    cm = make(MAP_SPEC, log=lambda *_: None)
     path = tmp_path_factory.mktemp("cmap") / "consistent_pull-off.npz"
     cm.save(path)
     return CollisionMap.load(path)
