@@ -44,7 +44,7 @@ RULES = ("warm_numba", "design", "simulate_chunk", "thresholds", "combine_chunks
          "closure_tables", "paper_comparison", "section6_grid", "section6_figures", "tradeoff_integrator",
          "tradeoff_extremes", "tradeoff_learning_curve", "scene_pair", "scene_clouds_run", "scene_clouds_summary",
          "scene_channel_flow", "scene_channel_run", "scene_channel_summary", "tradeoff_scene_dt",
-         "tradeoff_scene_providers")
+         "tradeoff_scene_providers", "collision_map", "collision_map_validation", "collision_map_closures")
 # wall-clock columns: the only outputs that legitimately differ between two runs
 TIMING_COLUMNS = {"tradeoffs/integrator.csv": ["us_per_collision"], "tradeoffs/scene_dt.csv": ["cpu_s"],
                   "tradeoffs/scene_providers.csv": ["wall_time_s", "wall_time_reference_s"],

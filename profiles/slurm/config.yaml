@@ -67,6 +67,11 @@ groups:
   closure_tables: post
   paper_comparison: post
   tradeoff_learning_curve: post
+  # the collision map: built from the warm-up alone, but its validation and its
+  # comparison with the fitted closures join it to the rest of `post`
+  collision_map: post
+  collision_map_validation: post
+  collision_map_closures: post
   # the scenes (and their trade-off studies): one job for all of them
   scene_pair: scenes
   scene_clouds_run: scenes
