@@ -10,6 +10,9 @@ _MARKERS = "osd^v<>"
 
 
 def _save(fig, path, data=None):
+    """PNG + PDF, and the plotted data as CSV without wall-clock columns (they differ between runs)."""
+    if data is not None:
+        data = data.drop(columns=[c for c in data.columns if "wall_time" in c])
     save_figure(fig, path, data)
 
 
