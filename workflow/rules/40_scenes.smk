@@ -36,6 +36,10 @@ if "scenes" in config:
                 thresholds="results/scenes/pair/thresholds.csv",
                 fig8="results/scenes/pair/fig8.png",
                 fig9="results/scenes/pair/fig9.png",
+                energy="results/scenes/pair/energy.csv",
+                impacts="results/scenes/pair/impact_speeds.csv",
+                sticking="results/scenes/pair/sticking_speeds.csv",
+                impact_figure="results/scenes/pair/impact_speeds.png",
             params:
                 cfg=_scene_params("pair"),
                 code=SCENE_HASH,
@@ -73,11 +77,17 @@ if "scenes" in config:
             input:
                 json=[f"results/scenes/clouds/runs/{p}_g{i}.json" for p, i in CLOUD_RUNS],
                 npz=[f"results/scenes/clouds/runs/{p}_g{i}.npz" for p, i in CLOUD_RUNS],
+                closures=_all_provider_inputs("clouds"),
             output:
                 efficiency="results/scenes/clouds/efficiency.csv",
                 fig11="results/scenes/clouds/fig11.png",
                 fig12="results/scenes/clouds/fig12.png",
                 fig13="results/scenes/clouds/fig13.png",
+                energy="results/scenes/clouds/energy.csv",
+                impacts="results/scenes/clouds/impact_speeds.csv",
+                sticking="results/scenes/clouds/sticking_speeds.csv",
+                impact_figure="results/scenes/clouds/impact_speeds.png",
+                coverage="results/scenes/clouds/closure_coverage.csv",
             params:
                 cfg=_scene_params("clouds"),
                 code=SCENE_HASH,
@@ -131,10 +141,17 @@ if "scenes" in config:
         rule scene_channel_summary:
             input:
                 json=[f"results/scenes/channel/runs/{p}_g{i}.json" for p, i in CHANNEL_RUNS],
+                npz=[f"results/scenes/channel/runs/{p}_g{i}.npz" for p, i in CHANNEL_RUNS],
                 flow="results/scenes/channel/flow.npz",
+                closures=_all_provider_inputs("channel"),
             output:
                 efficiency="results/scenes/channel/efficiency.csv",
                 fig14="results/scenes/channel/fig14.png",
+                energy="results/scenes/channel/energy.csv",
+                impacts="results/scenes/channel/impact_speeds.csv",
+                sticking="results/scenes/channel/sticking_speeds.csv",
+                impact_figure="results/scenes/channel/impact_speeds.png",
+                coverage="results/scenes/channel/closure_coverage.csv",
             params:
                 cfg=_scene_params("channel"),
                 code=SCENE_HASH,
@@ -148,3 +165,62 @@ if "scenes" in config:
 
         ALL_TARGETS.extend(rules.scene_channel_summary.output)
         ALL_TARGETS.extend(rules.scene_channel_flow.output)
+
+    # One factor at a time from each scene's baseline (issue 12): one job per
+    # (scene, variant), paired seeds; results/scenes/sensitivity.csv.
+    if "sensitivity" in SC:
+        from cohesive.study import sensitivity as SS
+
+        SENS_RUNS = [(s, v) for s in SW.SCENES if s in SC for v in [SS.BASELINE] + SS.variants(SC, s)]
+        SENS_PROVIDER = SS.settings(SC)["provider"]
+        SENS_HASH = P.code_hash(SRC / "cohesive", SW.SCENE_SOURCES + ("study/sensitivity.py",))
+
+        def _sens_params(wildcards):
+            keep = {k: SC[k] for k in ("material", "friction_load", "sensitivity") if k in SC}
+            keep[wildcards.scene] = SC[wildcards.scene]
+            keep["providers"] = {SENS_PROVIDER: SC["providers"][SENS_PROVIDER]}
+            return P.canonical(keep)
+
+        def _sens_inputs(wildcards):
+            inp = {"closures": SW.provider_files(SC, SENS_PROVIDER)}
+            if wildcards.scene == "channel":
+                inp["flow"] = "results/scenes/channel/flow.npz"
+            if wildcards.variant == "em-constant":
+                inp["baseline"] = f"results/scenes/sensitivity/{wildcards.scene}/{SS.BASELINE}.json"
+            return inp
+
+        rule scene_sensitivity_run:
+            input:
+                unpack(_sens_inputs),
+            output:
+                json="results/scenes/sensitivity/{scene}/{variant}.json",
+            params:
+                cfg=_sens_params,
+                code=SENS_HASH,
+            wildcard_constraints:
+                scene="|".join(SW.SCENES),
+                variant="|".join(sorted(set(v for _, v in SENS_RUNS))),
+            log:
+                "results/logs/scenes/sensitivity/{scene}/{variant}.log",
+            benchmark:
+                "results/benchmarks/scenes/sensitivity/{scene}/{variant}.tsv"
+            threads: 1
+            script:
+                "../scripts/scene_sensitivity_run.py"
+
+        rule scene_sensitivity:
+            input:
+                json=[f"results/scenes/sensitivity/{s}/{v}.json" for s, v in SENS_RUNS],
+            output:
+                table="results/scenes/sensitivity.csv",
+            params:
+                code=SENS_HASH,
+            log:
+                "results/logs/scenes/sensitivity.log",
+            benchmark:
+                "results/benchmarks/scenes/sensitivity.tsv"
+            threads: 1
+            script:
+                "../scripts/scene_sensitivity.py"
+
+        ALL_TARGETS.extend(rules.scene_sensitivity.output)

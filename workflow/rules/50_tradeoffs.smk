@@ -105,12 +105,15 @@ if "scene_providers" in TRADEOFFS and {"pair", "clouds", "channel"} <= set(confi
             thresholds="results/scenes/pair/thresholds.csv",
             clouds="results/scenes/clouds/efficiency.csv",
             channel="results/scenes/channel/efficiency.csv",
+            runs=[f"results/scenes/clouds/runs/{p}_g{i}.json" for p, i in CLOUD_RUNS]
+            + [f"results/scenes/channel/runs/{p}_g{i}.json" for p, i in CHANNEL_RUNS],
         output:
             table=report("results/tradeoffs/scene_providers.csv", category="Trade-offs", caption="../report/tradeoff_scene_providers.rst"),
+            differences=report("results/tradeoffs/scene_differences.csv", category="Trade-offs", caption="../report/tradeoff_scene_providers.rst"),
             figure=report("results/tradeoffs/scene_providers.png", category="Trade-offs", caption="../report/tradeoff_scene_providers.rst"),
         params:
             spec=P.canonical(TRADEOFFS["scene_providers"]),
-            code=FIG_HASH,
+            code=P.code_hash(SRC / "cohesive", ("study/tradeoffs.py", "scenes/figures.py", "scenes/common.py")),
         log:
             "results/logs/tradeoffs/scene_providers.log",
         benchmark:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cohesive.physics.validation import InputError
-from cohesive.scenes.common import Material, Outcome
+from cohesive.scenes.common import Material, Outcome, energy_budget
 from cohesive.scenes.placement import random_spheres
 from cohesive.scenes.system import Domain, ParticleSystem
 
@@ -45,6 +45,13 @@ class CloudsScene:
         Engine step [s].
     n_first : int
         Number of first collisions of the mean e_m.
+    friction_load : int
+        ``cohesive.hardsphere.FRICTION_LOADS`` code.
+    rotation : bool
+        False: no rotational degree of freedom (no tangential impulse,
+        agglomerates do not spin).
+    e_m_fixed : float or None
+        Constant e_m [-] instead of the provider's e_m(v) (sensitivity study).
     """
 
     material: Material = Material()
@@ -60,6 +67,8 @@ class CloudsScene:
     dt: float = 0.1
     n_first: int = 200
     friction_load: int = 0
+    rotation: bool = True
+    e_m_fixed: float | None = None
 
     def __post_init__(self):
         if self.n_per_cloud < 1:
@@ -74,7 +83,7 @@ class CloudsScene:
     @classmethod
     def from_config(cls, cfg, material):
         keys = {"n_per_cloud": int, "speed": float, "gap": float, "friction": float, "t_end": float,
-                "t_efficiency": float, "dt": float, "n_first": int, "friction_load": int}
+                "t_efficiency": float, "dt": float, "n_first": int, "friction_load": int, "rotation": bool}
         kw = {k: f(cfg[k]) for k, f in keys.items() if k in cfg}
         if "size" in cfg:
             kw["size"] = tuple(float(s) for s in cfg["size"])
@@ -82,6 +91,8 @@ class CloudsScene:
             kw["gammas"] = tuple(float(g) for g in cfg["gammas"])
         if "snapshots" in cfg:
             kw["snapshots"] = tuple(float(s) for s in cfg["snapshots"])
+        if cfg.get("e_m_fixed") is not None:
+            kw["e_m_fixed"] = float(cfg["e_m_fixed"])
         return cls(material=material, **kw)
 
     @property
@@ -116,7 +127,8 @@ def run_clouds(scene: CloudsScene, outcome: Outcome, gamma, seed):
         (CollisionRecord), ``snapshots`` {time: (positions, radii)}.
     """
     pos, vel = initial_state(scene, seed)
-    model = outcome.model(scene.material, gamma, scene.friction, friction_load=scene.friction_load)
+    model = outcome.model(scene.material, gamma, scene.friction, friction_load=scene.friction_load,
+                          rotation=scene.rotation, e_m_fixed=scene.e_m_fixed)
     sys_ = ParticleSystem(pos, vel, scene.material.radius, scene.material.density, Domain(), model)
     p0 = sys_.momentum()
     m0 = sys_.total_mass()
@@ -149,6 +161,7 @@ def run_clouds(scene: CloudsScene, outcome: Outcome, gamma, seed):
         "momentum_error": float(np.linalg.norm(sys_.momentum() - p0) / p_scale),
         "mass_error": float(abs(sys_.total_mass() - m0) / m0),
         "kinetic_energy_ratio": sys_.kinetic_energy() / ke0,
+        **energy_budget(rec, ke0, sys_.kinetic_energy()),
         "wall_time": wall,
         "events": sys_.n_events,
     }

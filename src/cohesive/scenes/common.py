@@ -104,12 +104,14 @@ class Outcome:
         kind, ip, fp = make_provider(spec).kernel_arrays()
         return cls(name, int(kind), tuple(int(v) for v in ip), tuple(float(v) for v in fp))
 
-    def model(self, material: Material, gamma, friction, e_wall=1.0, f_wall=0.0, friction_load=0):
+    def model(self, material: Material, gamma, friction, e_wall=1.0, f_wall=0.0, friction_load=0,
+              rotation=True, e_m_fixed=None):
         """The :class:`CollisionModel` of this outcome for a material and gamma [J/m^2]."""
         return CollisionModel(
             kind=self.kind, iparams=self.iparams, fparams=self.fparams, E_eff=material.E_eff,
             gamma=float(gamma), A=material.A, friction=float(friction), e_wall=float(e_wall),
-            f_wall=float(f_wall), friction_load=int(friction_load),
+            f_wall=float(f_wall), friction_load=int(friction_load), rotation=bool(rotation),
+            e_m_fixed=None if e_m_fixed is None else float(e_m_fixed),
         )
 
     def evaluate(self, R_eff, m_eff, E_eff, gamma, A, v0):
@@ -122,6 +124,44 @@ class Outcome:
             fp = np.zeros(1)
         return collision_outcome(self.kind, ip, fp, float(R_eff), float(m_eff), float(E_eff),
                                  float(gamma), float(A), float(v0))
+
+
+def energy_budget(rec, ke_start, ke_end):
+    """Kinetic-energy bookkeeping of one run (docs/scenes.md, section 4).
+
+    Parameters
+    ----------
+    rec : CollisionRecord
+    ke_start, ke_end : float
+        Kinetic energy (translation + rotation) of all particles at the start
+        and at the end [J].
+
+    Returns
+    -------
+    dict
+        ``ke_start, ke_end`` [J]; ``dissipated_collisions`` (lost in
+        particle-particle collisions, an agglomeration counted up to the rigid
+        two-sphere body), ``dissipated_walls``, ``injected_merges`` and
+        ``removed_merges`` (kinetic energy the rigid body -> merged sphere
+        replacement adds / removes), all [J] and >= 0 up to round-off;
+        ``max_collision_gain`` [J] (largest kinetic-energy gain of a single
+        collision: > 0 would be a superelastic collision); ``other_work`` =
+        ke_end - ke_start - (sum of the collision and merge changes) [J]: the
+        work of drag and body forces (round-off without them).
+    """
+    pp = rec.j >= 0
+    merge = rec.dKE_merge
+    d_total = float(rec.dKE.sum() + merge.sum())
+    return {
+        "ke_start": float(ke_start),
+        "ke_end": float(ke_end),
+        "dissipated_collisions": float(-rec.dKE[pp].sum()),
+        "dissipated_walls": float(-rec.dKE[~pp].sum()),
+        "injected_merges": float(merge[merge > 0].sum()),
+        "removed_merges": float(-merge[merge < 0].sum()),
+        "max_collision_gain": float(rec.dKE.max()) if len(rec) else 0.0,
+        "other_work": float(ke_end - ke_start - d_total),
+    }
 
 
 def mean_ci(values, level=0.95):

@@ -39,23 +39,30 @@ import math
 import numpy as np
 from numba import njit
 
-from cohesive.hardsphere import AGGLOMERATED, collide_pair_kernel, collide_wall_kernel, merge_kernel
+from cohesive.hardsphere import AGGLOMERATED, collide_pair_kernel, collide_wall_kernel, kinetic_energy_kernel, merge_kernel
 from cohesive.scenes.fluid import channel_step, unit_forcing_response
 from cohesive.scenes.outcome import collision_outcome
 
-# indices of the float material/model vector ``matf``
-MF_ESTAR, MF_GAMMA, MF_A, MF_F, MF_EWALL, MF_FWALL, MF_GX, MF_GY, MF_GZ = range(9)
-N_MATF = 9
-# indices of the integer model vector ``mati``
-MI_KIND, MI_FLOAD, MI_MAXEV = range(3)
-N_MATI = 3
+# indices of the float material/model vector ``matf`` (MF_EMFIX: the constant
+# e_m used instead of the provider's when mati[MI_EMFIX] != 0)
+MF_ESTAR, MF_GAMMA, MF_A, MF_F, MF_EWALL, MF_FWALL, MF_GX, MF_GY, MF_GZ, MF_EMFIX = range(10)
+N_MATF = 10
+# indices of the integer model vector ``mati``; zero is the default model:
+# MI_NOROT != 0 switches rotation off (no tangential impulse, agglomerates do
+# not spin), MI_EMFIX != 0 replaces the provider's e_m by matf[MF_EMFIX]
+MI_KIND, MI_FLOAD, MI_MAXEV, MI_NOROT, MI_EMFIX = range(5)
+N_MATI = 5
 # indices of the fluid parameter vector ``fluid``
 FL_ON, FL_H, FL_NU, FL_RHO, FL_UBULK, FL_TWOWAY, FL_LX, FL_LZ = range(8)
 N_FLUID = 8
 
-# record columns
-RF_T, RF_VN, RF_EM, RF_JC = range(4)
-N_RF = 4
+# record columns: time [s], normal approach speed [m/s], e_m [-], J_c [kg m/s],
+# tangential relative speed of the centres at contact [m/s], R* [m], m* [kg],
+# kinetic-energy change of the collision [J] (to the rigid two-sphere body for
+# an agglomeration) and of the merge that replaces that body by one sphere [J]
+RF_T, RF_VN, RF_EM, RF_JC, RF_VT, RF_REFF, RF_MEFF, RF_DKE, RF_DKEM = range(9)
+N_RF = 9
+N_RX = 5  # the extras RF_VT ... RF_DKEM, in that order
 RI_I, RI_J, RI_AGG = range(3)
 N_RI = 3
 
@@ -183,7 +190,7 @@ def wall_time(x0, vel, rad, i, wall, tnow, dt):
 # collision processing (shared by the engine and the brute-force reference)
 # ---------------------------------------------------------------------------
 @njit(cache=True)
-def _record(rec_f, rec_i, n_rec, t, vn, e_m, J_c, i, j, agg):
+def _record(rec_f, rec_i, n_rec, t, vn, e_m, J_c, i, j, agg, xf):
     if n_rec == rec_f.shape[0]:
         cap = max(2 * rec_f.shape[0], 1024)
         nf = np.empty((cap, N_RF))
@@ -196,6 +203,8 @@ def _record(rec_f, rec_i, n_rec, t, vn, e_m, J_c, i, j, agg):
     rec_f[n_rec, RF_VN] = vn
     rec_f[n_rec, RF_EM] = e_m
     rec_f[n_rec, RF_JC] = J_c
+    for k in range(N_RX):
+        rec_f[n_rec, RF_VT + k] = xf[k]
     rec_i[n_rec, RI_I] = i
     rec_i[n_rec, RI_J] = j
     rec_i[n_rec, RI_AGG] = agg
@@ -213,6 +222,9 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
     dead : int
         Index of the slot removed by a merge, -1 for a rebound, -2 if the
         provider failed (NaN outcome; nothing changed).
+    xf : ndarray, shape (N_RX,)
+        Record extras: tangential speed [m/s], R* [m], m* [kg], kinetic-energy
+        change of the collision and of the merge [J].
     """
     a = min(i, j)
     b = max(i, j)
@@ -234,24 +246,40 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
     mb = mass[b]
     R_eff = ra * rb / (ra + rb)
     m_eff = ma * mb / (ma + mb)
+    xf = np.zeros(N_RX)
     e_m, J_c, J_cc, J_cr = collision_outcome(
         mati[MI_KIND], ip, fp, R_eff, m_eff, matf[MF_ESTAR], matf[MF_GAMMA], matf[MF_A], vn
     )
     if e_m != e_m:
-        return vn, e_m, J_c, -2  # the provider failed: state untouched
+        return vn, e_m, J_c, -2, xf  # the provider failed: state untouched
+    if mati[MI_EMFIX] != 0:
+        e_m = matf[MF_EMFIX]
+    norot = mati[MI_NOROT] != 0
+    xf[0] = math.sqrt(max(0.0, dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2] - vn * vn))
+    xf[1] = R_eff
+    xf[2] = m_eff
     va = vel[a].copy()
     vb = vel[b].copy()
     wa = omg[a].copy()
     wb = omg[b].copy()
+    ke0 = kinetic_energy_kernel(ma, ra, va, wa) + kinetic_energy_kernel(mb, rb, vb, wb)
     # a pair that overlaps (a merged sphere grown into a neighbour) gets no
     # tangential impulse: with lever arms r_a + r_b > |d| friction would not
     # conserve angular momentum
-    f = matf[MF_F] if dist >= (ra + rb) * (1.0 - 1e-9) else 0.0
+    f = matf[MF_F] if dist >= (ra + rb) * (1.0 - 1e-9) and not norot else 0.0
     va_n, wa_n, vb_n, wb_n, regime = collide_pair_kernel(
         xa, va, wa, ra, ma, xb, vb, wb, rb, mb, e_m, f, J_c, mati[MI_FLOAD]
     )
+    if norot and regime != AGGLOMERATED:
+        wa_n[:] = 0.0
+        wb_n[:] = 0.0
+    ke1 = kinetic_energy_kernel(ma, ra, va_n, wa_n) + kinetic_energy_kernel(mb, rb, vb_n, wb_n)
+    xf[3] = ke1 - ke0
     if regime == AGGLOMERATED:
         xc, vc, wc, rc, mc = merge_kernel(xa, va, wa, ra, ma, xb, vb, wb, rb, mb)
+        if norot:
+            wc[:] = 0.0
+        xf[4] = kinetic_energy_kernel(mc, rc, vc, wc) - ke1
         for k in range(3):
             vel[a, k] = vc[k]
             omg[a, k] = wc[k]
@@ -261,7 +289,7 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         rad[a] = rc
         mass[a] = mc
         alive[b] = False
-        return vn, e_m, J_c, b
+        return vn, e_m, J_c, b, xf
     for k in range(3):
         vel[a, k] = va_n[k]
         vel[b, k] = vb_n[k]
@@ -269,14 +297,15 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         omg[b, k] = wb_n[k]
         x0[a, k] = xa[k] - va_n[k] * t
         x0[b, k] = xb[k] - vb_n[k] * t
-    return vn, e_m, J_c, -1
+    return vn, e_m, J_c, -1, xf
 
 
 @njit(cache=True)
 def process_wall(i, wall, t, x0, vel, omg, rad, mass, matf, mati):
     """Standard hard-sphere wall collision of sphere i at time t (in place).
 
-    Returns the normal approach speed [m/s].
+    Returns the normal approach speed [m/s] and the record extras (as
+    :func:`process_pair`, with R* = r, m* = m).
     """
     ax = int(wall[0])
     s = wall[2]
@@ -288,14 +317,22 @@ def process_wall(i, wall, t, x0, vel, omg, rad, mass, matf, mati):
     v = vel[i].copy()
     w = omg[i].copy()
     vn = v[ax] * n[ax]
+    norot = mati[MI_NOROT] != 0
     v_n, w_n, regime = collide_wall_kernel(
-        v, w, rad[i], mass[i], n, matf[MF_EWALL], matf[MF_FWALL], 0.0, 0.0, mati[MI_FLOAD]
+        v, w, rad[i], mass[i], n, matf[MF_EWALL], 0.0 if norot else matf[MF_FWALL], 0.0, 0.0, mati[MI_FLOAD]
     )
+    if norot:
+        w_n[:] = 0.0
+    xf = np.zeros(N_RX)
+    xf[0] = math.sqrt(max(0.0, v[0] * v[0] + v[1] * v[1] + v[2] * v[2] - vn * vn))
+    xf[1] = rad[i]
+    xf[2] = mass[i]
+    xf[3] = kinetic_energy_kernel(mass[i], rad[i], v_n, w_n) - kinetic_energy_kernel(mass[i], rad[i], v, w)
     for k in range(3):
         vel[i, k] = v_n[k]
         omg[i, k] = w_n[k]
         x0[i, k] = xi[k] - v_n[k] * t
-    return vn
+    return vn, xf
 
 
 # ---------------------------------------------------------------------------
@@ -717,8 +754,8 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
                              head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c)
                     _tree_update(tree, M, i, ev_t)
                     continue
-                vn, e_m, J_c, dead = process_pair(i, p, t, pos, vel, omg, rad, mass, alive,
-                                                  lo, hi, periodic, matf, mati, ip, fp)
+                vn, e_m, J_c, dead, xf = process_pair(i, p, t, pos, vel, omg, rad, mass, alive,
+                                                      lo, hi, periodic, matf, mati, ip, fp)
                 if dead == -2:
                     status = STATUS_PROVIDER_FAILED
                     t_flight = t
@@ -726,7 +763,7 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
                 a = min(i, p)
                 b = max(i, p)
                 rec_f, rec_i, n_rec = _record(rec_f, rec_i, n_rec, tstep + t, vn, e_m, J_c,
-                                              a, b, 1 if dead >= 0 else 0)
+                                              a, b, 1 if dead >= 0 else 0, xf)
                 cnt[a] += 1
                 cnt[b] += 1
                 _cell_remove(a, head, nxt, prv, cell_of)
@@ -750,9 +787,9 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
                 _tree_update(tree, M, a, ev_t)
             else:
                 w = p - n
-                vn = process_wall(i, walls[w], t, pos, vel, omg, rad, mass, matf, mati)
+                vn, xf = process_wall(i, walls[w], t, pos, vel, omg, rad, mass, matf, mati)
                 rec_f, rec_i, n_rec = _record(rec_f, rec_i, n_rec, tstep + t, vn, matf[MF_EWALL], 0.0,
-                                              i, -1 - w, 0)
+                                              i, -1 - w, 0, xf)
                 cnt[i] += 1
                 _cell_remove(i, head, nxt, prv, cell_of)
                 _cell_insert(i, _cell_of(pos, i, glo, gw, gn, periodic), head, nxt, prv, cell_of)
@@ -835,18 +872,18 @@ def advance_reference(pos, vel, omg, rad, mass, alive, lo, hi, periodic, walls, 
                 break
             tnow = best_t
             if best_b < n:
-                vn, e_m, J_c, dead = process_pair(best_a, best_b, tnow, pos, vel, omg, rad, mass, alive,
-                                                  lo, hi, periodic, matf, mati, ip, fp)
+                vn, e_m, J_c, dead, xf = process_pair(best_a, best_b, tnow, pos, vel, omg, rad, mass, alive,
+                                                      lo, hi, periodic, matf, mati, ip, fp)
                 if dead == -2:
                     status = STATUS_PROVIDER_FAILED
                     break
                 rec_f, rec_i, n_rec = _record(rec_f, rec_i, n_rec, tstep + tnow, vn, e_m, J_c,
-                                              best_a, best_b, 1 if dead >= 0 else 0)
+                                              best_a, best_b, 1 if dead >= 0 else 0, xf)
             else:
                 w = best_b - n
-                vn = process_wall(best_a, walls[w], tnow, pos, vel, omg, rad, mass, matf, mati)
+                vn, xf = process_wall(best_a, walls[w], tnow, pos, vel, omg, rad, mass, matf, mati)
                 rec_f, rec_i, n_rec = _record(rec_f, rec_i, n_rec, tstep + tnow, vn, matf[MF_EWALL], 0.0,
-                                              best_a, -1 - w, 0)
+                                              best_a, -1 - w, 0, xf)
         for i in range(n):
             if alive[i]:
                 for ax in range(3):

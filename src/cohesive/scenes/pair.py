@@ -94,6 +94,7 @@ def run_pair(scene: PairScene, outcome: Outcome, gamma, U, b):
     rec = sys_.record
     if len(rec) != 1:
         raise RuntimeError(f"pair scene: expected one collision, got {len(rec)} (U = {U}, b = {b})")
+    ke0 = 0.5 * float(sys_.mass.sum()) * U * U
     a = np.flatnonzero(sys_.alive)
     v = sys_.vel[a[0]]
     w = sys_.omega[a[0]]
@@ -105,11 +106,22 @@ def run_pair(scene: PairScene, outcome: Outcome, gamma, U, b):
         "e_m": float(rec.e_m[0]),
         "J_c": float(rec.J_c[0]),
         "momentum_error": float(np.linalg.norm(sys_.momentum())),
+        "vt": float(rec.vt[0]),
+        "ke_start": ke0,
+        "dKE": float(rec.dKE[0]),
+        "dKE_merge": float(rec.dKE_merge[0]),
     }
 
 
+#: the columns of ``pair.csv``; :func:`pair_table` adds the energy columns of ``energy.csv``
+PAIR_COLUMNS = ["gamma", "provider", "impact_parameter", "U_init", "U_end", "omega_end", "agglomerated",
+                "vn", "e_m", "J_c", "momentum_error"]
+PAIR_ENERGY_COLUMNS = ["vt", "ke_start", "dKE", "dKE_merge"]
+
+
 def pair_table(scene: PairScene, outcomes):
-    """The pair-scene table: one row per (gamma, provider, impact parameter, U_init)."""
+    """The pair-scene table: one row per (gamma, provider, impact parameter, U_init);
+    columns :data:`PAIR_COLUMNS` + :data:`PAIR_ENERGY_COLUMNS`."""
     rows = []
     for oc in outcomes:
         for g in scene.gammas:
@@ -117,9 +129,7 @@ def pair_table(scene: PairScene, outcomes):
                 for U in scene.speeds():
                     res = run_pair(scene, oc, g, U, b)
                     rows.append({"gamma": g, "provider": oc.name, "impact_parameter": b, "U_init": U, **res})
-    cols = ["gamma", "provider", "impact_parameter", "U_init", "U_end", "omega_end", "agglomerated",
-            "vn", "e_m", "J_c", "momentum_error"]
-    return pd.DataFrame(rows)[cols]
+    return pd.DataFrame(rows)[PAIR_COLUMNS + PAIR_ENERGY_COLUMNS]
 
 
 def agglomeration_threshold(scene: PairScene, outcome: Outcome, gamma, b=0.0):
@@ -143,15 +153,22 @@ def agglomeration_threshold(scene: PairScene, outcome: Outcome, gamma, b=0.0):
         e_m, J_c, _, _ = outcome.evaluate(R, m, E, gamma, mat.A, c * U)
         return J_c - e_m * m * c * U if np.isfinite(J_c) else 1.0
 
-    grid = np.geomspace(scene.U_min, scene.U_max, 4 * scene.n_speeds)
-    f = np.array([margin(U) for U in grid])
-    stick = (f >= 0) & (grid > 0)
-    if gamma <= 0 or not stick.any():
+    if gamma <= 0:
         return float("nan")
-    if stick.all():
-        return float(scene.U_max)
-    # the last sticking speed before the first rebound above it
+    return largest_sticking(margin, np.geomspace(scene.U_min, scene.U_max, 4 * scene.n_speeds))
+
+
+def largest_sticking(margin, grid, xtol=1e-12):
+    """Largest x in the sorted ``grid``'s range with margin(x) >= 0 (Eq. 12's J_c - e_m m* v0).
+
+    nan if margin < 0 on the whole grid, grid[-1] if the last point sticks;
+    otherwise the root between the last sticking grid point and the next one,
+    by Brent's method (rtol 1e-10).
+    """
+    stick = np.array([margin(x) >= 0 for x in grid])
+    if not stick.any():
+        return float("nan")
     k = int(np.flatnonzero(stick)[-1])
     if k + 1 >= grid.size:
-        return float(scene.U_max)
-    return float(brentq(margin, grid[k], grid[k + 1], xtol=1e-12, rtol=1e-10))
+        return float(grid[-1])
+    return float(brentq(margin, grid[k], grid[k + 1], xtol=xtol, rtol=1e-10))

@@ -89,6 +89,12 @@ class CollisionModel:
         :data:`cohesive.hardsphere.FRICTION_LOADS` code (0 "net").
     max_events_per_step : int
         Safety cap on events within one step (inelastic collapse guard).
+    rotation : bool
+        False: no rotational degree of freedom (no tangential impulse at
+        particle or wall contacts, merged agglomerates do not spin).
+    e_m_fixed : float or None
+        A constant e_m [-] used instead of the provider's at particle
+        contacts (the provider still gives J_c); None: the provider's e_m(v).
     """
 
     kind: int
@@ -102,6 +108,8 @@ class CollisionModel:
     f_wall: float = 0.0
     friction_load: int = 0
     max_events_per_step: int = 10_000_000
+    rotation: bool = True
+    e_m_fixed: float | None = None
 
     def __post_init__(self):
         check_positive("E_eff", self.E_eff)
@@ -111,6 +119,8 @@ class CollisionModel:
         check_nonnegative("f_wall", self.f_wall)
         if not 0.0 <= self.e_wall <= 1.0:
             raise InputError(f"e_wall = {self.e_wall}; allowed 0 <= e_wall <= 1")
+        if self.e_m_fixed is not None and not 0.0 <= self.e_m_fixed <= 1.0:
+            raise InputError(f"e_m_fixed = {self.e_m_fixed}; allowed 0 <= e_m_fixed <= 1 or None")
         if self.kind == FIXED:
             e_m, J_c = self.fparams
             if not 0.0 <= e_m <= 1.0:
@@ -134,6 +144,10 @@ class CollisionModel:
         mati[engine.MI_KIND] = self.kind
         mati[engine.MI_FLOAD] = self.friction_load
         mati[engine.MI_MAXEV] = self.max_events_per_step
+        mati[engine.MI_NOROT] = 0 if self.rotation else 1
+        if self.e_m_fixed is not None:
+            mati[engine.MI_EMFIX] = 1
+            matf[engine.MF_EMFIX] = self.e_m_fixed
         ip = np.array(self.iparams, dtype=np.int64).reshape(-1)
         fp = np.array(self.fparams, dtype=float).reshape(-1)
         if ip.size == 0:
@@ -215,6 +229,17 @@ class CollisionRecord:
     J_c : ndarray
         Cohesive impulse [kg m/s] (inf: stuck soft-sphere contact).
     agglomerated : ndarray of bool
+    vt : ndarray
+        Tangential relative speed of the centres at contact [m/s]; the
+        impact parameter b/(r_i + r_j) is vt/sqrt(vn^2 + vt^2).
+    R_eff, m_eff : ndarray
+        R* [m] and m* [kg] of the pair (r and m of the particle for walls).
+    dKE : ndarray
+        Kinetic-energy change (translation + rotation) of the collision [J];
+        for an agglomeration the change to the rigid two-sphere body.
+    dKE_merge : ndarray
+        Kinetic-energy change [J] when that rigid body is replaced by one
+        sphere (0 for rebounds): > 0 is energy the merge injects.
     """
 
     t: np.ndarray
@@ -224,6 +249,11 @@ class CollisionRecord:
     e_m: np.ndarray
     J_c: np.ndarray
     agglomerated: np.ndarray
+    vt: np.ndarray
+    R_eff: np.ndarray
+    m_eff: np.ndarray
+    dKE: np.ndarray
+    dKE_merge: np.ndarray
 
     @classmethod
     def from_arrays(cls, rec_f, rec_i, n):
@@ -235,6 +265,11 @@ class CollisionRecord:
             e_m=rec_f[:n, engine.RF_EM].copy(),
             J_c=rec_f[:n, engine.RF_JC].copy(),
             agglomerated=rec_i[:n, engine.RI_AGG].astype(bool),
+            vt=rec_f[:n, engine.RF_VT].copy(),
+            R_eff=rec_f[:n, engine.RF_REFF].copy(),
+            m_eff=rec_f[:n, engine.RF_MEFF].copy(),
+            dKE=rec_f[:n, engine.RF_DKE].copy(),
+            dKE_merge=rec_f[:n, engine.RF_DKEM].copy(),
         )
 
     def __len__(self):
@@ -254,7 +289,8 @@ class CollisionRecord:
         """dict of the columns (for a DataFrame)."""
         return {
             "t": self.t, "i": self.i, "j": self.j, "vn": self.vn, "e_m": self.e_m,
-            "J_c": self.J_c, "agglomerated": self.agglomerated,
+            "J_c": self.J_c, "agglomerated": self.agglomerated, "vt": self.vt, "R_eff": self.R_eff,
+            "m_eff": self.m_eff, "dKE": self.dKE, "dKE_merge": self.dKE_merge,
         }
 
 
