@@ -24,7 +24,7 @@ from cohesive.scenes.pair import PAIR_COLUMNS, PairScene, agglomeration_threshol
 log = logging.getLogger(__name__)
 SCENES = ("pair", "clouds", "channel")
 #: the sources whose edits rerun the scenes
-SCENE_SOURCES = ("scenes/*.py", "hardsphere/*.py", "providers.py", "integrator/*.py", "closures/*.py",
+SCENE_SOURCES = ("scenes/**/*.py", "hardsphere/*.py", "providers.py", "integrator/*.py", "closures/*.py",
                  "physics/jkr.py", "physics/properties.py", "physics/validation.py")
 
 
