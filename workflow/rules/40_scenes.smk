@@ -16,6 +16,18 @@ if "scenes" in config:
         keep["providers"] = {n: SC["providers"][n] for n in SW.scene_providers(SC, scene)}
         return P.canonical(keep)
 
+    def _run_params(scene):
+        """The config one (provider, gamma) ensemble depends on: its scene without the provider
+        list and the snapshot choice, and its own provider (adding a provider reruns nothing else)."""
+
+        def params(wildcards):
+            keep = {k: SC[k] for k in ("material", "friction_load") if k in SC}
+            keep[scene] = {k: v for k, v in SC[scene].items() if k not in ("providers", "snapshot")}
+            keep["providers"] = {wildcards.provider: SC["providers"][wildcards.provider]}
+            return P.canonical(keep)
+
+        return params
+
     def _provider_inputs(wildcards):
         return SW.provider_files(SC, wildcards.provider)
 
@@ -63,7 +75,7 @@ if "scenes" in config:
                 json="results/scenes/clouds/runs/{provider}_g{gi}.json",
                 npz="results/scenes/clouds/runs/{provider}_g{gi}.npz",
             params:
-                cfg=_scene_params("clouds"),
+                cfg=_run_params("clouds"),
                 code=SCENE_HASH,
             log:
                 "results/logs/scenes/clouds/{provider}_g{gi}.log",
@@ -110,7 +122,8 @@ if "scenes" in config:
                 npz="results/scenes/channel/flow.npz",
                 check="results/scenes/channel/flow_check.csv",
             params:
-                cfg=_scene_params("channel"),
+                cfg=P.canonical({"material": SC.get("material", {}),
+                                 "channel": {k: v for k, v in SC["channel"].items() if k != "providers"}}),
                 code=SCENE_HASH,
             log:
                 "results/logs/scenes/channel_flow.log",
@@ -128,7 +141,7 @@ if "scenes" in config:
                 json="results/scenes/channel/runs/{provider}_g{gi}.json",
                 npz="results/scenes/channel/runs/{provider}_g{gi}.npz",
             params:
-                cfg=_scene_params("channel"),
+                cfg=_run_params("channel"),
                 code=SCENE_HASH,
             log:
                 "results/logs/scenes/channel/{provider}_g{gi}.log",
