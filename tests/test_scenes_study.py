@@ -14,7 +14,7 @@ from cohesive.scenes.common import Material, Outcome
 from cohesive.scenes.system import CollisionModel, Domain, ParticleSystem
 from cohesive.physics.validation import InputError
 from cohesive.study import sensitivity as S
-from cohesive.study import tradeoffs as T
+from cohesive.study import tradeoffs_scenes as T
 
 MAT = Material(radius=5e-3)
 

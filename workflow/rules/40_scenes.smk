@@ -6,7 +6,6 @@ if "scenes" in config:
     from cohesive.scenes import workflow as SW
 
     SC = config["scenes"]
-    SCENE_HASH = P.code_hash(SRC / "cohesive", SW.SCENE_SOURCES)
     SCENE_THREADS = int(SC.get("threads", 1))
 
     def _scene_params(scene):
@@ -43,6 +42,7 @@ if "scenes" in config:
         rule scene_pair:
             input:
                 _all_provider_inputs("pair"),
+                code=code("scene_pair.py"),
             output:
                 table="results/scenes/pair/pair.csv",
                 thresholds="results/scenes/pair/thresholds.csv",
@@ -54,7 +54,6 @@ if "scenes" in config:
                 impact_figure="results/scenes/pair/impact_speeds.png",
             params:
                 cfg=_scene_params("pair"),
-                code=SCENE_HASH,
             log:
                 "results/logs/scenes/pair.log",
             benchmark:
@@ -71,12 +70,12 @@ if "scenes" in config:
         rule scene_clouds_run:
             input:
                 _provider_inputs,
+                code=code("scene_clouds_run.py"),
             output:
                 json="results/scenes/clouds/runs/{provider}_g{gi}.json",
                 npz="results/scenes/clouds/runs/{provider}_g{gi}.npz",
             params:
                 cfg=_run_params("clouds"),
-                code=SCENE_HASH,
             log:
                 "results/logs/scenes/clouds/{provider}_g{gi}.log",
             benchmark:
@@ -90,6 +89,7 @@ if "scenes" in config:
                 json=[f"results/scenes/clouds/runs/{p}_g{i}.json" for p, i in CLOUD_RUNS],
                 npz=[f"results/scenes/clouds/runs/{p}_g{i}.npz" for p, i in CLOUD_RUNS],
                 closures=_all_provider_inputs("clouds"),
+                code=code("scene_clouds_summary.py"),
             output:
                 efficiency="results/scenes/clouds/efficiency.csv",
                 fig11="results/scenes/clouds/fig11.png",
@@ -102,7 +102,6 @@ if "scenes" in config:
                 coverage="results/scenes/clouds/closure_coverage.csv",
             params:
                 cfg=_scene_params("clouds"),
-                code=SCENE_HASH,
             log:
                 "results/logs/scenes/clouds_summary.log",
             benchmark:
@@ -118,13 +117,14 @@ if "scenes" in config:
                         for i in range(len(SC["channel"]["gammas"]))]
 
         rule scene_channel_flow:
+            input:
+                code=code("scene_channel_flow.py"),
             output:
                 npz="results/scenes/channel/flow.npz",
                 check="results/scenes/channel/flow_check.csv",
             params:
                 cfg=P.canonical({"material": SC.get("material", {}),
                                  "channel": {k: v for k, v in SC["channel"].items() if k != "providers"}}),
-                code=SCENE_HASH,
             log:
                 "results/logs/scenes/channel_flow.log",
             benchmark:
@@ -137,12 +137,12 @@ if "scenes" in config:
             input:
                 _provider_inputs,
                 flow="results/scenes/channel/flow.npz",
+                code=code("scene_channel_run.py"),
             output:
                 json="results/scenes/channel/runs/{provider}_g{gi}.json",
                 npz="results/scenes/channel/runs/{provider}_g{gi}.npz",
             params:
                 cfg=_run_params("channel"),
-                code=SCENE_HASH,
             log:
                 "results/logs/scenes/channel/{provider}_g{gi}.log",
             benchmark:
@@ -157,6 +157,7 @@ if "scenes" in config:
                 npz=[f"results/scenes/channel/runs/{p}_g{i}.npz" for p, i in CHANNEL_RUNS],
                 flow="results/scenes/channel/flow.npz",
                 closures=_all_provider_inputs("channel"),
+                code=code("scene_channel_summary.py"),
             output:
                 efficiency="results/scenes/channel/efficiency.csv",
                 fig14="results/scenes/channel/fig14.png",
@@ -167,7 +168,6 @@ if "scenes" in config:
                 coverage="results/scenes/channel/closure_coverage.csv",
             params:
                 cfg=_scene_params("channel"),
-                code=SCENE_HASH,
             log:
                 "results/logs/scenes/channel_summary.log",
             benchmark:
@@ -186,7 +186,6 @@ if "scenes" in config:
 
         SENS_RUNS = [(s, v) for s in SW.SCENES if s in SC for v in [SS.BASELINE] + SS.variants(SC, s)]
         SENS_PROVIDER = SS.settings(SC)["provider"]
-        SENS_HASH = P.code_hash(SRC / "cohesive", SW.SCENE_SOURCES + ("study/sensitivity.py",))
 
         def _sens_params(wildcards):
             keep = {k: SC[k] for k in ("material", "friction_load", "sensitivity") if k in SC}
@@ -205,11 +204,11 @@ if "scenes" in config:
         rule scene_sensitivity_run:
             input:
                 unpack(_sens_inputs),
+                code=code("scene_sensitivity_run.py"),
             output:
                 json="results/scenes/sensitivity/{scene}/{variant}.json",
             params:
                 cfg=_sens_params,
-                code=SENS_HASH,
             wildcard_constraints:
                 scene="|".join(SW.SCENES),
                 variant="|".join(sorted(set(v for _, v in SENS_RUNS))),
@@ -224,10 +223,9 @@ if "scenes" in config:
         rule scene_sensitivity:
             input:
                 json=[f"results/scenes/sensitivity/{s}/{v}.json" for s, v in SENS_RUNS],
+                code=code("scene_sensitivity.py"),
             output:
                 table="results/scenes/sensitivity.csv",
-            params:
-                code=SENS_HASH,
             log:
                 "results/logs/scenes/sensitivity.log",
             benchmark:

@@ -4,7 +4,8 @@ import logging
 
 import pandas as pd
 
-from cohesive.study import pipeline, tradeoffs
+from cohesive.study import pipeline
+from cohesive.study import tradeoffs_scenes as tradeoffs
 
 pipeline.setup_logging(snakemake.log[0])
 i = snakemake.input
@@ -20,4 +21,4 @@ sources = [(p, r) for _, p, r in tradeoffs.DIFFERENCE_SOURCES]
 diff = tradeoffs.difference_sources(tradeoffs.scene_provider_comparison(pair, thr, runs, sources))
 logging.info("\n%s", diff.to_string())
 pipeline.write_table(diff, snakemake.output.differences)
-pipeline.atomic_write(snakemake.output.figure, lambda tmp: tradeoffs.plot_scene_provider_comparison(table, eff, tmp))
+tradeoffs.plot_scene_provider_comparison(table, eff, snakemake.output.figure)
