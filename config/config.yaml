@@ -44,7 +44,7 @@ studies:
       size: 2048
       ranges: {X: [1.0e-4, 30], Y: [1.0e-8, 1.0e-3]}
     mapping: {R_eff: 0.01, v0: 0.01, gamma: 0.1, m_eff: 0.01, A: 1.0e-5}
-  scenes:
+  scene_box:
     description: >
       The scenes' collisions (docs/scenes.md, section 5), for the `refit` provider: pairs of the 5 mm
       spheres and their agglomerates (R* 2.5-5 mm, m* 0.26-1 g, E* = 3.73 GPa, A = 1e-6 s) at normal
@@ -172,7 +172,7 @@ tradeoffs:
 # printed Eqs. 34 (reading B, the one our data support) and 37; `consistent` =
 # our fitted e_m, J_eff = m*(e_m - e) v0 and sticking-speed closures (study
 # `wide`); `refit` = the Eq. 34 power law and the Eq. 37 exponential refitted
-# by the pipeline on the study `scenes`, whose box covers the scenes' collisions;
+# by the pipeline on the study `scene_box`, whose box covers the scenes' collisions;
 # `direct` = the soft-sphere integrator at every collision (the accuracy
 # reference; impulse J_c as the paper defines it); `direct_consistent` = the
 # integrator with J_eff.
@@ -182,7 +182,7 @@ scenes:
   friction_load: net
   providers:
     paper: {kind: closure, e_m: "printed:eq37_printed", impulse: "printed:eq34_reading_B"}
-    refit: {kind: closure, e_m: results/closures/scenes/em_exp.json, impulse: results/closures/scenes/jc_power.json}
+    refit: {kind: closure, e_m: results/closures/scene_box/em_exp.json, impulse: results/closures/scene_box/jc_power.json}
     consistent:
       kind: closure
       e_m: results/closures/wide/em_poly_kappa.json
