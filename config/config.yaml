@@ -49,8 +49,8 @@ studies:
       The scenes' collisions (docs/scenes.md, section 5), for the `refit` provider: pairs of the 5 mm
       spheres and their agglomerates (R* 2.5-5 mm, m* 0.26-1 g, E* = 3.73 GPa, A = 1e-6 s) at normal
       speeds 1e-6..2 m/s and gamma 0.0037..0.37 J/m^2 (the sensitivity study halves gamma):
-      Pi1 1.2e+3..5e+9, Pi2 7e+8..4e+11, Pi3 0.01..2e+6, X 5e-6..4e-5, Y 4e-10..8e-4, rounded outward.
-      No other study reaches X < 1e-4 (e_m) or Pi3 < 10 (J_c).
+      Pi1 1.2e+3..5e+9, Pi2 7e+8..4e+11, Pi3 0.01..2e+6, X 0.01..0.036, Y 4e-10..8e-4, rounded outward.
+      No other impulse box reaches Pi3 < 10 (slow collisions: v0 < 1 mm/s at gamma = 0.37).
     sampler: sobol
     seed: 14
     impulse:
@@ -58,7 +58,7 @@ studies:
       ranges: {Pi1: [1.0e+3, 1.0e+10], Pi2: [5.0e+8, 5.0e+11], Pi3: [1.0e-2, 3.0e+6]}
     restitution:
       size: 1024
-      ranges: {X: [3.0e-6, 5.0e-5], Y: [1.0e-10, 1.0e-3]}
+      ranges: {X: [5.0e-3, 5.0e-2], Y: [1.0e-10, 1.0e-3]}
     mapping: {R_eff: 0.01, v0: 0.01, gamma: 0.1, m_eff: 0.01, A: 1.0e-5}
 thresholds:
   size: 512
