@@ -213,9 +213,9 @@ scenes:
     seeds: 5
     seed_base: 1000
   channel:
-    # reduced default (the 10-minute budget of `snakemake -j2`): 2 seeds and
-    # t_end = 1000 s; the full study is seeds: 5, t_end: 3000.0 (docs/scenes.md,
-    # section 9, states its cost)
+    # reduced default (the 10-minute budget of `snakemake -j2`): 2 seeds, four gammas
+    # and t_end = 1000 s; the full study is seeds: 5, t_end: 3000.0 and
+    # gammas: [0.0, 0.0074, 0.0148, 0.0222, 0.0296, 0.037] (docs/scenes.md, section 9)
     providers: [paper, refit, consistent, direct, direct_consistent]
     size: [0.256, 0.64, 0.64]
     fluid: {density: 1.0, viscosity: 1.0e-5, bulk_velocity: 0.015625, n_cells: 128, two_way: false}
@@ -225,7 +225,7 @@ scenes:
     friction: 0.05
     wall_restitution: 1.0
     wall_friction: 0.05
-    gammas: [0.0, 0.0074, 0.0148, 0.0222, 0.0296, 0.037]
+    gammas: [0.0, 0.0074, 0.0222, 0.037]
     t_end: 1000.0
     # collisions are found exactly within a step; dt only sets how often the
     # drag sees a new fluid velocity (particle response time ~ 550 s):
