@@ -219,3 +219,19 @@ def test_efficiency_difference_is_paired_over_seeds():
     assert r["efficiency_difference"] == pytest.approx(0.4)
     assert r["difference_ci_low"] == pytest.approx(0.4) and r["difference_ci_high"] == pytest.approx(0.4)
     assert r["us_per_collision"] == pytest.approx(10.0) and r["us_per_collision_reference"] == pytest.approx(40.0)
+
+
+def test_em_constant_without_baseline_collisions_is_the_baseline(tmp_path, monkeypatch):
+    base = tmp_path / "baseline.json"
+    base.write_text(json.dumps({"runs": [{"seed": 0, "mean_e_m": float("nan")}]}))
+    seen = {}
+
+    def fake_clouds(scene, oc, gamma, seed):
+        seen["e_m_fixed"] = scene.e_m_fixed
+        raise RuntimeError("stop")
+
+    monkeypatch.setattr("cohesive.scenes.clouds.run_clouds", fake_clouds)
+    cfg = dict(SCENES_CFG, sensitivity={"provider": "direct", "clouds": {"seeds": 1, "gamma_index": 1}})
+    with pytest.raises(RuntimeError, match="stop"):
+        S.run_variant(cfg, "clouds", "em-constant", baseline_json=base)
+    assert seen["e_m_fixed"] is None

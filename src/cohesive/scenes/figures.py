@@ -120,6 +120,7 @@ def impact_figure(table, sticking, path, title):
                 ax.axvline(th.iloc[0], color=f"C{k}", ls="--", lw=0.8)
         ax.set_xscale("log")
         ax.set_yscale("symlog", linthresh=1)
+        ax.set_ylim(bottom=0)
         ax.set_xlabel("$v_n$ [m/s]")
         ax.set_title(f"{prov} (dashed: sticking $v_n$)", fontsize=8)
         ax.legend(fontsize=6)

@@ -212,7 +212,9 @@ def run_variant(cfg, scene, name, flow_npz=None, baseline_json=None):
     e_fix = None
     if name == "em-constant":
         base = json.loads(Path(baseline_json).read_text())
-        e_fix = float(np.nanmean([r["mean_e_m"] for r in base["runs"]]))
+        ems = np.array([r["mean_e_m"] for r in base["runs"]], dtype=float)
+        # a baseline without particle collisions has no e_m to hold: the variant is the baseline
+        e_fix = float(ems[np.isfinite(ems)].mean()) if np.isfinite(ems).any() else None
     runs = []
     if scene == "pair":
         t0 = time.perf_counter()
