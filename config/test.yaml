@@ -109,3 +109,11 @@ scenes:
     factors: [em-constant, insertion-random]
     clouds: {gamma_index: 1, seeds: 2}
     channel: {gamma_index: 1, seeds: 2}
+collision_map:
+  maps: [{dissipation: consistent, break_point: pull-off}]
+  domain: {g_min: 1.0e-6, g_max: 1.0e+3, beta_min: 1.0e-8, beta_max: 100.0}
+  degree: 8
+  tol: 1.0e-5
+  rtol: 1.0e-11
+  threads: 2
+  validation: {size: 500, seed: 31, rtol: 1.0e-12, boundary_points: 5}

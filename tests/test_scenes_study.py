@@ -10,13 +10,14 @@ import pytest
 from cohesive.scenes.analysis import energy_table, histogram_rows, impact_parameter
 from cohesive.scenes.channel import ChannelScene, initial_state as channel_state
 from cohesive.scenes.clouds import CloudsScene, initial_state, run_clouds
-from cohesive.scenes.common import Material, Outcome
+from cohesive.providers import FixedOutcome
+from cohesive.scenes.common import Material
 from cohesive.scenes.system import CollisionModel, Domain, ParticleSystem
 from cohesive.physics.validation import InputError
 from cohesive.study import sensitivity as S
 from cohesive.study import tradeoffs_scenes as T
 
-MAT = Material(radius=5e-3)
+MAT = Material()  # Section 8 particles: r = 5 mm
 
 
 def small_clouds(**kw):
@@ -26,7 +27,7 @@ def small_clouds(**kw):
 
 def sticky(m_star=0.5 * MAT.mass):
     # J_c = e_m m* (0.05 m/s): the slower collisions agglomerate
-    return Outcome.fixed(0.9, 0.9 * m_star * 0.05)
+    return FixedOutcome(0.9, 0.9 * m_star * 0.05)
 
 
 # ------------------------------------------------------------------ energy
@@ -39,7 +40,7 @@ def test_merge_of_a_tumbling_equal_pair_injects_the_rigid_to_sphere_energy():
     dx = np.sqrt((2 * r + 1e-4) ** 2 - offset**2)
     pos = np.array([[-0.5 * dx, 0, 0], [0.5 * dx, offset, 0]])
     vel = np.array([[U, 0, 0], [-U, 0, 0]])
-    s = ParticleSystem(pos, vel, r, MAT.density, Domain(), CollisionModel.fixed(0.5, np.inf, friction=0.3))
+    s = ParticleSystem(pos, vel, r, MAT.density, Domain(), CollisionModel.fixed(0.5, 1.0, friction=0.3))  # J_c >> e_m m* v0: sticks
     s.run(1.0, 1.0)
     rec = s.record
     assert len(rec) == 1 and rec.agglomerated[0]
@@ -86,7 +87,7 @@ def test_rotation_off_leaves_every_particle_without_spin():
     off_sc = small_clouds(friction=0.3, rotation=False)
     pos, vel = initial_state(off_sc, 3)
     s = ParticleSystem(pos, vel, MAT.radius, MAT.density, Domain(),
-                       sticky().model(MAT, 0.37, 0.3, rotation=False))
+                       CollisionModel.for_material(sticky(), MAT, 0.37, 0.3, rotation=False))
     s.run(off_sc.t_end, off_sc.dt)
     assert np.all(s.omega == 0.0)
     assert s.record.dKE_merge.max() <= 0.0  # a merge without spin only removes the rigid body's rotation
@@ -95,7 +96,7 @@ def test_rotation_off_leaves_every_particle_without_spin():
 
 def test_constant_e_m_replaces_the_providers():
     sc = small_clouds(e_m_fixed=0.42)
-    out = run_clouds(sc, Outcome.fixed(0.9, 0.0), 0.0, 4)
+    out = run_clouds(sc, FixedOutcome(0.9, 0.0), 0.0, 4)
     pp = out["record"].particle_mask()
     assert pp.sum() > 20 and np.all(out["record"].e_m[pp] == 0.42)
     with pytest.raises(InputError, match="e_m_fixed"):

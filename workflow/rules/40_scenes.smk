@@ -2,6 +2,9 @@
 # channel (Fig. 14).  Active only when the config has a `scenes:` section
 # (workflow/schemas/scenes.schema.yaml, docs/scenes.md).  Every (provider, gamma)
 # ensemble is one job, so editing one provider or adding a gamma reruns only that.
+# fmt: off
+# (snakefmt 2.1 re-nests the `if "clouds"` / `if "channel"` blocks below into the `if "pair"`
+# block, changing which rules exist: this file is kept out of its formatting)
 if "scenes" in config:
     from cohesive.scenes import workflow as SW
 
@@ -44,14 +47,16 @@ if "scenes" in config:
                 _all_provider_inputs("pair"),
                 code=code("scene_pair.py"),
             output:
-                table="results/scenes/pair/pair.csv",
-                thresholds="results/scenes/pair/thresholds.csv",
-                fig8="results/scenes/pair/fig8.png",
-                fig9="results/scenes/pair/fig9.png",
+                table=report("results/scenes/pair/pair.csv", category="Scenes", subcategory="pair", caption="../report/scenes.rst"),
+                thresholds=report("results/scenes/pair/thresholds.csv", category="Scenes", subcategory="pair", caption="../report/scenes.rst"),
+                fig8=report("results/scenes/pair/fig8.png", category="Scenes", subcategory="pair", caption="../report/scenes.rst"),
+                fig9=report("results/scenes/pair/fig9.png", category="Scenes", subcategory="pair", caption="../report/scenes.rst"),
                 energy="results/scenes/pair/energy.csv",
                 impacts="results/scenes/pair/impact_speeds.csv",
                 sticking="results/scenes/pair/sticking_speeds.csv",
                 impact_figure="results/scenes/pair/impact_speeds.png",
+                extra=[f"results/scenes/pair/{f}.{x}" for f in ("fig8", "fig9") for x in ("pdf", "csv")]
+                + ["results/scenes/pair/impact_speeds.pdf"],
             params:
                 cfg=_scene_params("pair"),
             log:
@@ -91,15 +96,16 @@ if "scenes" in config:
                 closures=_all_provider_inputs("clouds"),
                 code=code("scene_clouds_summary.py"),
             output:
-                efficiency="results/scenes/clouds/efficiency.csv",
-                fig11="results/scenes/clouds/fig11.png",
-                fig12="results/scenes/clouds/fig12.png",
-                fig13="results/scenes/clouds/fig13.png",
+                efficiency=report("results/scenes/clouds/efficiency.csv", category="Scenes", subcategory="clouds", caption="../report/scenes.rst"),
+                fig11=report("results/scenes/clouds/fig11.png", category="Scenes", subcategory="clouds", caption="../report/scenes.rst"),
+                fig12=report("results/scenes/clouds/fig12.png", category="Scenes", subcategory="clouds", caption="../report/scenes.rst"),
+                fig13=report("results/scenes/clouds/fig13.png", category="Scenes", subcategory="clouds", caption="../report/scenes.rst"),
                 energy="results/scenes/clouds/energy.csv",
                 impacts="results/scenes/clouds/impact_speeds.csv",
                 sticking="results/scenes/clouds/sticking_speeds.csv",
                 impact_figure="results/scenes/clouds/impact_speeds.png",
-                coverage="results/scenes/clouds/closure_coverage.csv",
+                extra=[f"results/scenes/clouds/{f}.{x}" for f in ("fig11", "fig12", "fig13") for x in ("pdf", "csv")]
+                + ["results/scenes/clouds/impact_speeds.pdf"],
             params:
                 cfg=_scene_params("clouds"),
             log:
@@ -159,13 +165,14 @@ if "scenes" in config:
                 closures=_all_provider_inputs("channel"),
                 code=code("scene_channel_summary.py"),
             output:
-                efficiency="results/scenes/channel/efficiency.csv",
-                fig14="results/scenes/channel/fig14.png",
+                efficiency=report("results/scenes/channel/efficiency.csv", category="Scenes", subcategory="channel", caption="../report/scenes.rst"),
+                fig14=report("results/scenes/channel/fig14.png", category="Scenes", subcategory="channel", caption="../report/scenes.rst"),
                 energy="results/scenes/channel/energy.csv",
                 impacts="results/scenes/channel/impact_speeds.csv",
                 sticking="results/scenes/channel/sticking_speeds.csv",
                 impact_figure="results/scenes/channel/impact_speeds.png",
-                coverage="results/scenes/channel/closure_coverage.csv",
+                extra=[f"results/scenes/channel/{f}.{x}" for f in ("fig14",) for x in ("pdf", "csv")]
+                + ["results/scenes/channel/impact_speeds.pdf"],
             params:
                 cfg=_scene_params("channel"),
             log:
@@ -235,3 +242,4 @@ if "scenes" in config:
                 "../scripts/scene_sensitivity.py"
 
         ALL_TARGETS.extend(rules.scene_sensitivity.output)
+# fmt: on

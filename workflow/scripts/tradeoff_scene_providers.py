@@ -21,4 +21,4 @@ sources = [(p, r) for _, p, r in tradeoffs.DIFFERENCE_SOURCES]
 diff = tradeoffs.difference_sources(tradeoffs.scene_provider_comparison(pair, thr, runs, sources))
 logging.info("\n%s", diff.to_string())
 pipeline.write_table(diff, snakemake.output.differences)
-tradeoffs.plot_scene_provider_comparison(table, eff, snakemake.output.figure)
+tradeoffs.plot_scene_provider_comparison(table, eff, snakemake.output.figure)  # PNG + PDF, each atomically

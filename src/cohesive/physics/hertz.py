@@ -10,17 +10,17 @@ hitting at normal speed v0 [m/s] without adhesion or damping:
 
 ``HERTZ_TIME_FACTOR = 2 * (2/5) B(2/5, 1/2) = 2.94328...`` is the exact
 value of 2 * int_0^1 (1 - xi^(5/2))^(-1/2) dxi; written in the usual form
-t_H = 2.868 (m*^2/(R* E*^2 v0))^(1/5) (SPEC section 4).
+t_H = 2.868 (m*^2/(R* E*^2 v0))^(1/5) (docs/model.md §4).
 """
 from __future__ import annotations
 
 import math
 
 from numba import vectorize
-from scipy.special import beta as _beta
 
-#: t_H / (delta_H / v0), exact: 2 (2/5) B(2/5, 1/2).
-HERTZ_TIME_FACTOR = 2.0 * 0.4 * float(_beta(0.4, 0.5))
+#: t_H / (delta_H / v0), exact: 2 (2/5) B(2/5, 1/2), B(a, b) = Gamma(a) Gamma(b)/Gamma(a + b)
+#: (math.gamma, not scipy.special: importing scipy.special costs every simulation job ~0.15 s)
+HERTZ_TIME_FACTOR = 2.0 * 0.4 * math.gamma(0.4) * math.gamma(0.5) / math.gamma(0.9)
 #: t_H / (m*^2/(R* E*^2 v0))^(1/5) = HERTZ_TIME_FACTOR (15/16)^(2/5) = 2.8682...
 HERTZ_TIME_PREFACTOR = HERTZ_TIME_FACTOR * (15.0 / 16.0) ** 0.4
 #: Prefactor of the paper's Eq. 29 time-step estimate (not a contact time).
@@ -45,11 +45,3 @@ def force(R_eff: float, E_eff: float, delta: float) -> float:
     """Hertz force (4/3) E* sqrt(R*) delta^(3/2) [N] for overlap delta >= 0 [m]."""
     return 4.0 / 3.0 * E_eff * math.sqrt(R_eff) * max(delta, 0.0) ** 1.5
 
-
-def paper_time_estimate(R_eff: float, m_eff: float, E_eff: float, v0: float) -> float:
-    """The paper's Eq. 29, 0.238 (m*^2/(E*^2 R* v0))^(1/5) [s].
-
-    Only the basis of the paper's step size dt = t_est/10^4; it is about
-    12 times shorter than the true contact time :func:`contact_time`.
-    """
-    return PAPER_TIME_ESTIMATE_PREFACTOR * (m_eff**2 / (E_eff**2 * R_eff * v0)) ** 0.2

@@ -8,9 +8,10 @@ thresholds and the energy budget (issue 12, items 3-4; docs/scenes.md, section 4
 * :func:`sticking_speeds` -- each provider's largest sticking normal speed
   for a head-on collision of two primary particles (Eq. 12);
 * :func:`energy_table` -- the run summaries' kinetic-energy bookkeeping,
-  averaged over seeds (``results/scenes/<scene>/energy.csv``);
-* :func:`coverage_table` -- the fraction of a closure provider's collisions
-  inside each of its closures' fitted ranges (``closure_coverage.csv``).
+  averaged over seeds (``results/scenes/<scene>/energy.csv``).
+
+The share of collisions outside a provider's fitted region is the
+``out_of_range_fraction`` of the scene tables (the engine's in-range flag).
 """
 from __future__ import annotations
 
@@ -20,14 +21,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from cohesive.scenes.common import Material, Outcome
+from cohesive.providers import Provider, provider_outcome
+from cohesive.scenes.common import Material
 
 #: log-spaced bins of the normal approach speed [m/s], 5 per decade
 VN_BINS = np.logspace(-7, 1, 41)
 #: bins of the impact parameter b/(r_i + r_j)
 B_BINS = np.linspace(0.0, 1.0, 21)
 IMPACT_COLUMNS = ["provider", "gamma", "quantity", "bin_low", "bin_high", "count", "fraction"]
-COVERAGE_COLUMNS = ["provider", "gamma", "role", "closure", "collisions", "in_range"]
 ENERGY_KEYS = ("ke_start", "ke_end", "dissipated_collisions", "dissipated_walls", "injected_merges",
                "removed_merges", "max_collision_gain", "other_work")
 
@@ -77,15 +78,18 @@ def impact_table(run_jsons, run_npzs):
     return pd.DataFrame(rows, columns=IMPACT_COLUMNS)
 
 
-def sticking_speed(outcome: Outcome, material: Material, gamma, v_min=1e-7, v_max=10.0, n=161):
+def sticking_speed(provider: Provider, material: Material, gamma, v_min=1e-7, v_max=10.0, n=161):
     """Largest normal speed v0 [m/s] in [v_min, v_max] at which two primary particles agglomerate
     head-on (J_c >= e_m m* v0, Eq. 12); nan if none does, v_max if all do.  Root by Brent's method."""
     from cohesive.scenes.pair import largest_sticking
 
     R, m, E = 0.5 * material.radius, 0.5 * material.mass, material.E_eff
+    kind, ip, fp = provider.kernel_arrays()
+    ip = np.asarray(ip, dtype=np.int64) if len(ip) else np.zeros(1, dtype=np.int64)
+    fp = np.asarray(fp, dtype=np.float64) if len(fp) else np.zeros(1)
 
     def margin(v):
-        e_m, J_c, _, _ = outcome.evaluate(R, m, E, gamma, material.A, v)
+        e_m, J_c, _, _ = provider_outcome(kind, ip, fp, R, m, E, float(gamma), material.A, float(v))
         return J_c - e_m * m * v if np.isfinite(J_c) else 1.0
 
     if gamma <= 0:
@@ -93,10 +97,10 @@ def sticking_speed(outcome: Outcome, material: Material, gamma, v_min=1e-7, v_ma
     return largest_sticking(margin, np.geomspace(v_min, v_max, n), xtol=1e-14)
 
 
-def sticking_table(outcomes, material, gammas):
+def sticking_table(providers, material, gammas):
     """``provider, gamma, v_stick`` [m/s] of every provider and gamma (:func:`sticking_speed`)."""
     return pd.DataFrame([{"provider": oc.name, "gamma": float(g), "v_stick": sticking_speed(oc, material, g)}
-                         for oc in outcomes for g in gammas])
+                         for oc in providers for g in gammas])
 
 
 def energy_table(run_jsons):
@@ -120,38 +124,3 @@ def energy_table(run_jsons):
         row["budget_residual"] = abs(row["other_work"]) / row["ke_start"] if row["ke_start"] > 0 else float("nan")
         rows.append(row)
     return pd.DataFrame(rows).sort_values(["provider", "gamma"]).reset_index(drop=True)
-
-
-def collisions(run_json, run_npz):
-    """(provider, gamma, dict of concatenated particle-particle record columns over seeds) of one ensemble."""
-    d = json.loads(Path(run_json).read_text())
-    z = np.load(run_npz)
-    cols = {}
-    for r in d["runs"]:
-        s = f"s{r['seed']}"
-        pp = z[f"{s}_j"] >= 0
-        for k in ("vn", "R_eff", "m_eff"):
-            cols.setdefault(k, []).append(z[f"{s}_{k}"][pp])
-    return d["provider"], float(d["gamma"]), {k: np.concatenate(v) for k, v in cols.items()}
-
-
-def coverage_rows(spec, provider, gamma, col, material):
-    """Rows ``provider, gamma, role, closure, collisions, in_range`` of one closure provider's collisions.
-
-    ``spec`` is the provider's config mapping; ``col`` has vn [m/s], R_eff [m], m_eff [kg].
-    """
-    from cohesive.providers import CLOSURE_KINDS, load_closure
-
-    if spec.get("kind") not in CLOSURE_KINDS or col["vn"].size == 0:
-        return []
-    rows = []
-    n = col["vn"].size
-    for role in ("e_m", "impulse", "v_stick"):
-        if not spec.get(role) or (role != "e_m" and gamma <= 0):
-            continue
-        c = load_closure(spec[role])
-        x = c.input_matrix(col["R_eff"], col["m_eff"], np.full(n, material.E_eff), np.full(n, gamma),
-                           np.full(n, material.A), col["vn"])
-        rows.append({"provider": provider, "gamma": gamma, "role": role, "closure": str(spec[role]),
-                     "collisions": n, "in_range": float(1.0 - c.out_of_range(x).mean())})
-    return rows

@@ -14,9 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from cohesive.physics.validation import InputError
-from cohesive.scenes.common import Material, Outcome, energy_budget
+from cohesive.providers import Provider
+from cohesive.scenes.common import Material, energy_budget
 from cohesive.scenes.placement import random_spheres
-from cohesive.scenes.system import Domain, ParticleSystem
+from cohesive.scenes.system import CollisionModel, Domain, ParticleSystem
 
 
 @dataclass(frozen=True)
@@ -116,8 +117,8 @@ def initial_state(scene: CloudsScene, seed):
     return pos, vel
 
 
-def run_clouds(scene: CloudsScene, outcome: Outcome, gamma, seed):
-    """One clouds run.
+def run_clouds(scene: CloudsScene, provider: Provider, gamma, seed, progress=None):
+    """One clouds run (``progress``: a callback of the simulated time, see ``ParticleSystem.run``).
 
     Returns
     -------
@@ -127,8 +128,9 @@ def run_clouds(scene: CloudsScene, outcome: Outcome, gamma, seed):
         (CollisionRecord), ``snapshots`` {time: (positions, radii)}.
     """
     pos, vel = initial_state(scene, seed)
-    model = outcome.model(scene.material, gamma, scene.friction, friction_load=scene.friction_load,
-                          rotation=scene.rotation, e_m_fixed=scene.e_m_fixed)
+    model = CollisionModel.for_material(provider, scene.material, gamma, scene.friction,
+                                        friction_load=scene.friction_load, rotation=scene.rotation,
+                                        e_m_fixed=scene.e_m_fixed)
     sys_ = ParticleSystem(pos, vel, scene.material.radius, scene.material.density, Domain(), model)
     p0 = sys_.momentum()
     m0 = sys_.total_mass()
@@ -137,7 +139,7 @@ def run_clouds(scene: CloudsScene, outcome: Outcome, gamma, seed):
     stops = sorted(set(scene.snapshots) | {scene.t_end})
     wall = time.perf_counter()
     for ts in stops:
-        sys_.run(ts, scene.dt)
+        sys_.run(ts, scene.dt, progress=progress)
         if ts in scene.snapshots:
             a = sys_.alive
             snaps[ts] = (sys_.pos[a].copy(), sys_.radius[a].copy())
@@ -148,12 +150,14 @@ def run_clouds(scene: CloudsScene, outcome: Outcome, gamma, seed):
     p_scale = m0 * scene.speed
     summary = {
         "gamma": float(gamma),
-        "provider": outcome.name,
+        "provider": provider.name,
         "seed": int(seed),
         "efficiency": rec.efficiency(scene.t_efficiency),
         "collisions_at_t_eff": int(rec.particle_mask(scene.t_efficiency).sum()),
         "agglomerations_at_t_eff": int((rec.agglomerated & rec.particle_mask(scene.t_efficiency)).sum()),
         "collisions": int(pp.sum()),
+        "out_of_range": rec.out_of_range_count(),
+        "out_of_range_fraction": rec.out_of_range_fraction(),
         "mean_e_m_first": float(first.mean()) if first.size else float("nan"),
         "n_first": int(first.size),
         "mean_vn_first": float(rec.vn[pp][: scene.n_first].mean()) if first.size else float("nan"),

@@ -1,4 +1,4 @@
-"""Library side of the workflow scripts: atomic io, logging, threads, chunks.
+"""Library side of the workflow scripts: atomic io, logging, threads, provenance digests.
 
 Workflow scripts (``workflow/scripts/*.py``) only map the ``snakemake``
 object onto these functions and the library.  All files are written
@@ -15,21 +15,22 @@ import hashlib
 import logging
 from pathlib import Path
 
-import pandas as pd
-
 from cohesive.atomic import atomic_write, write_table, write_text
 
 __all__ = ["atomic_write", "write_table", "write_text", "benchmark_summary", "setup_logging", "set_threads",
-           "chunk_of", "combine", "code_digest"]
+           "code_digest"]
 log = logging.getLogger(__name__)
 
 
 # ----------------------------------------------------------------- logging
-def benchmark_summary(directory) -> pd.DataFrame:
+def benchmark_summary(directory):
     """Per-rule summary of Snakemake ``benchmark:`` files under ``directory`` (first path part = rule).
 
-    Columns: rule, jobs, total_s, max_s, max_rss_MB (wall seconds and peak memory of the jobs).
+    Returns a pandas DataFrame with columns rule, jobs, total_s, max_s,
+    max_rss_MB (wall seconds and peak memory of the jobs).
     """
+    import pandas as pd  # here: a chunk job imports this module and must stay without pandas
+
     rows = []
     for f in sorted(Path(directory).rglob("*.tsv")):
         d = pd.read_csv(f, sep="\t")
@@ -65,18 +66,6 @@ def set_threads(threads: int) -> None:
 
 
 _BLAS_LIMIT = None
-
-
-# ------------------------------------------------------------------ chunks
-def chunk_of(design: pd.DataFrame, chunk: int, chunk_size: int) -> pd.DataFrame:
-    """Rows of chunk number ``chunk`` (consecutive point ids)."""
-    return design.iloc[chunk * chunk_size:(chunk + 1) * chunk_size].reset_index(drop=True)
-
-
-def combine(paths) -> pd.DataFrame:
-    """Concatenate chunk tables in point order (independent of job scheduling)."""
-    df = pd.concat([pd.read_parquet(p) for p in paths], ignore_index=True)
-    return df.sort_values("point", kind="stable").reset_index(drop=True)
 
 
 def code_digest(paths) -> str:

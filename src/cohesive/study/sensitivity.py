@@ -23,7 +23,8 @@ import numpy as np
 import pandas as pd
 
 from cohesive.physics.validation import InputError
-from cohesive.scenes.common import Outcome, mean_ci, seed_list
+from cohesive.providers import make_provider, provider_outcome
+from cohesive.scenes.common import mean_ci, seed_list
 
 #: the columns of ``sensitivity.csv`` (issue 12), then extras
 COLUMNS = ["scene", "factor", "level", "baseline_level", "metric", "value", "ci_low", "ci_high",
@@ -156,29 +157,18 @@ def _pair_metrics(c, oc, gamma, e_m_fixed):
     from cohesive.scenes.pair import agglomeration_threshold
 
     scene = SW.pair_scene(c)
-    if e_m_fixed is not None:
-        oc = _ConstantEm(oc, e_m_fixed)
     out = {}
     for b in scene.impact_parameters:
-        out[f"U_threshold_b{b:g}"] = agglomeration_threshold(scene, oc, gamma, b)
+        out[f"U_threshold_b{b:g}"] = agglomeration_threshold(scene, oc, gamma, b, e_m_fixed=e_m_fixed)
     mat = scene.material
     v0 = 2.0 * scene.speeds()
-    out["mean_e_m"] = float(np.mean([oc.evaluate(0.5 * mat.radius, 0.5 * mat.mass, mat.E_eff, gamma, mat.A, v)[0]
-                                     for v in v0]))
+    if e_m_fixed is not None:
+        out["mean_e_m"] = float(e_m_fixed)
+        return out
+    kind, ip, fp = oc.kernel_arrays()
+    out["mean_e_m"] = float(np.mean([provider_outcome(kind, ip, fp, 0.5 * mat.radius, 0.5 * mat.mass, mat.E_eff,
+                                                      float(gamma), mat.A, float(v))[0] for v in v0]))
     return out
-
-
-class _ConstantEm:
-    """An outcome whose e_m is replaced by a constant (the pair's e_m-constant variant)."""
-
-    def __init__(self, outcome, e_m):
-        self.outcome = outcome
-        self.e_m = float(e_m)
-        self.name = outcome.name
-
-    def evaluate(self, *args):
-        _, J, Jc, Jr = self.outcome.evaluate(*args)
-        return self.e_m, J, Jc, Jr
 
 
 def run_variant(cfg, scene, name, flow_npz=None, baseline_json=None):
@@ -208,7 +198,7 @@ def run_variant(cfg, scene, name, flow_npz=None, baseline_json=None):
     from cohesive.scenes.clouds import run_clouds
 
     c, prov, gamma = scene_setup(cfg, scene, name)
-    oc = Outcome.from_config(settings(cfg)["provider"], prov)
+    oc = make_provider(prov, name=settings(cfg)["provider"])
     e_fix = None
     if name == "em-constant":
         base = json.loads(Path(baseline_json).read_text())

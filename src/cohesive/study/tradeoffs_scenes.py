@@ -34,7 +34,7 @@ def scene_dt_study(cfg: dict, spec: dict) -> pd.DataFrame:
     from cohesive.scenes.channel import run_channel, spun_up_flow
     from cohesive.scenes.clouds import run_clouds
 
-    oc = SW.outcome(cfg, spec["provider"])
+    oc = SW.provider(cfg, spec["provider"])
     rows = []
     for scene in ("clouds", "channel"):
         c = {k: v for k, v in cfg.items()}
@@ -199,7 +199,8 @@ def plot_scene_provider_comparison(t: pd.DataFrame, efficiencies: dict, path) ->
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from cohesive.scenes.figures import _errorbars, provider_style
+    from cohesive.study.plotting.scenes import _errorbars
+    from cohesive.study.plotting.style import provider_style
 
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2), constrained_layout=True)
     for ax, (scene, eff) in zip(axes[:2], efficiencies.items()):
@@ -224,5 +225,7 @@ def plot_scene_provider_comparison(t: pd.DataFrame, efficiencies: dict, path) ->
     ax.set_ylabel("largest agglomerating U_init [m/s]")
     ax.set_title("pair, gamma > 0")
     ax.legend(fontsize=7)
-    atomic_write(path, lambda t: fig.savefig(t, dpi=130, format="png"))
-    plt.close(fig)
+    ax.tick_params(axis="x", labelsize=7)
+    from cohesive.study.plotting.style import save_figure
+
+    save_figure(fig, path)

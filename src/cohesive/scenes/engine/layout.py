@@ -11,12 +11,13 @@ from __future__ import annotations
 # the constant e_m [-] used instead of the provider's when mati[MI_EMFIX] != 0
 MF_ESTAR, MF_GAMMA, MF_A, MF_F, MF_EWALL, MF_FWALL, MF_GX, MF_GY, MF_GZ, MF_EMFIX = range(10)
 N_MATF = 10
-# indices of the integer model vector ``mati``: provider kind, friction load, event
-# cap; zero is the default model: MI_NOROT != 0 switches rotation off (no
-# tangential impulse, agglomerates do not spin), MI_EMFIX != 0 replaces the
-# provider's e_m by matf[MF_EMFIX]
-MI_KIND, MI_FLOAD, MI_MAXEV, MI_NOROT, MI_EMFIX = range(5)
-N_MATI = 5
+# indices of the integer model vector ``mati``: provider kind, friction load, event cap,
+# refuse (1: stop at the first collision outside the provider's fitted region);
+# zero is the default model: MI_NOROT != 0 switches rotation off (no tangential
+# impulse, agglomerates do not spin), MI_EMFIX != 0 replaces the provider's e_m
+# by matf[MF_EMFIX]
+MI_KIND, MI_FLOAD, MI_MAXEV, MI_REFUSE, MI_NOROT, MI_EMFIX = range(6)
+N_MATI = 6
 # indices of the fluid parameter vector ``fluid``
 FL_ON, FL_H, FL_NU, FL_RHO, FL_UBULK, FL_TWOWAY, FL_LX, FL_LZ = range(8)
 N_FLUID = 8
@@ -29,11 +30,13 @@ N_FLUID = 8
 RF_T, RF_VN, RF_EM, RF_JC, RF_VT, RF_REFF, RF_MEFF, RF_DKE, RF_DKEM = range(9)
 N_RF = 9
 N_RX = 5  # the extras RF_VT ... RF_DKEM, in that order
-# record columns: int (slot i, slot j or -1 - wall, agglomerated flag)
-RI_I, RI_J, RI_AGG = range(3)
-N_RI = 3
+# record columns: int (slot i, slot j or -1 - wall, agglomerated flag,
+# provider inputs inside its fitted region: 1 / 0; walls 1)
+RI_I, RI_J, RI_AGG, RI_INRANGE = range(4)
+N_RI = 4
 
 STATUS_OK = 0
 STATUS_EVENT_CAP = 1
 STATUS_PROVIDER_FAILED = 2
 STATUS_STEP_TOO_LARGE = 3
+STATUS_OUT_OF_RANGE = 4
