@@ -17,13 +17,13 @@ if CMAP:
             map="results/collision_map/{stem}.npz",
             points="results/collision_map/{stem}.validation.parquet",
             table="results/collision_map/{stem}.validation.csv",
-        params:
-            spec=P.canonical({k: v for k, v in CMAP.items() if k != "maps"}),
         log:
             "results/logs/collision_map/{stem}.log",
         benchmark:
             "results/benchmarks/collision_map/{stem}.tsv"
         threads: int(CMAP.get("threads", 2))
+        params:
+            spec=P.canonical({k: v for k, v in CMAP.items() if k != "maps"}),
         script:
             "../scripts/collision_map_build.py"
 
@@ -34,18 +34,22 @@ if CMAP:
             tables=expand("results/collision_map/{stem}.validation.csv", stem=CMAP_STEMS),
             code=code("collision_map_figure.py"),
         output:
-            table=report("results/collision_map/validation.csv", category="Collision map", caption="../report/collision_map.rst"),
-            png=report("results/collision_map/errors.png", category="Collision map", caption="../report/collision_map.rst"),
+            table=report(
+                "results/collision_map/validation.csv", category="Collision map", caption="../report/collision_map.rst"
+            ),
+            png=report(
+                "results/collision_map/errors.png", category="Collision map", caption="../report/collision_map.rst"
+            ),
             pdf="results/collision_map/errors.pdf",
             data="results/collision_map/errors.csv",
-        params:
-            stems=CMAP_STEMS,
-            boxes=P.canonical(config["studies"]),
         log:
             "results/logs/collision_map/validation.log",
         benchmark:
             "results/benchmarks/collision_map/validation.tsv"
         threads: 1
+        params:
+            stems=CMAP_STEMS,
+            boxes=P.canonical(config["studies"]),
         script:
             "../scripts/collision_map_figure.py"
 
@@ -61,8 +65,12 @@ if CMAP:
                 code=code("collision_map_closures.py"),
             output:
                 metrics="results/closures/{study}/map.metrics.csv",
-                png=report("results/figures/parity/{study}/map.png", category="Parity plots", subcategory="{study}",
-                           caption="../report/parity.rst"),
+                png=report(
+                    "results/figures/parity/{study}/map.png",
+                    category="Parity plots",
+                    subcategory="{study}",
+                    caption="../report/parity.rst",
+                ),
             log:
                 "results/logs/collision_map/closures_{study}.log",
             benchmark:
@@ -72,6 +80,5 @@ if CMAP:
                 "../scripts/collision_map_closures.py"
 
         ALL_TARGETS.extend(expand("results/figures/parity/{study}/map.png", study=STUDIES))
-
-    ALL_TARGETS.extend(expand("results/collision_map/{stem}.npz", stem=CMAP_STEMS))
-    ALL_TARGETS.extend(rules.collision_map_validation.output)
+        ALL_TARGETS.extend(expand("results/collision_map/{stem}.npz", stem=CMAP_STEMS))
+        ALL_TARGETS.extend(rules.collision_map_validation.output)
