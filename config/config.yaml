@@ -44,6 +44,22 @@ studies:
       size: 2048
       ranges: {X: [1.0e-4, 30], Y: [1.0e-8, 1.0e-3]}
     mapping: {R_eff: 0.01, v0: 0.01, gamma: 0.1, m_eff: 0.01, A: 1.0e-5}
+  scene_box:
+    description: >
+      The scenes' collisions (docs/scenes.md, section 5), for the `refit` provider: pairs of the 5 mm
+      spheres and their agglomerates (R* 2.5-5 mm, m* 0.26-1 g, E* = 3.73 GPa, A = 1e-6 s) at normal
+      speeds 1e-6..2 m/s and gamma 0.0037..0.37 J/m^2 (the sensitivity study halves gamma):
+      Pi1 1.2e+3..5e+9, Pi2 7e+8..4e+11, Pi3 0.01..2e+6, X 0.01..0.036, Y 4e-10..8e-4, rounded outward.
+      No other impulse box reaches Pi3 < 10 (slow collisions: v0 < 1 mm/s at gamma = 0.37).
+    sampler: sobol
+    seed: 14
+    impulse:
+      size: 4096
+      ranges: {Pi1: [1.0e+3, 1.0e+10], Pi2: [5.0e+8, 5.0e+11], Pi3: [1.0e-2, 3.0e+6]}
+    restitution:
+      size: 1024
+      ranges: {X: [5.0e-3, 5.0e-2], Y: [1.0e-10, 1.0e-3]}
+    mapping: {R_eff: 0.01, v0: 0.01, gamma: 0.1, m_eff: 0.01, A: 1.0e-5}
 thresholds:
   size: 512
   iterations: 30
@@ -155,15 +171,18 @@ tradeoffs:
 # Scenes of the paper's Section 8 (docs/scenes.md).  Providers: `paper` = the
 # printed Eqs. 34 (reading B, the one our data support) and 37; `consistent` =
 # our fitted e_m, J_eff = m*(e_m - e) v0 and sticking-speed closures (study
-# `wide`); `direct` = the soft-sphere integrator at every collision (the
-# accuracy reference; impulse J_c as the paper defines it); `direct_consistent`
-# = the integrator with J_eff.
+# `wide`); `refit` = the Eq. 34 power law and the Eq. 37 exponential refitted
+# by the pipeline on the study `scene_box`, whose box covers the scenes' collisions;
+# `direct` = the soft-sphere integrator at every collision (the accuracy
+# reference; impulse J_c as the paper defines it); `direct_consistent` = the
+# integrator with J_eff.
 scenes:
   threads: 1
   material: {radius: 0.005, density: 1000.0, youngs_modulus: 7.0e+9, poisson_ratio: 0.25, A: 1.0e-6}
   friction_load: net
   providers:
     paper: {kind: closure, e_m: "printed:eq37_printed", impulse: "printed:eq34_reading_B"}
+    refit: {kind: closure, e_m: results/closures/scene_box/em_exp.json, impulse: results/closures/scene_box/jc_power.json}
     consistent:
       kind: closure
       e_m: results/closures/wide/em_poly_kappa.json
@@ -178,7 +197,7 @@ scenes:
     impact_parameters: [0.0, 0.5]
     initial_gap: 1.0e-3
   clouds:
-    providers: [paper, consistent, direct]
+    providers: [paper, refit, consistent, direct, direct_consistent]
     snapshot: {provider: paper, gamma_index: 2}
     n_per_cloud: 4096
     size: [0.853, 0.64, 0.64]
@@ -194,9 +213,10 @@ scenes:
     seeds: 5
     seed_base: 1000
   channel:
-    # reduced default (the 10-minute budget of `snakemake -j2`): 2 seeds, two
-    # providers (~70 s per job); edit seeds/providers here for the full study
-    providers: [paper, consistent]
+    # reduced default (the 10-minute budget of `snakemake -j2`): 2 seeds, four gammas
+    # and t_end = 1000 s; the full study is seeds: 5, t_end: 3000.0 and
+    # gammas: [0.0, 0.0074, 0.0148, 0.0222, 0.0296, 0.037] (docs/scenes.md, section 9)
+    providers: [paper, refit, consistent, direct, direct_consistent]
     size: [0.256, 0.64, 0.64]
     fluid: {density: 1.0, viscosity: 1.0e-5, bulk_velocity: 0.015625, n_cells: 128, two_way: false}
     spin_up: 2000.0
@@ -205,8 +225,8 @@ scenes:
     friction: 0.05
     wall_restitution: 1.0
     wall_friction: 0.05
-    gammas: [0.0, 0.0074, 0.0148, 0.0222, 0.0296, 0.037]
-    t_end: 3000.0
+    gammas: [0.0, 0.0074, 0.0222, 0.037]
+    t_end: 1000.0
     # collisions are found exactly within a step; dt only sets how often the
     # drag sees a new fluid velocity (particle response time ~ 550 s):
     # dt = 0.1 ... 1 s give the same collision count and efficiency (results/tradeoffs/scene_dt.csv)
@@ -214,6 +234,15 @@ scenes:
     gravity: [0.0, 0.0, 0.0]
     seeds: 2
     seed_base: 2000
+  # one factor at a time from each scene's baseline (direct provider), paired seeds
+  # (results/scenes/sensitivity.csv; docs/scenes.md, section 11).  Reduced by default:
+  # clouds 3 seeds, channel 2 seeds over the channel's t_end; the full study is
+  # clouds.seeds: 5, channel.seeds: 5 (and channel.t_end: 3000.0 above)
+  sensitivity:
+    provider: direct
+    pair: {gamma: 0.37}
+    clouds: {gamma_index: 2, seeds: 3}
+    channel: {gamma_index: 1, seeds: 2}
 # The collision map (docs/collision_map.md): every soft-sphere output over (g, beta)
 # at integrator accuracy; results/collision_map/<dissipation>_<break point>.npz
 collision_map:

@@ -64,6 +64,7 @@ scenes:
       e_m: results/closures/tiny/em_exp.json
       impulse: results/closures/tiny/jc_gbeta.json
       v_stick: results/closures/tiny/vstick_power.json
+    refit: {kind: closure, e_m: results/closures/tiny/em_exp.json, impulse: results/closures/tiny/jc_power.json}
     direct: {kind: direct, impulse: paper}
   pair:
     friction: 0.15
@@ -72,7 +73,7 @@ scenes:
     impact_parameters: [0.0, 0.5]
     initial_gap: 1.0e-3
   clouds:
-    providers: [paper, direct]
+    providers: [paper, refit, direct]
     snapshot: {provider: paper, gamma_index: 1}
     n_per_cloud: 300
     size: [0.853, 0.64, 0.64]
@@ -88,7 +89,7 @@ scenes:
     seeds: 2
     seed_base: 1000
   channel:
-    providers: [paper]
+    providers: [paper, refit]
     size: [0.256, 0.64, 0.64]
     fluid: {density: 1.0, viscosity: 1.0e-5, bulk_velocity: 0.015625, n_cells: 32, two_way: false}
     spin_up: 200.0
@@ -103,6 +104,11 @@ scenes:
     gravity: [0.0, 0.0, 0.0]
     seeds: 2
     seed_base: 2000
+  sensitivity:
+    provider: direct
+    factors: [em-constant, insertion-random]
+    clouds: {gamma_index: 1, seeds: 2}
+    channel: {gamma_index: 1, seeds: 2}
 collision_map:
   maps: [{dissipation: consistent, break_point: pull-off}]
   domain: {g_min: 1.0e-6, g_max: 1.0e+3, beta_min: 1.0e-8, beta_max: 100.0}

@@ -108,14 +108,14 @@ def test_normal_outcome(case, e_m, f, frac):
     _close(n @ (v1 - v2), -e_m * u + J_c / m_eff, _scale_v(p))
 
 
-@pytest.mark.parametrize("load", ["net", "paper"])
+@pytest.mark.parametrize("load", ["net", "paper", "repulsive"])
 def test_cohesive_sliding_impulse_uses_the_chosen_load(load):
     p = _head_on(U=0.1, tang=0.5)
     m_eff = p["m1"] / 2
     e_m, f, J_c = 0.9, 0.15, 0.3 * 0.9 * m_eff * 0.2
     v1, *_, regime = _run(p, e_m, f, J_c, load)
     assert regime == REBOUND_SLIDE
-    sign = -1.0 if load == "net" else 1.0
+    sign = {"net": -1.0, "paper": 1.0, "repulsive": 0.0}[load]
     N = (1 + e_m) * m_eff * 0.2 + sign * J_c
     _close(v1[1], 0.5 - f * N / p["m1"], 0.5)
     # the normal impulse is the net one whatever bounds the friction
@@ -171,7 +171,7 @@ def test_wrapper_returns_flag():
 # ---------------------------------------------------------------- invariants
 def _invariant_case():
     return st.tuples(pairs(), st.floats(0.0, 1.0), st.floats(0.0, 1.0), st.floats(-1.0, 1.5),
-                     st.sampled_from(["net", "paper"]))
+                     st.sampled_from(["net", "paper", "repulsive"]))
 
 
 def _J_c(p, u, e_m, frac):

@@ -159,7 +159,7 @@ def test_paper_friction_loads_of_pair_and_wall_disagree_in_the_limit():
 
 @hs_settings(300)
 @given(unit_vectors(), vectors(1.0), vectors(1.0), st.floats(1e-3, 2.0), st.floats(0.0, 1.0), st.floats(0.0, 1.0),
-       st.floats(0.0, 0.5), st.floats(-0.5, 0.999), st.sampled_from(["net", "paper"]))
+       st.floats(0.0, 0.5), st.floats(-0.5, 0.999), st.sampled_from(["net", "paper", "repulsive"]))
 def test_kinetic_energy_never_increases(n, v_t, w_r, u, e_m, f, comp_frac, rec_frac, load):
     v = v_t - (v_t @ n) * n + u * n
     w = w_r / R

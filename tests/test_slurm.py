@@ -47,8 +47,13 @@ RULES = ("warm_numba", "design", "simulate_chunk", "thresholds", "combine_chunks
          "tradeoff_scene_providers", "collision_map", "collision_map_validation", "collision_map_closures")
 # wall-clock columns: the only outputs that legitimately differ between two runs
 TIMING_COLUMNS = {"tradeoffs/integrator.csv": ["us_per_collision"], "tradeoffs/scene_dt.csv": ["cpu_s"],
-                  "tradeoffs/scene_providers.csv": ["wall_time_s", "wall_time_reference_s"],
-                  "scenes/clouds/efficiency.csv": ["mean_wall_time"], "scenes/channel/efficiency.csv": ["mean_wall_time"]}
+                  "tradeoffs/scene_providers.csv": ["wall_time_s", "wall_time_reference_s", "cpu_time_s",
+                                                     "cpu_time_reference_s", "us_per_collision",
+                                                     "us_per_collision_reference"],
+                  "scenes/sensitivity.csv": ["wall_time_s", "baseline_wall_time_s", "cpu_time_s",
+                                             "baseline_cpu_time_s"],
+                  "scenes/clouds/efficiency.csv": ["mean_wall_time", "mean_cpu_time"],
+                  "scenes/channel/efficiency.csv": ["mean_wall_time", "mean_cpu_time"]}
 TIMING_KEYS = {"wall_time", "cpu_time"}  # in the scenes' per-run JSON summaries
 
 

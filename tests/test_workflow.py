@@ -174,6 +174,25 @@ def check_editing_one_closure_refits_only_it(wd, tmp_path, repo):
     jobs = scheduled(out)
     assert jobs.get("fit_closure") == 1 and "simulate_chunk" not in jobs and "design" not in jobs, jobs
     assert "closure=jc_power" in out
+    # exactly the scenes that use it rerun: jc_power feeds only the `refit` provider (issue 16)
+    runs = scheduled_wildcards(out)
+    n_cloud, n_channel = (len(cfg["scenes"][s]["gammas"]) for s in ("clouds", "channel"))
+    assert runs["scene_clouds_run"] == {f"provider=refit, gi={i}" for i in range(n_cloud)}, runs
+    assert runs["scene_channel_run"] == {f"provider=refit, gi={i}" for i in range(n_channel)}, runs
+    assert "scene_sensitivity_run" not in runs and "scene_channel_flow" not in runs, runs
+    assert jobs.get("scene_pair") == 1  # one job runs every provider of the pair scene
+
+
+def scheduled_wildcards(dry_run_output):
+    """{rule: set of wildcard strings} of the jobs of a dry run."""
+    out = {}
+    for block in re.split(r"\n(?=rule \w+:)", dry_run_output):
+        m = re.match(r"rule (\w+):", block)
+        if not m:
+            continue
+        w = re.search(r"^\s*wildcards: (.*)$", block, re.M)
+        out.setdefault(m.group(1), set()).add(w.group(1).strip() if w else "")
+    return out
 
 
 def rule_scripts(repo):

@@ -81,6 +81,8 @@ groups:
   scene_channel_summary: scenes
   tradeoff_scene_dt: scenes
   tradeoff_scene_providers: scenes
+  scene_sensitivity_run: scenes
+  scene_sensitivity: scenes
 group-components:
   # all of it in one job
   prep: 100

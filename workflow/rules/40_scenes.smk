@@ -18,6 +18,18 @@ if "scenes" in config:
         keep["providers"] = {n: SC["providers"][n] for n in SW.scene_providers(SC, scene)}
         return P.canonical(keep)
 
+    def _run_params(scene):
+        """The config one (provider, gamma) ensemble depends on: its scene without the provider
+        list and the snapshot choice, and its own provider (adding a provider reruns nothing else)."""
+
+        def params(wildcards):
+            keep = {k: SC[k] for k in ("material", "friction_load") if k in SC}
+            keep[scene] = {k: v for k, v in SC[scene].items() if k not in ("providers", "snapshot")}
+            keep["providers"] = {wildcards.provider: SC["providers"][wildcards.provider]}
+            return P.canonical(keep)
+
+        return params
+
     def _provider_inputs(wildcards):
         return SW.provider_files(SC, wildcards.provider)
 
@@ -39,7 +51,12 @@ if "scenes" in config:
                 thresholds=report("results/scenes/pair/thresholds.csv", category="Scenes", subcategory="pair", caption="../report/scenes.rst"),
                 fig8=report("results/scenes/pair/fig8.png", category="Scenes", subcategory="pair", caption="../report/scenes.rst"),
                 fig9=report("results/scenes/pair/fig9.png", category="Scenes", subcategory="pair", caption="../report/scenes.rst"),
-                extra=[f"results/scenes/pair/{f}.{x}" for f in ("fig8", "fig9") for x in ("pdf", "csv")],
+                energy="results/scenes/pair/energy.csv",
+                impacts="results/scenes/pair/impact_speeds.csv",
+                sticking="results/scenes/pair/sticking_speeds.csv",
+                impact_figure="results/scenes/pair/impact_speeds.png",
+                extra=[f"results/scenes/pair/{f}.{x}" for f in ("fig8", "fig9") for x in ("pdf", "csv")]
+                + ["results/scenes/pair/impact_speeds.pdf"],
             params:
                 cfg=_scene_params("pair"),
             log:
@@ -63,7 +80,7 @@ if "scenes" in config:
                 json="results/scenes/clouds/runs/{provider}_g{gi}.json",
                 npz="results/scenes/clouds/runs/{provider}_g{gi}.npz",
             params:
-                cfg=_scene_params("clouds"),
+                cfg=_run_params("clouds"),
             log:
                 "results/logs/scenes/clouds/{provider}_g{gi}.log",
             benchmark:
@@ -76,13 +93,19 @@ if "scenes" in config:
             input:
                 json=[f"results/scenes/clouds/runs/{p}_g{i}.json" for p, i in CLOUD_RUNS],
                 npz=[f"results/scenes/clouds/runs/{p}_g{i}.npz" for p, i in CLOUD_RUNS],
+                closures=_all_provider_inputs("clouds"),
                 code=code("scene_clouds_summary.py"),
             output:
                 efficiency=report("results/scenes/clouds/efficiency.csv", category="Scenes", subcategory="clouds", caption="../report/scenes.rst"),
                 fig11=report("results/scenes/clouds/fig11.png", category="Scenes", subcategory="clouds", caption="../report/scenes.rst"),
                 fig12=report("results/scenes/clouds/fig12.png", category="Scenes", subcategory="clouds", caption="../report/scenes.rst"),
                 fig13=report("results/scenes/clouds/fig13.png", category="Scenes", subcategory="clouds", caption="../report/scenes.rst"),
-                extra=[f"results/scenes/clouds/fig{n}.{x}" for n in (11, 12, 13) for x in ("pdf", "csv")],
+                energy="results/scenes/clouds/energy.csv",
+                impacts="results/scenes/clouds/impact_speeds.csv",
+                sticking="results/scenes/clouds/sticking_speeds.csv",
+                impact_figure="results/scenes/clouds/impact_speeds.png",
+                extra=[f"results/scenes/clouds/{f}.{x}" for f in ("fig11", "fig12", "fig13") for x in ("pdf", "csv")]
+                + ["results/scenes/clouds/impact_speeds.pdf"],
             params:
                 cfg=_scene_params("clouds"),
             log:
@@ -106,7 +129,8 @@ if "scenes" in config:
                 npz="results/scenes/channel/flow.npz",
                 check="results/scenes/channel/flow_check.csv",
             params:
-                cfg=_scene_params("channel"),
+                cfg=P.canonical({"material": SC.get("material", {}),
+                                 "channel": {k: v for k, v in SC["channel"].items() if k != "providers"}}),
             log:
                 "results/logs/scenes/channel_flow.log",
             benchmark:
@@ -124,7 +148,7 @@ if "scenes" in config:
                 json="results/scenes/channel/runs/{provider}_g{gi}.json",
                 npz="results/scenes/channel/runs/{provider}_g{gi}.npz",
             params:
-                cfg=_scene_params("channel"),
+                cfg=_run_params("channel"),
             log:
                 "results/logs/scenes/channel/{provider}_g{gi}.log",
             benchmark:
@@ -136,12 +160,19 @@ if "scenes" in config:
         rule scene_channel_summary:
             input:
                 json=[f"results/scenes/channel/runs/{p}_g{i}.json" for p, i in CHANNEL_RUNS],
+                npz=[f"results/scenes/channel/runs/{p}_g{i}.npz" for p, i in CHANNEL_RUNS],
                 flow="results/scenes/channel/flow.npz",
+                closures=_all_provider_inputs("channel"),
                 code=code("scene_channel_summary.py"),
             output:
                 efficiency=report("results/scenes/channel/efficiency.csv", category="Scenes", subcategory="channel", caption="../report/scenes.rst"),
                 fig14=report("results/scenes/channel/fig14.png", category="Scenes", subcategory="channel", caption="../report/scenes.rst"),
-                extra=[f"results/scenes/channel/fig14.{x}" for x in ("pdf", "csv")],
+                energy="results/scenes/channel/energy.csv",
+                impacts="results/scenes/channel/impact_speeds.csv",
+                sticking="results/scenes/channel/sticking_speeds.csv",
+                impact_figure="results/scenes/channel/impact_speeds.png",
+                extra=[f"results/scenes/channel/{f}.{x}" for f in ("fig14",) for x in ("pdf", "csv")]
+                + ["results/scenes/channel/impact_speeds.pdf"],
             params:
                 cfg=_scene_params("channel"),
             log:
@@ -154,4 +185,61 @@ if "scenes" in config:
 
         ALL_TARGETS.extend(rules.scene_channel_summary.output)
         ALL_TARGETS.extend(rules.scene_channel_flow.output)
+
+    # One factor at a time from each scene's baseline (issue 12): one job per
+    # (scene, variant), paired seeds; results/scenes/sensitivity.csv.
+    if "sensitivity" in SC:
+        from cohesive.study import sensitivity as SS
+
+        SENS_RUNS = [(s, v) for s in SW.SCENES if s in SC for v in [SS.BASELINE] + SS.variants(SC, s)]
+        SENS_PROVIDER = SS.settings(SC)["provider"]
+
+        def _sens_params(wildcards):
+            keep = {k: SC[k] for k in ("material", "friction_load", "sensitivity") if k in SC}
+            keep[wildcards.scene] = SC[wildcards.scene]
+            keep["providers"] = {SENS_PROVIDER: SC["providers"][SENS_PROVIDER]}
+            return P.canonical(keep)
+
+        def _sens_inputs(wildcards):
+            inp = {"closures": SW.provider_files(SC, SENS_PROVIDER)}
+            if wildcards.scene == "channel":
+                inp["flow"] = "results/scenes/channel/flow.npz"
+            if wildcards.variant == "em-constant":
+                inp["baseline"] = f"results/scenes/sensitivity/{wildcards.scene}/{SS.BASELINE}.json"
+            return inp
+
+        rule scene_sensitivity_run:
+            input:
+                unpack(_sens_inputs),
+                code=code("scene_sensitivity_run.py"),
+            output:
+                json="results/scenes/sensitivity/{scene}/{variant}.json",
+            params:
+                cfg=_sens_params,
+            wildcard_constraints:
+                scene="|".join(SW.SCENES),
+                variant="|".join(sorted(set(v for _, v in SENS_RUNS))),
+            log:
+                "results/logs/scenes/sensitivity/{scene}/{variant}.log",
+            benchmark:
+                "results/benchmarks/scenes/sensitivity/{scene}/{variant}.tsv"
+            threads: 1
+            script:
+                "../scripts/scene_sensitivity_run.py"
+
+        rule scene_sensitivity:
+            input:
+                json=[f"results/scenes/sensitivity/{s}/{v}.json" for s, v in SENS_RUNS],
+                code=code("scene_sensitivity.py"),
+            output:
+                table="results/scenes/sensitivity.csv",
+            log:
+                "results/logs/scenes/sensitivity.log",
+            benchmark:
+                "results/benchmarks/scenes/sensitivity.tsv"
+            threads: 1
+            script:
+                "../scripts/scene_sensitivity.py"
+
+        ALL_TARGETS.extend(rules.scene_sensitivity.output)
 # fmt: on

@@ -123,10 +123,17 @@ if "scene_providers" in TRADEOFFS and {"pair", "clouds", "channel"} <= set(confi
             thresholds="results/scenes/pair/thresholds.csv",
             clouds="results/scenes/clouds/efficiency.csv",
             channel="results/scenes/channel/efficiency.csv",
+            runs=[f"results/scenes/clouds/runs/{p}_g{i}.json" for p, i in CLOUD_RUNS]
+            + [f"results/scenes/channel/runs/{p}_g{i}.json" for p, i in CHANNEL_RUNS],
             code=code("tradeoff_scene_providers.py"),
         output:
             table=report(
                 "results/tradeoffs/scene_providers.csv",
+                category="Trade-offs",
+                caption="../report/tradeoff_scene_providers.rst",
+            ),
+            differences=report(
+                "results/tradeoffs/scene_differences.csv",
                 category="Trade-offs",
                 caption="../report/tradeoff_scene_providers.rst",
             ),

@@ -234,7 +234,17 @@ properties:
         type: object
         additionalProperties: false
         properties:
-          reference: {type: string, default: direct}
+          reference:
+            description: reference of any closure-fed provider not named in references
+            type: string
+            default: direct
+          references:
+            description: >
+              provider -> the direct provider of the same impulse definition it is compared with
+              (default paper, refit, map -> direct; consistent, map_consistent -> direct_consistent;
+              direct_consistent -> direct)
+            type: object
+            additionalProperties: {type: string}
   figures:
     type: object
     additionalProperties: false

@@ -29,11 +29,19 @@ $defs:
     type: array
     items: {type: string}
     minItems: 1
+  rotation:
+    description: false = no rotational degree of freedom (no tangential impulse, agglomerates do not spin)
+    type: boolean
+  e_m_fixed:
+    description: a constant e_m [-] instead of the provider's e_m(v) (null = the provider's)
+    oneOf:
+      - {type: "null"}
+      - {type: number, minimum: 0, maximum: 1}
 properties:
   threads: {type: integer, minimum: 1}
   friction_load:
     description: normal impulse that loads Coulomb friction (cohesive.hardsphere.FRICTION_LOADS)
-    enum: [net, paper]
+    enum: [net, paper, repulsive]
   material:
     type: object
     additionalProperties: false
@@ -102,6 +110,8 @@ properties:
       snapshots: {type: array, items: {type: number, minimum: 0}}
       dt: {$ref: "#/$defs/positive"}
       n_first: {type: integer, minimum: 1}
+      rotation: {$ref: "#/$defs/rotation"}
+      e_m_fixed: {$ref: "#/$defs/e_m_fixed"}
       seeds: {$ref: "#/$defs/seeds"}
       seed_base: {type: integer, minimum: 0}
       snapshot:
@@ -137,5 +147,44 @@ properties:
       t_end: {$ref: "#/$defs/positive"}
       dt: {$ref: "#/$defs/positive"}
       gravity: {$ref: "#/$defs/vec3"}
+      rotation: {$ref: "#/$defs/rotation"}
+      e_m_fixed: {$ref: "#/$defs/e_m_fixed"}
+      insertion:
+        description: >
+          particle velocity at insertion: fluid = the local fluid velocity (default), rest = zero,
+          random = the local fluid velocity plus a Gaussian component of standard deviation sigma [m/s]
+        type: object
+        additionalProperties: false
+        properties:
+          mode: {enum: [fluid, rest, random]}
+          sigma: {$ref: "#/$defs/nonnegative"}
       seeds: {$ref: "#/$defs/seeds"}
       seed_base: {type: integer, minimum: 0}
+  sensitivity:
+    description: >
+      one-factor-at-a-time sensitivity study (cohesive.study.sensitivity, results/scenes/sensitivity.csv):
+      the baseline is `provider` (a direct provider) at one gamma of each scene; pair/clouds/channel hold
+      overrides of that scene's config for the study (seeds, sizes) and gamma_index (pair: gamma)
+    type: object
+    additionalProperties: false
+    properties:
+      provider: {type: string}
+      factors:
+        description: variant names (cohesive.study.sensitivity.VARIANTS); default all
+        type: array
+        items: {type: string}
+      insertion_sigma: {$ref: "#/$defs/nonnegative"}
+      pair:
+        type: object
+        properties:
+          gamma: {$ref: "#/$defs/nonnegative"}
+      clouds:
+        type: object
+        properties:
+          gamma_index: {type: integer, minimum: 0}
+          seeds: {$ref: "#/$defs/seeds"}
+      channel:
+        type: object
+        properties:
+          gamma_index: {type: integer, minimum: 0}
+          seeds: {$ref: "#/$defs/seeds"}

@@ -10,7 +10,7 @@ contact      Coulomb tangential impulse, friction-load and regime codes
 
 The derivation is in docs/hardsphere.md.
 """
-from cohesive.hardsphere.agglomerate import agglomerate, agglomerate_kernel, merge, merge_kernel
+from cohesive.hardsphere.agglomerate import agglomerate, agglomerate_kernel, kinetic_energy_kernel, merge, merge_kernel
 from cohesive.hardsphere.contact import AGGLOMERATED, FRICTION_LOADS, REBOUND_SLIDE, REBOUND_STICK, friction_load_code
 from cohesive.hardsphere.pair import collide_pair, collide_pair_kernel
 from cohesive.hardsphere.wall import collide_wall, collide_wall_kernel
@@ -27,6 +27,7 @@ __all__ = [
     "collide_wall",
     "collide_wall_kernel",
     "friction_load_code",
+    "kinetic_energy_kernel",
     "merge",
     "merge_kernel",
 ]

@@ -107,6 +107,15 @@ def agglomerate_kernel(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2):
 
 
 @njit(cache=True)
+def kinetic_energy_kernel(m, r, v, w):
+    """Translational + rotational kinetic energy of one solid sphere [J].
+
+    (1/2) m |v|^2 + (1/2) (2/5) m r^2 |w|^2 with m [kg], r [m], v [m/s], w [rad/s].
+    """
+    return 0.5 * m * dot(v, v) + 0.5 * _TWO_FIFTHS * m * r * r * dot(w, w)
+
+
+@njit(cache=True)
 def merge_kernel(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2):
     """One sphere of the summed volume replacing two spheres.
 

@@ -25,8 +25,9 @@ from cohesive.hardsphere.vectors import norm
 
 #: friction-load codes passed into kernels.  "net": N is the net normal
 #: impulse the contact transmits (default); "paper": N as printed in the
-#: paper's Eqs. 4 and 10 (the cohesive impulses enter with a + sign).
-FRICTION_LOADS = {"net": 0, "paper": 1}
+#: paper's Eqs. 4 and 10 (the cohesive impulses enter with a + sign);
+#: "repulsive": the mechanical (repulsive) impulse (1 + e_m) m* u alone.
+FRICTION_LOADS = {"net": 0, "paper": 1, "repulsive": 2}
 
 #: regime codes returned by the kernels
 REBOUND_STICK = 0  #: rebound; the contact-point slip stopped during the contact

@@ -12,7 +12,8 @@ With u = n.G0 the impulse on sphere 1 (-J on sphere 2) is
 
 so that n.G_after = -e_m u + J_c/m*.  J_t is the Coulomb impulse of
 :mod:`cohesive.hardsphere.contact` with the friction load N ("net", default)
-or (1 + e_m) m* u + J_c (the paper's Eq. 10, "paper").  The pair
+or (1 + e_m) m* u + J_c (the paper's Eq. 10, "paper"), or (1 + e_m) m* u
+("repulsive").  The pair
 agglomerates iff J_c > 0 and J_c >= e_m m* u (Eq. 12); it then moves as the
 rigid body of :mod:`cohesive.hardsphere.agglomerate`.
 """
@@ -49,7 +50,7 @@ def collide_pair_kernel(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2, e_m, f, J_c, fri
     J_c : float
         Cohesive impulse [kg m/s]; +inf for a contact that sticks.
     friction_load : int
-        ``FRICTION_LOADS`` code (0 "net", 1 "paper").
+        ``FRICTION_LOADS`` code (0 "net", 1 "paper", 2 "repulsive").
 
     Returns
     -------
@@ -78,6 +79,8 @@ def collide_pair_kernel(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2, e_m, f, J_c, fri
     N = (1.0 + e_m) * m_eff * u - J_c
     if friction_load == 1:
         load = (1.0 + e_m) * m_eff * u + J_c
+    elif friction_load == 2:
+        load = (1.0 + e_m) * m_eff * u
     else:
         load = N
     J_t, sliding = tangential_impulse(slip, m_eff, f, load)
@@ -144,9 +147,10 @@ def collide_pair(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2, e_m, f, J_c, *, frictio
     J_c : float
         Cohesive impulse [kg m/s], >= -(1 - e_m) m* n.G0 (0 gives the
         standard hard-sphere model); +inf for a contact that sticks.
-    friction_load : {"net", "paper"}
+    friction_load : {"net", "paper", "repulsive"}
         Normal impulse bounding friction: the net normal impulse
-        (1 + e_m) m* n.G0 - J_c, or the paper's (1 + e_m) m* n.G0 + J_c.
+        (1 + e_m) m* n.G0 - J_c, the paper's (1 + e_m) m* n.G0 + J_c, or the
+        repulsive impulse (1 + e_m) m* n.G0 alone.
 
     Returns
     -------

@@ -54,7 +54,7 @@ def collide_wall_kernel(v, w, r, m, n_wall, e_m, f, J_c_comp, J_c_rec, friction_
         Attractive impulse during compression and recovery [kg m/s]
         (J_c_rec = +inf for a contact that sticks).
     friction_load : int
-        ``FRICTION_LOADS`` code (0 "net", 1 "paper").
+        ``FRICTION_LOADS`` code (0 "net", 1 "paper", 2 "repulsive").
 
     Returns
     -------
@@ -79,6 +79,8 @@ def collide_wall_kernel(v, w, r, m, n_wall, e_m, f, J_c_comp, J_c_rec, friction_
     N = (1.0 + e_m) * m * u - J_eff
     if friction_load == 1:
         load = (1.0 + e_m) * m * u + e_m * J_c_comp + J_c_rec
+    elif friction_load == 2:
+        load = (1.0 + e_m) * m * u
     else:
         load = N
     J_t, sliding = tangential_impulse(slip, m, f, load)
@@ -143,9 +145,10 @@ def collide_wall(v, w, r, m, n_wall, e_m, f, J_c_comp=0.0, J_c_rec=0.0, *, frict
     J_c_comp, J_c_rec : float
         Attractive impulse during compression / recovery [kg m/s]; both 0
         give the standard model.  J_c_rec may be +inf (a contact that sticks).
-    friction_load : {"net", "paper"}
-        Normal impulse bounding friction: the net normal impulse, or the
-        paper's Eq. 4 (1 + e_m) m u + e_m J_c_comp + J_c_rec.
+    friction_load : {"net", "paper", "repulsive"}
+        Normal impulse bounding friction: the net normal impulse, the
+        paper's Eq. 4 (1 + e_m) m u + e_m J_c_comp + J_c_rec, or the
+        repulsive impulse (1 + e_m) m u alone.
 
     Returns
     -------

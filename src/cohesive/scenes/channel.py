@@ -16,9 +16,12 @@ import numpy as np
 
 from cohesive.physics.validation import InputError
 from cohesive.providers import Provider
-from cohesive.scenes.common import Material
+from cohesive.scenes.common import Material, energy_budget
 from cohesive.scenes.placement import random_spheres
 from cohesive.scenes.system import ChannelFluid, CollisionModel, Domain, ParticleSystem
+
+#: particle velocity at insertion (``ChannelScene.insertion``)
+INSERTIONS = ("fluid", "rest", "random")
 
 
 @dataclass(frozen=True)
@@ -48,6 +51,18 @@ class ChannelScene:
         Duration after insertion and engine step [s].
     gravity : 3 floats
         Body acceleration [m/s^2] (default none, docs/scenes.md).
+    friction_load : int
+        ``cohesive.hardsphere.FRICTION_LOADS`` code.
+    rotation : bool
+        False: no rotational degree of freedom.
+    e_m_fixed : float or None
+        Constant e_m [-] instead of the provider's e_m(v).
+    insertion : {"fluid", "rest", "random"}
+        Particle velocity at insertion: the local fluid velocity, zero, or
+        the local fluid velocity plus a Gaussian component of standard
+        deviation ``insertion_sigma`` [m/s] in each direction.
+    insertion_sigma : float
+        [m/s], used by ``insertion="random"``.
     """
 
     material: Material = Material()
@@ -68,8 +83,16 @@ class ChannelScene:
     dt: float = 0.25
     gravity: tuple = (0.0, 0.0, 0.0)
     friction_load: int = 0
+    rotation: bool = True
+    e_m_fixed: float | None = None
+    insertion: str = "fluid"
+    insertion_sigma: float = 0.0
 
     def __post_init__(self):
+        if self.insertion not in INSERTIONS:
+            raise InputError(f"insertion = {self.insertion!r}; allowed: {list(INSERTIONS)}")
+        if not self.insertion_sigma >= 0.0:
+            raise InputError(f"insertion_sigma = {self.insertion_sigma}; allowed >= 0 [m/s]")
         if self.n_particles < 1:
             raise InputError(f"n_particles = {self.n_particles}; allowed >= 1")
         if not (self.t_end > 0 and self.dt > 0 and self.spin_up >= 0 and self.spin_up_dt > 0):
@@ -81,7 +104,7 @@ class ChannelScene:
         kw = {}
         for k, f in {"n_particles": int, "friction": float, "wall_restitution": float, "wall_friction": float,
                      "t_end": float, "dt": float, "spin_up": float, "spin_up_dt": float,
-                     "friction_load": int}.items():
+                     "friction_load": int, "rotation": bool}.items():
             if k in cfg:
                 kw[k] = f(cfg[k])
         for k, key in {"fluid_density": "density", "fluid_viscosity": "viscosity",
@@ -95,6 +118,13 @@ class ChannelScene:
         for k in ("size", "gammas", "gravity"):
             if k in cfg:
                 kw[k] = tuple(float(v) for v in cfg[k])
+        if cfg.get("e_m_fixed") is not None:
+            kw["e_m_fixed"] = float(cfg["e_m_fixed"])
+        ins = cfg.get("insertion", {})
+        if "mode" in ins:
+            kw["insertion"] = str(ins["mode"])
+        if "sigma" in ins:
+            kw["insertion_sigma"] = float(ins["sigma"])
         return cls(material=material, **kw)
 
     @property
@@ -133,12 +163,16 @@ def spun_up_flow(scene: ChannelScene):
 
 
 def initial_state(scene: ChannelScene, u, seed):
-    """Random non-overlapping positions [m] at the local fluid velocity [m/s]."""
+    """Random non-overlapping positions [m] and insertion velocities [m/s] (``scene.insertion``)."""
     r = scene.material.radius
     pos = random_spheres(scene.n_particles, r, (0.0, 0.0, 0.0), scene.size, np.random.SeedSequence(int(seed)))
     y = scene.fluid.nodes()
     vel = np.zeros_like(pos)
-    vel[:, 0] = np.interp(pos[:, 1], y, u)
+    if scene.insertion != "rest":
+        vel[:, 0] = np.interp(pos[:, 1], y, u)
+    if scene.insertion == "random":
+        # its own stream: the positions stay those of the other modes
+        vel += np.random.default_rng([int(seed), 1]).normal(0.0, scene.insertion_sigma, vel.shape)
     return pos, vel
 
 
@@ -158,13 +192,15 @@ def run_channel(scene: ChannelScene, provider: Provider, gamma, seed, u0=None, p
     pos, vel = initial_state(scene, u0, seed)
     model = CollisionModel.for_material(provider, scene.material, gamma, scene.friction,
                                         e_wall=scene.wall_restitution, f_wall=scene.wall_friction,
-                                        friction_load=scene.friction_load)
+                                        friction_load=scene.friction_load, rotation=scene.rotation,
+                                        e_m_fixed=scene.e_m_fixed)
     sys_ = ParticleSystem(pos, vel, scene.material.radius, scene.material.density, scene.domain, model,
                           fluid=scene.fluid, gravity=scene.gravity, u=u0.copy())
     m0 = sys_.total_mass()
-    wall = time.perf_counter()
+    ke0 = sys_.kinetic_energy()
+    wall, cpu = time.perf_counter(), time.process_time()
     sys_.run(scene.t_end, scene.dt, progress=progress)
-    wall = time.perf_counter() - wall
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     rec = sys_.record
     pp = rec.particle_mask()
     summary = {
@@ -180,7 +216,9 @@ def run_channel(scene: ChannelScene, provider: Provider, gamma, seed, u0=None, p
         "mean_vn": float(rec.vn[pp].mean()) if pp.any() else float("nan"),
         "particles_end": sys_.n_alive,
         "mass_error": float(abs(sys_.total_mass() - m0) / m0),
+        **energy_budget(rec, ke0, sys_.kinetic_energy()),
         "wall_time": wall,
+        "cpu_time": cpu,
         "events": sys_.n_events,
     }
     return {"summary": summary, "record": rec, "u": sys_.u.copy(), "u0": u0}

@@ -15,7 +15,7 @@ import numpy as np
 
 from cohesive.physics.validation import InputError
 from cohesive.providers import Provider
-from cohesive.scenes.common import Material
+from cohesive.scenes.common import Material, energy_budget
 from cohesive.scenes.placement import random_spheres
 from cohesive.scenes.system import CollisionModel, Domain, ParticleSystem
 
@@ -46,6 +46,13 @@ class CloudsScene:
         Engine step [s].
     n_first : int
         Number of first collisions of the mean e_m.
+    friction_load : int
+        ``cohesive.hardsphere.FRICTION_LOADS`` code.
+    rotation : bool
+        False: no rotational degree of freedom (no tangential impulse,
+        agglomerates do not spin).
+    e_m_fixed : float or None
+        Constant e_m [-] instead of the provider's e_m(v) (sensitivity study).
     """
 
     material: Material = Material()
@@ -61,6 +68,8 @@ class CloudsScene:
     dt: float = 0.1
     n_first: int = 200
     friction_load: int = 0
+    rotation: bool = True
+    e_m_fixed: float | None = None
 
     def __post_init__(self):
         if self.n_per_cloud < 1:
@@ -75,7 +84,7 @@ class CloudsScene:
     @classmethod
     def from_config(cls, cfg, material):
         keys = {"n_per_cloud": int, "speed": float, "gap": float, "friction": float, "t_end": float,
-                "t_efficiency": float, "dt": float, "n_first": int, "friction_load": int}
+                "t_efficiency": float, "dt": float, "n_first": int, "friction_load": int, "rotation": bool}
         kw = {k: f(cfg[k]) for k, f in keys.items() if k in cfg}
         if "size" in cfg:
             kw["size"] = tuple(float(s) for s in cfg["size"])
@@ -83,6 +92,8 @@ class CloudsScene:
             kw["gammas"] = tuple(float(g) for g in cfg["gammas"])
         if "snapshots" in cfg:
             kw["snapshots"] = tuple(float(s) for s in cfg["snapshots"])
+        if cfg.get("e_m_fixed") is not None:
+            kw["e_m_fixed"] = float(cfg["e_m_fixed"])
         return cls(material=material, **kw)
 
     @property
@@ -118,20 +129,21 @@ def run_clouds(scene: CloudsScene, provider: Provider, gamma, seed, progress=Non
     """
     pos, vel = initial_state(scene, seed)
     model = CollisionModel.for_material(provider, scene.material, gamma, scene.friction,
-                                        friction_load=scene.friction_load)
+                                        friction_load=scene.friction_load, rotation=scene.rotation,
+                                        e_m_fixed=scene.e_m_fixed)
     sys_ = ParticleSystem(pos, vel, scene.material.radius, scene.material.density, Domain(), model)
     p0 = sys_.momentum()
     m0 = sys_.total_mass()
     ke0 = sys_.kinetic_energy()
     snaps = {}
     stops = sorted(set(scene.snapshots) | {scene.t_end})
-    wall = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     for ts in stops:
         sys_.run(ts, scene.dt, progress=progress)
         if ts in scene.snapshots:
             a = sys_.alive
             snaps[ts] = (sys_.pos[a].copy(), sys_.radius[a].copy())
-    wall = time.perf_counter() - wall
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     rec = sys_.record
     pp = rec.particle_mask()
     first = rec.e_m[pp][: scene.n_first]
@@ -153,7 +165,9 @@ def run_clouds(scene: CloudsScene, provider: Provider, gamma, seed, progress=Non
         "momentum_error": float(np.linalg.norm(sys_.momentum() - p0) / p_scale),
         "mass_error": float(abs(sys_.total_mass() - m0) / m0),
         "kinetic_energy_ratio": sys_.kinetic_energy() / ke0,
+        **energy_budget(rec, ke0, sys_.kinetic_energy()),
         "wall_time": wall,
+        "cpu_time": cpu,
         "events": sys_.n_events,
     }
     return {"summary": summary, "record": rec, "snapshots": snaps}

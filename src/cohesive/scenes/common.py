@@ -67,6 +67,44 @@ class Material:
         return pair_properties(self.particle, self.particle).E_eff
 
 
+def energy_budget(rec, ke_start, ke_end):
+    """Kinetic-energy bookkeeping of one run (docs/scenes.md, section 4).
+
+    Parameters
+    ----------
+    rec : CollisionRecord
+    ke_start, ke_end : float
+        Kinetic energy (translation + rotation) of all particles at the start
+        and at the end [J].
+
+    Returns
+    -------
+    dict
+        ``ke_start, ke_end`` [J]; ``dissipated_collisions`` (lost in
+        particle-particle collisions, an agglomeration counted up to the rigid
+        two-sphere body), ``dissipated_walls``, ``injected_merges`` and
+        ``removed_merges`` (kinetic energy the rigid body -> merged sphere
+        replacement adds / removes), all [J] and >= 0 up to round-off;
+        ``max_collision_gain`` [J] (largest kinetic-energy gain of a single
+        collision: > 0 would be a superelastic collision); ``other_work`` =
+        ke_end - ke_start - (sum of the collision and merge changes) [J]: the
+        work of drag and body forces (round-off without them).
+    """
+    pp = rec.j >= 0
+    merge = rec.dKE_merge
+    d_total = float(rec.dKE.sum() + merge.sum())
+    return {
+        "ke_start": float(ke_start),
+        "ke_end": float(ke_end),
+        "dissipated_collisions": float(-rec.dKE[pp].sum()),
+        "dissipated_walls": float(-rec.dKE[~pp].sum()),
+        "injected_merges": float(merge[merge > 0].sum()),
+        "removed_merges": float(-merge[merge < 0].sum()),
+        "max_collision_gain": float(rec.dKE.max()) if len(rec) else 0.0,
+        "other_work": float(ke_end - ke_start - d_total),
+    }
+
+
 def mean_ci(values, level=0.95):
     """Mean and two-sided Student-t confidence interval of independent replicates.
 

@@ -96,6 +96,7 @@ def run_pair(scene: PairScene, provider: Provider, gamma, U, b):
     rec = sys_.record
     if len(rec) != 1:
         raise RuntimeError(f"pair scene: expected one collision, got {len(rec)} (U = {U}, b = {b})")
+    ke0 = 0.5 * float(sys_.mass.sum()) * U * U
     a = np.flatnonzero(sys_.alive)
     v = sys_.vel[a[0]]
     w = sys_.omega[a[0]]
@@ -108,11 +109,22 @@ def run_pair(scene: PairScene, provider: Provider, gamma, U, b):
         "J_c": float(rec.J_c[0]),
         "momentum_error": float(np.linalg.norm(sys_.momentum())),
         "out_of_range_fraction": rec.out_of_range_fraction(),
+        "vt": float(rec.vt[0]),
+        "ke_start": ke0,
+        "dKE": float(rec.dKE[0]),
+        "dKE_merge": float(rec.dKE_merge[0]),
     }
 
 
+#: the columns of ``pair.csv``; :func:`pair_table` adds the energy columns of ``energy.csv``
+PAIR_COLUMNS = ["gamma", "provider", "impact_parameter", "U_init", "U_end", "omega_end", "agglomerated",
+                "vn", "e_m", "J_c", "momentum_error", "out_of_range_fraction"]
+PAIR_ENERGY_COLUMNS = ["vt", "ke_start", "dKE", "dKE_merge"]
+
+
 def pair_table(scene: PairScene, providers):
-    """The pair-scene table: one row per (gamma, provider, impact parameter, U_init)."""
+    """The pair-scene table: one row per (gamma, provider, impact parameter, U_init);
+    columns :data:`PAIR_COLUMNS` + :data:`PAIR_ENERGY_COLUMNS`."""
     rows = []
     for oc in providers:
         for g in scene.gammas:
@@ -120,12 +132,10 @@ def pair_table(scene: PairScene, providers):
                 for U in scene.speeds():
                     res = run_pair(scene, oc, g, U, b)
                     rows.append({"gamma": g, "provider": oc.name, "impact_parameter": b, "U_init": U, **res})
-    cols = ["gamma", "provider", "impact_parameter", "U_init", "U_end", "omega_end", "agglomerated",
-            "vn", "e_m", "J_c", "momentum_error", "out_of_range_fraction"]
-    return pd.DataFrame(rows)[cols]
+    return pd.DataFrame(rows)[PAIR_COLUMNS + PAIR_ENERGY_COLUMNS]
 
 
-def agglomeration_threshold(scene: PairScene, provider: Provider, gamma, b=0.0):
+def agglomeration_threshold(scene: PairScene, provider: Provider, gamma, b=0.0, e_m_fixed=None):
     """Largest U_init [m/s] in [U_min, U_max] that agglomerates.
 
     Agglomeration iff J_c >= e_m m* v0 (Eq. 12) with the normal approach
@@ -135,6 +145,8 @@ def agglomeration_threshold(scene: PairScene, provider: Provider, gamma, b=0.0):
     root of J_c - e_m m* v0 bracketed on the scene's grid and refined by
     Brent's method.  The provider's numba form is evaluated (no range
     check: the pair table reports out_of_range_fraction for the same speeds).
+    ``e_m_fixed`` [-] replaces the provider's e_m (J_c still the provider's), as
+    :attr:`cohesive.scenes.system.CollisionModel.e_m_fixed` does in the engine.
     """
     mat = scene.material
     R = 0.5 * mat.radius
@@ -146,17 +158,26 @@ def agglomeration_threshold(scene: PairScene, provider: Provider, gamma, b=0.0):
 
     def margin(U):
         e_m, J_c, _, _ = provider_outcome(kind, ip, fp, R, m, E, float(gamma), mat.A, float(c * U))
+        if e_m_fixed is not None:
+            e_m = float(e_m_fixed)
         return J_c - e_m * m * c * U if np.isfinite(J_c) else 1.0
 
-    grid = np.geomspace(scene.U_min, scene.U_max, 4 * scene.n_speeds)
-    f = np.array([margin(U) for U in grid])
-    stick = (f >= 0) & (grid > 0)
-    if gamma <= 0 or not stick.any():
+    if gamma <= 0:
         return float("nan")
-    if stick.all():
-        return float(scene.U_max)
-    # the last sticking speed before the first rebound above it
+    return largest_sticking(margin, np.geomspace(scene.U_min, scene.U_max, 4 * scene.n_speeds))
+
+
+def largest_sticking(margin, grid, xtol=1e-12):
+    """Largest x in the sorted ``grid``'s range with margin(x) >= 0 (Eq. 12's J_c - e_m m* v0).
+
+    nan if margin < 0 on the whole grid, grid[-1] if the last point sticks;
+    otherwise the root between the last sticking grid point and the next one,
+    by Brent's method (rtol 1e-10).
+    """
+    stick = np.array([margin(x) >= 0 for x in grid])
+    if not stick.any():
+        return float("nan")
     k = int(np.flatnonzero(stick)[-1])
     if k + 1 >= grid.size:
-        return float(scene.U_max)
-    return float(brentq(margin, grid[k], grid[k + 1], xtol=1e-12, rtol=1e-10))
+        return float(grid[-1])
+    return float(brentq(margin, grid[k], grid[k + 1], xtol=xtol, rtol=1e-10))

@@ -89,6 +89,12 @@ class CollisionModel:
         :data:`cohesive.hardsphere.FRICTION_LOADS` code (0 "net").
     max_events_per_step : int
         Safety cap on events within one step (inelastic collapse guard).
+    rotation : bool
+        False: no rotational degree of freedom (no tangential impulse at
+        particle or wall contacts, merged agglomerates do not spin).
+    e_m_fixed : float or None
+        A constant e_m [-] used instead of the provider's at particle
+        contacts (the provider still gives J_c); None: the provider's e_m(v).
     """
 
     provider: Provider
@@ -100,6 +106,8 @@ class CollisionModel:
     f_wall: float = 0.0
     friction_load: int = 0
     max_events_per_step: int = 10_000_000
+    rotation: bool = True
+    e_m_fixed: float | None = None
 
     def __post_init__(self):
         check_positive("E_eff", self.E_eff)
@@ -109,6 +117,8 @@ class CollisionModel:
         check_nonnegative("f_wall", self.f_wall)
         if not 0.0 <= self.e_wall <= 1.0:
             raise InputError(f"e_wall = {self.e_wall}; allowed 0 <= e_wall <= 1")
+        if self.e_m_fixed is not None and not 0.0 <= self.e_m_fixed <= 1.0:
+            raise InputError(f"e_m_fixed = {self.e_m_fixed}; allowed 0 <= e_m_fixed <= 1 or None")
         if not isinstance(self.provider, Provider):
             raise InputError(f"provider = {self.provider!r} is not a cohesive.providers provider")
 
@@ -118,11 +128,13 @@ class CollisionModel:
         return cls(provider=FixedOutcome(e_m, J_c, name="fixed"), **kw)
 
     @classmethod
-    def for_material(cls, provider, material, gamma, friction, e_wall=1.0, f_wall=0.0, friction_load=0):
+    def for_material(cls, provider, material, gamma, friction, e_wall=1.0, f_wall=0.0, friction_load=0,
+                     rotation=True, e_m_fixed=None):
         """The model of ``provider`` for a scene material (E*, A) and gamma [J/m^2]."""
         return cls(provider=provider, E_eff=material.E_eff, gamma=float(gamma), A=material.A,
                    friction=float(friction), e_wall=float(e_wall), f_wall=float(f_wall),
-                   friction_load=int(friction_load))
+                   friction_load=int(friction_load), rotation=bool(rotation),
+                   e_m_fixed=None if e_m_fixed is None else float(e_m_fixed))
 
     def arrays(self, gravity=(0.0, 0.0, 0.0)):
         """(matf, mati, iparams, fparams) of :func:`cohesive.scenes.engine.advance`."""
@@ -140,6 +152,10 @@ class CollisionModel:
         mati[engine.MI_FLOAD] = self.friction_load
         mati[engine.MI_MAXEV] = self.max_events_per_step
         mati[engine.MI_REFUSE] = 1 if self.provider.on_out_of_range == "error" else 0
+        mati[engine.MI_NOROT] = 0 if self.rotation else 1
+        if self.e_m_fixed is not None:
+            mati[engine.MI_EMFIX] = 1
+            matf[engine.MF_EMFIX] = self.e_m_fixed
         # numba needs non-empty arrays of a fixed dtype
         ip = np.asarray(ip, dtype=np.int64) if len(ip) else np.zeros(1, dtype=np.int64)
         fp = np.asarray(fp, dtype=np.float64) if len(fp) else np.zeros(1)
@@ -221,6 +237,17 @@ class CollisionRecord:
     in_range : ndarray of bool
         The provider's inputs lay inside its fitted region (always True for
         walls and for the fixed, none and direct kinds).
+    vt : ndarray
+        Tangential relative speed of the centres at contact [m/s]; the
+        impact parameter b/(r_i + r_j) is vt/sqrt(vn^2 + vt^2).
+    R_eff, m_eff : ndarray
+        R* [m] and m* [kg] of the pair (r and m of the particle for walls).
+    dKE : ndarray
+        Kinetic-energy change (translation + rotation) of the collision [J];
+        for an agglomeration the change to the rigid two-sphere body.
+    dKE_merge : ndarray
+        Kinetic-energy change [J] when that rigid body is replaced by one
+        sphere (0 for rebounds): > 0 is energy the merge injects.
     """
 
     t: np.ndarray
@@ -231,6 +258,11 @@ class CollisionRecord:
     J_c: np.ndarray
     agglomerated: np.ndarray
     in_range: np.ndarray
+    vt: np.ndarray
+    R_eff: np.ndarray
+    m_eff: np.ndarray
+    dKE: np.ndarray
+    dKE_merge: np.ndarray
 
     @classmethod
     def from_arrays(cls, rec_f, rec_i, n):
@@ -243,6 +275,11 @@ class CollisionRecord:
             J_c=rec_f[:n, engine.RF_JC].copy(),
             agglomerated=rec_i[:n, engine.RI_AGG].astype(bool),
             in_range=rec_i[:n, engine.RI_INRANGE].astype(bool),
+            vt=rec_f[:n, engine.RF_VT].copy(),
+            R_eff=rec_f[:n, engine.RF_REFF].copy(),
+            m_eff=rec_f[:n, engine.RF_MEFF].copy(),
+            dKE=rec_f[:n, engine.RF_DKE].copy(),
+            dKE_merge=rec_f[:n, engine.RF_DKEM].copy(),
         )
 
     def __len__(self):
@@ -271,7 +308,8 @@ class CollisionRecord:
         """dict of the columns (for a DataFrame)."""
         return {
             "t": self.t, "i": self.i, "j": self.j, "vn": self.vn, "e_m": self.e_m,
-            "J_c": self.J_c, "agglomerated": self.agglomerated, "in_range": self.in_range,
+            "J_c": self.J_c, "agglomerated": self.agglomerated, "in_range": self.in_range, "vt": self.vt,
+            "R_eff": self.R_eff, "m_eff": self.m_eff, "dKE": self.dKE, "dKE_merge": self.dKE_merge,
         }
 
 

@@ -19,9 +19,11 @@ from cohesive.scenes.clouds import CloudsScene, run_clouds
 from cohesive.providers import closure_files, make_provider
 from cohesive.scenes.common import Material, mean_ci, seed_list
 from cohesive.scenes.fluid import poiseuille, startup_constant_flux
-from cohesive.scenes.pair import PairScene, agglomeration_threshold, pair_table
+from cohesive.scenes import analysis
+from cohesive.scenes.pair import PAIR_COLUMNS, PairScene, agglomeration_threshold, pair_table
 
 log = logging.getLogger(__name__)
+SCENES = ("pair", "clouds", "channel")
 
 
 # ------------------------------------------------------------------ config
@@ -88,11 +90,37 @@ def save_npz(path, **arrays):
 
 
 # -------------------------------------------------------------------- pair
-def run_pair_scene(cfg, table_path, threshold_path):
+def pair_energy(df):
+    """``energy.csv`` of the pair scene: per case the kinetic energy at the start, dissipated by the
+    collision (to the rigid two-sphere body if it agglomerates) and injected by the merge [J]."""
+    e = df[["provider", "gamma", "impact_parameter", "U_init", "agglomerated", "ke_start"]].copy()
+    e["dissipated_collisions"] = -df["dKE"]
+    e["injected_merges"] = df["dKE_merge"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e["merge_to_dissipation"] = np.where(e["dissipated_collisions"] > 0,
+                                             e["injected_merges"] / e["dissipated_collisions"], np.nan)
+    return e
+
+
+def pair_impacts(cfg, df):
+    """Impact histograms and sticking speeds of the pair scene's collisions (one per case)."""
+    rows = []
+    pp = df[df["gamma"] >= 0]
+    for (prov, g), grp in pp.groupby(["provider", "gamma"]):
+        rows += analysis.histogram_rows(prov, g, grp["vn"].to_numpy(), grp["impact_parameter"].to_numpy())
+    tab = pd.DataFrame(rows, columns=analysis.IMPACT_COLUMNS)
+    sticks = analysis.sticking_table([provider(cfg, n) for n in scene_providers(cfg, "pair")], material(cfg),
+                                     gammas(cfg, "pair"))
+    return tab, sticks
+
+
+def run_pair_scene(cfg, table_path, threshold_path, energy_path=None):
     scene = pair_scene(cfg)
     ocs = [provider(cfg, n) for n in scene_providers(cfg, "pair")]
     df = pair_table(scene, ocs)
-    P.write_table(df, table_path)
+    P.write_table(df[PAIR_COLUMNS], table_path)
+    if energy_path:
+        P.write_table(pair_energy(df), energy_path)
     rows = []
     for oc in ocs:
         for g in scene.gammas:
@@ -153,8 +181,8 @@ def efficiency_table(run_jsons, e_m_first=True):
             em, em_lo, em_hi = mean_ci([r["mean_e_m_first"] for r in runs])
             row.update({"mean_e_m_first": em, "n_first": min(int(r["n_first"]) for r in runs),
                         "e_m_ci_low": em_lo, "e_m_ci_high": em_hi})
-        for key in ("collisions", "particles_end", "wall_time"):
-            row[f"mean_{key}"] = float(np.mean([r[key] for r in runs]))
+        for key in ("collisions", "particles_end", "wall_time", "cpu_time"):
+            row[f"mean_{key}"] = float(np.mean([r.get(key, np.nan) for r in runs]))
         # share of all the ensemble's particle-particle collisions outside the provider's fitted region
         n_coll = sum(r["collisions"] for r in runs)
         row["out_of_range_fraction"] = sum(r.get("out_of_range", 0) for r in runs) / n_coll if n_coll else 0.0
@@ -164,6 +192,24 @@ def efficiency_table(run_jsons, e_m_first=True):
         )
         rows.append(row)
     return pd.DataFrame(rows).sort_values(["provider", "gamma"]).reset_index(drop=True)
+
+
+def scene_impacts(cfg, scene, run_jsons, run_npzs):
+    """(impact histogram table, sticking speeds) of a clouds/channel scene's ensembles."""
+    tab = analysis.impact_table(run_jsons, run_npzs)
+    sticks = analysis.sticking_table([provider(cfg, n) for n in scene_providers(cfg, scene)], material(cfg),
+                                     gammas(cfg, scene))
+    return tab, sticks
+
+
+def write_scene_analysis(cfg, scene, run_jsons, run_npzs, impacts, sticking, energy):
+    """Write ``impact_speeds.csv``, ``sticking_speeds.csv`` and ``energy.csv`` (paths);
+    returns (impact table, sticking speeds) for the figure."""
+    tab, sticks = scene_impacts(cfg, scene, run_jsons, run_npzs)
+    P.write_table(tab, impacts)
+    P.write_table(sticks, sticking)
+    P.write_table(analysis.energy_table(run_jsons), energy)
+    return tab, sticks
 
 
 # ----------------------------------------------------------------- channel

@@ -1,5 +1,6 @@
 """Scene trade-offs: time step (``scene_dt.csv``) and closure-fed providers against ``direct``
-(``scene_providers.csv``, ``.png``)."""
+(``scene_providers.csv``, ``.png``) like with like, and the three sources of difference
+(``scene_differences.csv``)."""
 from __future__ import annotations
 
 import numpy as np
@@ -74,81 +75,165 @@ def scene_dt_study(cfg: dict, spec: dict) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def scene_provider_comparison(pair: pd.DataFrame, thresholds: pd.DataFrame, efficiencies: dict,
-                              reference: str = "direct") -> pd.DataFrame:
-    """Closure-fed providers against the ``direct`` soft-sphere reference in the scenes.
+#: like with like: each closure-fed provider against the direct model of the same impulse
+#: definition (issue 12); direct_consistent against direct measures the impulse model itself
+REFERENCES = {"paper": "direct", "refit": "direct", "map": "direct", "consistent": "direct_consistent",
+              "map_consistent": "direct_consistent", "direct_consistent": "direct"}
+#: the three sources of difference of issue 16: (source, provider, reference)
+DIFFERENCE_SOURCES = (("printed vs refitted coefficients", "paper", "refit"),
+                      ("form vs exact", "refit", "direct"),
+                      ("impulse model", "direct_consistent", "direct"))
+DIRECT = ("direct", "direct_consistent")
+
+
+def comparison_pairs(providers, spec=None):
+    """(provider, reference) pairs of the scene comparison: ``spec['references']`` over
+    :data:`REFERENCES`; any other non-direct provider against ``spec['reference']`` (default direct)."""
+    spec = spec or {}
+    refs = dict(REFERENCES, **spec.get("references", {}))
+    default = spec.get("reference", "direct")
+    out = []
+    for p in sorted(providers):
+        r = refs.get(p, None if p in DIRECT else default)
+        if r is not None and r in providers and r != p:
+            out.append((p, r))
+    return out
+
+
+def seed_runs(run_jsons):
+    """{(scene, provider, gamma): {seed: run summary}} from the scenes' run files."""
+    import json
+    from pathlib import Path
+
+    out = {}
+    for path in run_jsons:
+        d = json.loads(Path(path).read_text())
+        scene = Path(path).parent.parent.name
+        out[(scene, d["provider"], float(d["gamma"]))] = {int(r["seed"]): r for r in d["runs"]}
+    return out
+
+
+def _paired(runs, key):
+    """Per-seed values of ``key`` of two ensembles over their common seeds."""
+    a, b = runs
+    seeds = sorted(set(a) & set(b))
+    return (np.array([a[s][key] for s in seeds], dtype=float), np.array([b[s][key] for s in seeds], dtype=float))
+
+
+def _mean_of(runs, key):
+    return float(np.mean([r.get(key, np.nan) for r in runs.values()]))
+
+
+def _us_per_collision(runs):
+    # process CPU time, not wall time: on a shared machine only the former measures the engine
+    cost = [r.get("cpu_time", r["wall_time"]) / max(1, r["collisions"] + r.get("wall_collisions", 0))
+            for r in runs.values()]
+    return 1e6 * float(np.mean(cost)) if cost else np.nan
+
+
+def scene_provider_comparison(pair: pd.DataFrame, thresholds: pd.DataFrame, runs: dict, pairs) -> pd.DataFrame:
+    """Closure-fed providers against their reference providers in the scenes.
 
     Parameters
     ----------
     pair, thresholds : pandas.DataFrame
         The pair scene's ``pair.csv`` and ``thresholds.csv``.
-    efficiencies : dict
-        Scene name -> its ``efficiency.csv`` table (clouds, channel).
-    reference : str
-        The reference provider.
+    runs : dict
+        :func:`seed_runs` of the clouds and channel ensembles.
+    pairs : list of (provider, reference)
+        :func:`comparison_pairs` or :data:`DIFFERENCE_SOURCES`.
 
     Returns
     -------
     pandas.DataFrame
-        ``scene, gamma, provider, impact_parameter, outcome_agreement``
+        ``scene, gamma, provider, reference, impact_parameter, outcome_agreement``
         (pair: fraction of U_init with the reference's agglomerated/rebound
-        outcome), ``U_threshold`` [m/s], ``efficiency``,
-        ``efficiency_reference``, ``wall_time_s``, ``wall_time_reference_s``.
+        outcome), ``U_threshold``, ``U_threshold_reference`` [m/s],
+        ``efficiency``, ``efficiency_reference``, ``efficiency_difference``
+        (provider - reference, mean over paired seeds) with its 95 % Student-t
+        ``difference_ci_low``, ``difference_ci_high``, ``seeds``,
+        ``us_per_collision``, ``us_per_collision_reference`` (engine CPU time per
+        collision [µs], one core, particle and wall collisions counted),
+        ``cpu_time_s``, ``cpu_time_reference_s``, ``wall_time_s``,
+        ``wall_time_reference_s`` (per run, mean over seeds [s]).
     """
+    from cohesive.scenes.common import mean_ci
+
     rows = []
     for (g, b), grp in pair[pair["gamma"] > 0].groupby(["gamma", "impact_parameter"]):
-        ref = grp[grp["provider"] == reference].set_index("U_init")["agglomerated"]
-        for prov, gp in grp.groupby("provider"):
-            if prov == reference or ref.empty:
+        th = thresholds[(thresholds["gamma"] == g) & (thresholds["impact_parameter"] == b)].set_index("provider")
+        for prov, ref in pairs:
+            a = grp[grp["provider"] == prov].set_index("U_init")["agglomerated"]
+            r = grp[grp["provider"] == ref].set_index("U_init")["agglomerated"]
+            if a.empty or r.empty:
                 continue
-            a = gp.set_index("U_init")["agglomerated"].reindex(ref.index)
-            th = thresholds[(thresholds["gamma"] == g) & (thresholds["impact_parameter"] == b)
-                            & (thresholds["provider"] == prov)]["U_threshold"]
-            th_ref = thresholds[(thresholds["gamma"] == g) & (thresholds["impact_parameter"] == b)
-                                & (thresholds["provider"] == reference)]["U_threshold"]
-            rows.append({"scene": "pair", "gamma": g, "provider": prov, "impact_parameter": b,
-                         "outcome_agreement": float((a == ref).mean()),
-                         "U_threshold": float(th.iloc[0]) if len(th) else np.nan,
-                         "U_threshold_reference": float(th_ref.iloc[0]) if len(th_ref) else np.nan})
-    for scene, eff in efficiencies.items():
-        for g, grp in eff.groupby("gamma"):
-            ref = grp[grp["provider"] == reference]
-            for _, r in grp.iterrows():
-                if r["provider"] == reference:
-                    continue
-                rows.append({"scene": scene, "gamma": g, "provider": r["provider"], "efficiency": r["efficiency"],
-                             "efficiency_reference": float(ref["efficiency"].iloc[0]) if len(ref) else np.nan,
-                             "wall_time_s": r.get("mean_wall_time", np.nan),
-                             "wall_time_reference_s": float(ref["mean_wall_time"].iloc[0]) if len(ref) else np.nan})
-    return pd.DataFrame(rows)
+            rows.append({"scene": "pair", "gamma": g, "provider": prov, "reference": ref, "impact_parameter": b,
+                         "outcome_agreement": float((a.reindex(r.index) == r).mean()),
+                         "U_threshold": float(th["U_threshold"].get(prov, np.nan)),
+                         "U_threshold_reference": float(th["U_threshold"].get(ref, np.nan))})
+    for (scene, prov, g), ens in sorted(runs.items()):
+        for p, ref in pairs:
+            other = runs.get((scene, ref, g))
+            if p != prov or other is None:
+                continue
+            x, y = _paired((ens, other), "efficiency")
+            d, lo, hi = mean_ci(x - y)
+            rows.append({"scene": scene, "gamma": g, "provider": prov, "reference": ref,
+                         "efficiency": float(np.mean(x)), "efficiency_reference": float(np.mean(y)),
+                         "efficiency_difference": d, "difference_ci_low": lo, "difference_ci_high": hi,
+                         "seeds": int(x.size), "us_per_collision": _us_per_collision(ens),
+                         "us_per_collision_reference": _us_per_collision(other),
+                         "cpu_time_s": _mean_of(ens, "cpu_time"), "cpu_time_reference_s": _mean_of(other, "cpu_time"),
+                         "wall_time_s": float(np.mean([r["wall_time"] for r in ens.values()])),
+                         "wall_time_reference_s": float(np.mean([r["wall_time"] for r in other.values()]))})
+    cols = ["scene", "gamma", "provider", "reference", "impact_parameter", "outcome_agreement", "U_threshold",
+            "U_threshold_reference", "efficiency", "efficiency_reference", "efficiency_difference",
+            "difference_ci_low", "difference_ci_high", "seeds", "us_per_collision", "us_per_collision_reference",
+            "cpu_time_s", "cpu_time_reference_s", "wall_time_s", "wall_time_reference_s"]
+    return pd.DataFrame(rows, columns=cols)
+
+
+def difference_sources(table_pairs: pd.DataFrame) -> pd.DataFrame:
+    """The comparison rows of :data:`DIFFERENCE_SOURCES`, labelled by ``source``."""
+    label = {(p, r): s for s, p, r in DIFFERENCE_SOURCES}
+    t = table_pairs.copy()
+    t.insert(0, "source", [label.get((p, r)) for p, r in zip(t["provider"], t["reference"])])
+    return t[t["source"].notna()].reset_index(drop=True)
 
 
 def plot_scene_provider_comparison(t: pd.DataFrame, efficiencies: dict, path) -> None:
-    """Collision efficiency vs gamma per provider (clouds, channel) and the pair thresholds."""
+    """Efficiency vs gamma per provider (clouds, channel; log axis) and the pair thresholds (log axis)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
+    from cohesive.study.plotting.scenes import _errorbars
+    from cohesive.study.plotting.style import provider_style
+
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2), constrained_layout=True)
     for ax, (scene, eff) in zip(axes[:2], efficiencies.items()):
-        for prov, g in eff.groupby("provider", sort=True):
-            g = g.sort_values("gamma")
-            ax.errorbar(g["gamma"], g["efficiency"], yerr=[(g["efficiency"] - g["ci_low"]).clip(lower=0).fillna(0),
-                                                           (g["ci_high"] - g["efficiency"]).clip(lower=0).fillna(0)],
-                        marker="o", capsize=3, label=prov)  # fmt: skip
+        _errorbars(ax, eff[eff["efficiency"] > 0], "efficiency", "ci_low", "ci_high", log=True)
         ax.set_xlabel("gamma [J/m^2]")
-        ax.set_ylabel("collision efficiency")
+        ax.set_ylabel("collision efficiency (zero not shown)")
         ax.set_title(scene)
-        ax.legend(fontsize=7)
-    pair = t[t["scene"] == "pair"]
     ax = axes[2]
-    for b, g in pair.groupby("impact_parameter"):
-        ax.bar([f"{p}\nb={b:g}" for p in g["provider"]], g["U_threshold"], alpha=0.7)
-        ax.axhline(float(g["U_threshold_reference"].iloc[0]), ls="--", lw=0.8, color="k")
+    pair = t[t["scene"] == "pair"]
+    th = pd.concat([pair[["impact_parameter", "provider", "U_threshold"]],
+                    pair[["impact_parameter", "reference", "U_threshold_reference"]].set_axis(
+                        ["impact_parameter", "provider", "U_threshold"], axis=1)]).drop_duplicates()
+    provs = sorted(th["provider"].unique())
+    bs = sorted(th["impact_parameter"].unique())
+    width = 0.8 / max(1, len(provs))
+    for k, prov in enumerate(provs):
+        g = th[th["provider"] == prov].set_index("impact_parameter")["U_threshold"].reindex(bs)
+        c, _ = provider_style(prov, k)
+        ax.bar(np.arange(len(bs)) + k * width, g.to_numpy(), width, color=c, label=prov)
+    ax.set_xticks(np.arange(len(bs)) + 0.4 - width / 2, [f"b/(2r) = {b:g}" for b in bs])
     ax.set_yscale("log")
-    ax.set_ylabel("largest agglomerating U_init [m/s] (dashed: direct)")
+    ax.set_ylabel("largest agglomerating U_init [m/s]")
     ax.set_title("pair, gamma > 0")
+    ax.legend(fontsize=7)
     ax.tick_params(axis="x", labelsize=7)
     from cohesive.study.plotting.style import save_figure
 

@@ -14,18 +14,19 @@ import math
 import numpy as np
 from numba import njit
 
-from cohesive.hardsphere import AGGLOMERATED, collide_pair_kernel, collide_wall_kernel, merge_kernel
+from cohesive.hardsphere import AGGLOMERATED, collide_pair_kernel, collide_wall_kernel, kinetic_energy_kernel, merge_kernel
 from cohesive.scenes.engine.events import min_image
 from cohesive.providers.kernel import provider_in_range, provider_outcome
 from cohesive.scenes.engine.layout import (
-    MF_A, MF_ESTAR, MF_EWALL, MF_F, MF_FWALL, MF_GAMMA, MI_FLOAD, MI_KIND, MI_REFUSE, N_RF, N_RI,
-    RF_EM, RF_JC, RF_T, RF_VN, RI_AGG, RI_I, RI_INRANGE, RI_J,
+    MF_A, MF_EMFIX, MF_ESTAR, MF_EWALL, MF_F, MF_FWALL, MF_GAMMA, MI_EMFIX, MI_FLOAD, MI_KIND, MI_NOROT, MI_REFUSE,
+    N_RF, N_RI, N_RX, RF_EM, RF_JC, RF_T, RF_VN, RF_VT, RI_AGG, RI_I, RI_INRANGE, RI_J,
 )
 
 
 @njit(cache=True)
-def record(rec_f, rec_i, n_rec, t, vn, e_m, J_c, i, j, agg, inside):
-    """Append one collision to the record (grown by doubling); returns (rec_f, rec_i, n_rec)."""
+def record(rec_f, rec_i, n_rec, t, vn, e_m, J_c, i, j, agg, inside, xf):
+    """Append one collision (``inside``: in-range flag; ``xf``: the N_RX extras) to the
+    record (grown by doubling); returns (rec_f, rec_i, n_rec)."""
     if n_rec == rec_f.shape[0]:
         cap = max(2 * rec_f.shape[0], 1024)
         nf = np.empty((cap, N_RF))
@@ -38,6 +39,8 @@ def record(rec_f, rec_i, n_rec, t, vn, e_m, J_c, i, j, agg, inside):
     rec_f[n_rec, RF_VN] = vn
     rec_f[n_rec, RF_EM] = e_m
     rec_f[n_rec, RF_JC] = J_c
+    for k in range(N_RX):
+        rec_f[n_rec, RF_VT + k] = xf[k]
     rec_i[n_rec, RI_I] = i
     rec_i[n_rec, RI_J] = j
     rec_i[n_rec, RI_AGG] = agg
@@ -59,6 +62,9 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         Index of the slot removed by a merge, -1 for a rebound, -2 if the
         provider failed (NaN outcome), -3 if it was out of range and the
         model refuses (mati[MI_REFUSE]); with -2 and -3 nothing changed.
+    xf : ndarray, shape (N_RX,)
+        Record extras: tangential speed [m/s], R* [m], m* [kg], kinetic-energy
+        change of the collision and of the merge [J].
     """
     a = min(i, j)
     b = max(i, j)
@@ -80,28 +86,44 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
     mb = mass[b]
     R_eff = ra * rb / (ra + rb)
     m_eff = ma * mb / (ma + mb)
+    xf = np.zeros(N_RX)
     E = matf[MF_ESTAR]
     gamma = matf[MF_GAMMA]
     A = matf[MF_A]
     inside = 1 if provider_in_range(mati[MI_KIND], ip, fp, R_eff, m_eff, E, gamma, A, vn) else 0
     if inside == 0 and mati[MI_REFUSE] != 0:
-        return vn, math.nan, math.nan, inside, -3  # refused: state untouched
+        return vn, math.nan, math.nan, inside, -3, xf  # refused: state untouched
     e_m, J_c, J_cc, J_cr = provider_outcome(mati[MI_KIND], ip, fp, R_eff, m_eff, E, gamma, A, vn)
     if e_m != e_m:
-        return vn, e_m, J_c, inside, -2  # the provider failed: state untouched
+        return vn, e_m, J_c, inside, -2, xf  # the provider failed: state untouched
+    if mati[MI_EMFIX] != 0:
+        e_m = matf[MF_EMFIX]
+    norot = mati[MI_NOROT] != 0
+    xf[0] = math.sqrt(max(0.0, dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2] - vn * vn))
+    xf[1] = R_eff
+    xf[2] = m_eff
     va = vel[a].copy()
     vb = vel[b].copy()
     wa = omg[a].copy()
     wb = omg[b].copy()
+    ke0 = kinetic_energy_kernel(ma, ra, va, wa) + kinetic_energy_kernel(mb, rb, vb, wb)
     # a pair that overlaps (a merged sphere grown into a neighbour) gets no
     # tangential impulse: with lever arms r_a + r_b > |d| friction would not
     # conserve angular momentum
-    f = matf[MF_F] if dist >= (ra + rb) * (1.0 - 1e-9) else 0.0
+    f = matf[MF_F] if dist >= (ra + rb) * (1.0 - 1e-9) and not norot else 0.0
     va_n, wa_n, vb_n, wb_n, regime = collide_pair_kernel(
         xa, va, wa, ra, ma, xb, vb, wb, rb, mb, e_m, f, J_c, mati[MI_FLOAD]
     )
+    if norot and regime != AGGLOMERATED:
+        wa_n[:] = 0.0
+        wb_n[:] = 0.0
+    ke1 = kinetic_energy_kernel(ma, ra, va_n, wa_n) + kinetic_energy_kernel(mb, rb, vb_n, wb_n)
+    xf[3] = ke1 - ke0
     if regime == AGGLOMERATED:
         xc, vc, wc, rc, mc = merge_kernel(xa, va, wa, ra, ma, xb, vb, wb, rb, mb)
+        if norot:
+            wc[:] = 0.0
+        xf[4] = kinetic_energy_kernel(mc, rc, vc, wc) - ke1
         for k in range(3):
             vel[a, k] = vc[k]
             omg[a, k] = wc[k]
@@ -111,7 +133,7 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         rad[a] = rc
         mass[a] = mc
         alive[b] = False
-        return vn, e_m, J_c, inside, b
+        return vn, e_m, J_c, inside, b, xf
     for k in range(3):
         vel[a, k] = va_n[k]
         vel[b, k] = vb_n[k]
@@ -119,14 +141,15 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         omg[b, k] = wb_n[k]
         x0[a, k] = xa[k] - va_n[k] * t
         x0[b, k] = xb[k] - vb_n[k] * t
-    return vn, e_m, J_c, inside, -1
+    return vn, e_m, J_c, inside, -1, xf
 
 
 @njit(cache=True)
 def process_wall(i, wall, t, x0, vel, omg, rad, mass, matf, mati):
     """Standard hard-sphere wall collision of sphere i at time t (in place).
 
-    Returns the normal approach speed [m/s].
+    Returns the normal approach speed [m/s] and the record extras (as
+    :func:`process_pair`, with R* = r, m* = m).
     """
     ax = int(wall[0])
     s = wall[2]
@@ -138,13 +161,21 @@ def process_wall(i, wall, t, x0, vel, omg, rad, mass, matf, mati):
     v = vel[i].copy()
     w = omg[i].copy()
     vn = v[ax] * n[ax]
+    norot = mati[MI_NOROT] != 0
     v_n, w_n, regime = collide_wall_kernel(
-        v, w, rad[i], mass[i], n, matf[MF_EWALL], matf[MF_FWALL], 0.0, 0.0, mati[MI_FLOAD]
+        v, w, rad[i], mass[i], n, matf[MF_EWALL], 0.0 if norot else matf[MF_FWALL], 0.0, 0.0, mati[MI_FLOAD]
     )
+    if norot:
+        w_n[:] = 0.0
+    xf = np.zeros(N_RX)
+    xf[0] = math.sqrt(max(0.0, v[0] * v[0] + v[1] * v[1] + v[2] * v[2] - vn * vn))
+    xf[1] = rad[i]
+    xf[2] = mass[i]
+    xf[3] = kinetic_energy_kernel(mass[i], rad[i], v_n, w_n) - kinetic_energy_kernel(mass[i], rad[i], v, w)
     for k in range(3):
         vel[i, k] = v_n[k]
         omg[i, k] = w_n[k]
         x0[i, k] = xi[k] - v_n[k] * t
-    return vn
+    return vn, xf
 
 

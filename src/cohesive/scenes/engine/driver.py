@@ -114,15 +114,16 @@ def pair_event(i, p, t, tstep, dt, pos, vel, omg, rad, mass, alive, cnt, lo, hi,
         STATUS_OUT_OF_RANGE if it was out of range and the model refuses
         (in both cases nothing changed, nothing recorded).
     """
-    vn, e_m, J_c, inside, dead = process_pair(i, p, t, pos, vel, omg, rad, mass, alive,
-                                              lo, hi, periodic, matf, mati, ip, fp)
+    vn, e_m, J_c, inside, dead, xf = process_pair(i, p, t, pos, vel, omg, rad, mass, alive,
+                                                  lo, hi, periodic, matf, mati, ip, fp)
     if dead == -2:
         return rec_f, rec_i, n_rec, vmax, rmax, STATUS_PROVIDER_FAILED
     if dead == -3:
         return rec_f, rec_i, n_rec, vmax, rmax, STATUS_OUT_OF_RANGE
     a = min(i, p)
     b = max(i, p)
-    rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, e_m, J_c, a, b, 1 if dead >= 0 else 0, inside)
+    rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, e_m, J_c, a, b, 1 if dead >= 0 else 0,
+                                 inside, xf)
     cnt[a] += 1
     cnt[b] += 1
     rebin(a, pos, glo, gw, gn, periodic, head, nxt, prv, cell_of)
@@ -152,8 +153,8 @@ def wall_event(i, w, t, tstep, dt, pos, vel, omg, rad, mass, cnt, lo, hi, period
     Returns (rec_f, rec_i, n_rec, vmax).
     """
     n = pos.shape[0]
-    vn = process_wall(i, walls[w], t, pos, vel, omg, rad, mass, matf, mati)
-    rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, matf[MF_EWALL], 0.0, i, -1 - w, 0, 1)
+    vn, xf = process_wall(i, walls[w], t, pos, vel, omg, rad, mass, matf, mati)
+    rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, matf[MF_EWALL], 0.0, i, -1 - w, 0, 1, xf)
     cnt[i] += 1
     rebin(i, pos, glo, gw, gn, periodic, head, nxt, prv, cell_of)
     vmax = max(vmax, speed(vel, i))

@@ -7,20 +7,29 @@ the run status codes returned by :func:`cohesive.scenes.engine.advance`.
 from __future__ import annotations
 
 # indices of the float material/model vector ``matf``: E* [Pa], gamma [J/m^2],
-# A [s], friction [-], wall restitution [-], wall friction [-], gravity [m/s^2]
-MF_ESTAR, MF_GAMMA, MF_A, MF_F, MF_EWALL, MF_FWALL, MF_GX, MF_GY, MF_GZ = range(9)
-N_MATF = 9
+# A [s], friction [-], wall restitution [-], wall friction [-], gravity [m/s^2],
+# the constant e_m [-] used instead of the provider's when mati[MI_EMFIX] != 0
+MF_ESTAR, MF_GAMMA, MF_A, MF_F, MF_EWALL, MF_FWALL, MF_GX, MF_GY, MF_GZ, MF_EMFIX = range(10)
+N_MATF = 10
 # indices of the integer model vector ``mati``: provider kind, friction load, event cap,
-# refuse (1: stop at the first collision outside the provider's fitted region)
-MI_KIND, MI_FLOAD, MI_MAXEV, MI_REFUSE = range(4)
-N_MATI = 4
+# refuse (1: stop at the first collision outside the provider's fitted region);
+# zero is the default model: MI_NOROT != 0 switches rotation off (no tangential
+# impulse, agglomerates do not spin), MI_EMFIX != 0 replaces the provider's e_m
+# by matf[MF_EMFIX]
+MI_KIND, MI_FLOAD, MI_MAXEV, MI_REFUSE, MI_NOROT, MI_EMFIX = range(6)
+N_MATI = 6
 # indices of the fluid parameter vector ``fluid``
 FL_ON, FL_H, FL_NU, FL_RHO, FL_UBULK, FL_TWOWAY, FL_LX, FL_LZ = range(8)
 N_FLUID = 8
 
-# record columns: float (time [s], normal speed [m/s], e_m [-], J_c [kg m/s])
-RF_T, RF_VN, RF_EM, RF_JC = range(4)
-N_RF = 4
+# record columns: float (time [s], normal speed [m/s], e_m [-], J_c [kg m/s],
+# then the extras: tangential relative speed of the centres at contact [m/s],
+# R* [m], m* [kg], kinetic-energy change of the collision [J] (to the rigid
+# two-sphere body for an agglomeration) and of the merge that replaces that
+# body by one sphere [J])
+RF_T, RF_VN, RF_EM, RF_JC, RF_VT, RF_REFF, RF_MEFF, RF_DKE, RF_DKEM = range(9)
+N_RF = 9
+N_RX = 5  # the extras RF_VT ... RF_DKEM, in that order
 # record columns: int (slot i, slot j or -1 - wall, agglomerated flag,
 # provider inputs inside its fitted region: 1 / 0; walls 1)
 RI_I, RI_J, RI_AGG, RI_INRANGE = range(4)

@@ -60,18 +60,18 @@ def advance_reference(pos, vel, omg, rad, mass, alive, lo, hi, periodic, walls, 
                 break
             tnow = best_t
             if best_b < n:
-                vn, e_m, J_c, inside, dead = process_pair(best_a, best_b, tnow, pos, vel, omg, rad, mass, alive,
-                                                  lo, hi, periodic, matf, mati, ip, fp)
+                vn, e_m, J_c, inside, dead, xf = process_pair(best_a, best_b, tnow, pos, vel, omg, rad, mass,
+                                                              alive, lo, hi, periodic, matf, mati, ip, fp)
                 if dead == -2 or dead == -3:
                     status = STATUS_PROVIDER_FAILED if dead == -2 else STATUS_OUT_OF_RANGE
                     break
                 rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + tnow, vn, e_m, J_c,
-                                              best_a, best_b, 1 if dead >= 0 else 0, inside)
+                                             best_a, best_b, 1 if dead >= 0 else 0, inside, xf)
             else:
                 w = best_b - n
-                vn = process_wall(best_a, walls[w], tnow, pos, vel, omg, rad, mass, matf, mati)
+                vn, xf = process_wall(best_a, walls[w], tnow, pos, vel, omg, rad, mass, matf, mati)
                 rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + tnow, vn, matf[MF_EWALL], 0.0,
-                                              best_a, -1 - w, 0, 1)
+                                             best_a, -1 - w, 0, 1, xf)
         for i in range(n):
             if alive[i]:
                 for ax in range(3):

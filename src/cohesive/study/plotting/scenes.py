@@ -4,15 +4,19 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from cohesive.study.plotting.style import plt, save_figure
+from cohesive.study.plotting.style import plt, provider_style, save_figure
 
 _MARKERS = "osd^v<>"
 
 
+#: substrings of the timing columns (they differ between runs)
+TIMING = ("wall_time", "cpu_time", "us_per_collision")
+
+
 def _save(fig, path, data=None):
-    """PNG + PDF, and the plotted data as CSV without wall-clock columns (they differ between runs)."""
+    """PNG + PDF, and the plotted data as CSV without timing columns."""
     if data is not None:
-        data = data.drop(columns=[c for c in data.columns if "wall_time" in c])
+        data = data.drop(columns=[c for c in data.columns if any(k in c for k in TIMING)])
     save_figure(fig, path, data)
 
 
@@ -24,11 +28,12 @@ def fig8(df, thresholds, path):
         reb = grp[~grp.agglomerated]
         agg = grp[grp.agglomerated]
         lab = f"{prov}, $\\gamma$ = {g:g} J/m$^2$"
-        line, = a.loglog(reb.U_init, reb.U_end, _MARKERS[k % 7] + "-", ms=3, label=lab)
+        c, mk = provider_style(prov, k)
+        ls = "-" if g > 0 else ":"
+        a.loglog(reb.U_init, reb.U_end, mk + ls, color=c, ms=3, label=lab)
         if len(agg):
-            a.plot(agg.U_init, np.full(len(agg), 1e-5), _MARKERS[k % 7],
-                   mfc="none", color=line.get_color(), ms=4)
-        b.semilogx(grp.U_init, grp.U_end / grp.U_init, _MARKERS[k % 7] + "-", ms=3, color=line.get_color(), label=lab)
+            a.plot(agg.U_init, np.full(len(agg), 1e-5), mk, mfc="none", color=c, ms=4)
+        b.semilogx(grp.U_init, grp.U_end / grp.U_init, mk + ls, ms=3, color=c, label=lab)
     for _, r in thresholds[thresholds.impact_parameter == 0.0].iterrows():
         if np.isfinite(r.U_threshold) and r.gamma > 0:
             b.axvline(r.U_threshold, ls=":", lw=0.8, color="grey")
@@ -49,7 +54,8 @@ def fig9(df, path):
     d = df[df.impact_parameter > 0.0]
     fig, ax = plt.subplots(figsize=(6, 4))
     for k, ((prov, g, b), grp) in enumerate(d.groupby(["provider", "gamma", "impact_parameter"])):
-        ax.loglog(grp.U_init, grp.omega_end, _MARKERS[k % 7] + "-", ms=3,
+        c, mk = provider_style(prov, k)
+        ax.loglog(grp.U_init, grp.omega_end, mk + ("-" if g > 0 else ":"), color=c, ms=3,
                   label=f"{prov}, $\\gamma$ = {g:g}, b/(2r) = {b:g}")
         agg = grp[grp.agglomerated]
         if len(agg):
@@ -78,19 +84,57 @@ def fig11(snaps, title, path):
                                 for t, x, r in snaps], ignore_index=True))
 
 
-def _errorbars(ax, df, ycol, lo, hi):
+def _errorbars(ax, df, ycol, lo, hi, log=False):
+    """Mean and CI bars vs gamma, one provider style each; ``log``: log y axis (values spanning decades)."""
     for k, (prov, grp) in enumerate(df.groupby("provider")):
         grp = grp.sort_values("gamma")
         y = grp[ycol].to_numpy()
         err = np.vstack([y - grp[lo].to_numpy(), grp[hi].to_numpy() - y])
-        err = np.where(np.isfinite(err), err, 0.0)
-        ax.errorbar(grp.gamma, y, yerr=err, fmt=_MARKERS[k % 7] + "-", capsize=3, label=prov)
+        err = np.where(np.isfinite(err), np.maximum(err, 0.0), 0.0)
+        if log:  # a bar reaching 0 cannot be drawn on a log axis: clip it at a tenth of the value
+            err[0] = np.minimum(err[0], 0.9 * y)
+        c, mk = provider_style(prov, k)
+        ax.errorbar(grp.gamma, y, yerr=err, fmt=mk + "-", color=c, capsize=3, label=prov)
+    if log:
+        ax.set_yscale("log")
     ax.legend(fontsize=8)
+
+
+def impact_figure(table, sticking, path, title):
+    """Histograms of the normal approach speed (one panel per provider, one line per gamma) with
+    each provider's sticking speed (dashed), and of the impact parameter."""
+    provs = sorted(table.provider.unique())
+    fig, axes = plt.subplots(1, len(provs) + 1, figsize=(3.2 * (len(provs) + 1), 3.4), squeeze=False)
+    for ax, prov in zip(axes[0], provs):
+        t = table[(table.provider == prov) & (table.quantity == "vn")]
+        for k, (g, grp) in enumerate(t.groupby("gamma")):
+            ax.step(grp.bin_low, grp["count"], where="post", color=f"C{k}", label=f"$\\gamma$ = {g:g}")
+            th = sticking[(sticking.provider == prov) & (sticking.gamma == g)].v_stick
+            if len(th) and np.isfinite(th.iloc[0]):
+                ax.axvline(th.iloc[0], color=f"C{k}", ls="--", lw=0.8)
+        ax.set_xscale("log")
+        ax.set_yscale("symlog", linthresh=1)
+        ax.set_ylim(bottom=0)
+        ax.set_xlabel("$v_n$ [m/s]")
+        ax.set_title(f"{prov} (dashed: sticking $v_n$)", fontsize=8)
+        ax.legend(fontsize=6)
+    axes[0, 0].set_ylabel("collisions (all seeds)")
+    ax = axes[0, -1]
+    b = table[table.quantity == "impact_parameter"].groupby(["provider", "bin_low"], as_index=False)["count"].sum()
+    for k, (prov, grp) in enumerate(b.groupby("provider")):
+        c, _ = provider_style(prov, k)
+        ax.step(grp.bin_low, grp["count"] / max(1, grp["count"].sum()), where="post", color=c, label=prov)
+    ax.set_xlabel("impact parameter $b/(r_i + r_j)$")
+    ax.set_ylabel("fraction (all $\\gamma$)")
+    ax.legend(fontsize=6)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    _save(fig, path)
 
 
 def fig12(eff, path, t_eff):
     fig, ax = plt.subplots(figsize=(6, 4))
-    _errorbars(ax, eff, "efficiency", "ci_low", "ci_high")
+    _errorbars(ax, eff, "efficiency", "ci_low", "ci_high", log=True)
     ax.set_xlabel("$\\gamma$ [J/m$^2$]")
     ax.set_ylabel(f"collision efficiency at t = {t_eff:g} s [-]")
     ax.set_title("Clouds (paper Fig. 12); bars: 95 % CI over seeds", fontsize=9)
@@ -110,7 +154,7 @@ def fig13(eff, path, n_first):
 
 def fig14(eff, flow, path, t_end):
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
-    _errorbars(a, eff, "efficiency", "ci_low", "ci_high")
+    _errorbars(a, eff, "efficiency", "ci_low", "ci_high", log=True)
     a.set_xlabel("$\\gamma$ [J/m$^2$]")
     a.set_ylabel(f"collision efficiency after {t_end:g} s [-]")
     a.set_title("Channel (paper Fig. 14); bars: 95 % CI over seeds", fontsize=9)
