@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from cohesive.physics.validation import check_array
-from cohesive.providers.layout import N_OUT
+from cohesive.providers.layout import N_PO
 
 INPUT_NAMES = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 _INPUT_KINDS = ("positive", "positive", "positive", "nonnegative", "nonnegative", "positive")
@@ -51,11 +51,11 @@ class Provider:
         """Warn or refuse outside the fitted range (closure kinds); nothing for the others."""
 
     def raw_outcome(self, flat) -> np.ndarray:
-        """Outcomes of validated flat inputs, shape (n, N_OUT) (``OUT_*`` columns); no range check."""
+        """Outcomes of validated flat inputs, shape (n, N_PO) (``PO_*`` columns); no range check."""
         from cohesive.providers.kernel import outcome_batch  # the dispatcher imports every kind module
 
         kind, ip, fp = self.kernel_arrays()
-        out = np.empty((flat[0].shape[0], N_OUT))
+        out = np.empty((flat[0].shape[0], N_PO))
         outcome_batch(kind, ip, fp, *flat, out)
         return out
 
@@ -92,7 +92,7 @@ class Provider:
         self.check_range(flat)
         out = self.raw_outcome(flat)
         self.check_failed(flat, out)
-        return tuple(out[:, j].reshape(shape) for j in range(N_OUT))
+        return tuple(out[:, j].reshape(shape) for j in range(N_PO))
 
     def check_failed(self, flat, out) -> None:
         """Raise if a kernel returned NaN (kinds that can fail override)."""

@@ -38,7 +38,7 @@ from cohesive.providers.base import Provider
 from cohesive.providers.fixed import fixed_arrays
 from cohesive.providers.layout import (
     FP_RTOL, FP_STEPS, IMPULSE_PAPER, IMPULSES, IP_BREAK, IP_IMPULSE, IP_LAW, IP_MAX_STEPS, IP_METHOD,
-    KIND_DIRECT, KIND_NONE, N_FP_INTEGRATOR, N_IP_INTEGRATOR, OUT_E_M,
+    KIND_DIRECT, KIND_NONE, N_FP_INTEGRATOR, N_IP_INTEGRATOR, PO_E_M,
 )
 
 
@@ -123,7 +123,7 @@ class _IntegratorSettings(Provider):
 
     def check_failed(self, flat, out):
         """RuntimeError naming the first collision the integrator failed on, with its status message."""
-        bad = np.isnan(out[:, OUT_E_M])
+        bad = np.isnan(out[:, PO_E_M])
         if not bad.any():
             return
         i = int(np.flatnonzero(bad)[0])

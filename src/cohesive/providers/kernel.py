@@ -18,7 +18,7 @@ from cohesive.providers.closure import closure_in_range, closure_outcome
 from cohesive.providers.fixed import fixed_outcome
 from cohesive.providers.integrated import direct_outcome, none_outcome
 from cohesive.providers.layout import (
-    KIND_CLOSURE, KIND_DIRECT, KIND_FIXED, KIND_NONE, OUT_E_M, OUT_J_C, OUT_J_C_COMP, OUT_J_C_REC,
+    KIND_CLOSURE, KIND_DIRECT, KIND_FIXED, KIND_NONE, PO_E_M, PO_J_C, PO_J_C_COMP, PO_J_C_REC,
 )
 
 
@@ -65,13 +65,13 @@ def provider_in_range(kind, iparams, fparams, R, m, E, gamma, A, v0):
 
 @njit(parallel=True, cache=True)
 def outcome_batch(kind, iparams, fparams, R, m, E, gamma, A, v0, out):
-    """provider_outcome over flat arrays into ``out`` (n, N_OUT), columns ``OUT_*``."""
+    """provider_outcome over flat arrays into ``out`` (n, N_PO), columns ``PO_*``."""
     for i in prange(R.shape[0]):
         e_m, J_c, J_cc, J_cr = provider_outcome(kind, iparams, fparams, R[i], m[i], E[i], gamma[i], A[i], v0[i])
-        out[i, OUT_E_M] = e_m
-        out[i, OUT_J_C] = J_c
-        out[i, OUT_J_C_COMP] = J_cc
-        out[i, OUT_J_C_REC] = J_cr
+        out[i, PO_E_M] = e_m
+        out[i, PO_J_C] = J_c
+        out[i, PO_J_C_COMP] = J_cc
+        out[i, PO_J_C_REC] = J_cr
 
 
 @njit(parallel=True, cache=True)

@@ -4,7 +4,7 @@ A provider's numba form is ``(kind, iparams, fparams)``;
 :func:`cohesive.providers.kernel.provider_outcome` dispatches on ``kind``
 and the kind's own kernel reads its parameters through the indices below.
 The outcome is the tuple (e_m, J_c, J_c_comp, J_c_rec), indexed by
-``OUT_*`` wherever it is stored in an array.
+``PO_*`` wherever it is stored in an array.
 """
 from __future__ import annotations
 
@@ -15,9 +15,10 @@ KIND_CLOSURE = 2
 KIND_FIXED = 3
 PROVIDER_KINDS = {"none": KIND_NONE, "direct": KIND_DIRECT, "closure": KIND_CLOSURE, "fixed": KIND_FIXED}
 
-#: fields of the outcome tuple / columns of a batch of outcomes
-OUT_E_M, OUT_J_C, OUT_J_C_COMP, OUT_J_C_REC = range(4)
-N_OUT = 4
+#: fields of the provider-outcome tuple / columns of a batch of outcomes (PO = provider outcome;
+#: not the positions in collide_kernel's result, which are cohesive.integrator.outputs.OUT_*)
+PO_E_M, PO_J_C, PO_J_C_COMP, PO_J_C_REC = range(4)
+N_PO = 4
 
 # kinds none and direct (the soft-sphere integrator): iparams / fparams
 IP_METHOD, IP_LAW, IP_BREAK, IP_MAX_STEPS, IP_IMPULSE = range(5)
