@@ -201,6 +201,45 @@ def metrics(y, pred, fit_space):
             "median_rel": float(np.median(np.abs(rel)))}
 
 
+def _series_uncertainty(spec, xs, ys, p_hat, se):
+    """(expanded uncertainty, truncation bias) of a ``series`` fit's parameters.
+
+    Noise-free integrator data: the Jacobian error only measures scatter,
+    the bias is the truncated terms.  Estimated by refitting with one and
+    two terms more (the larger shift: one term more alone still carries its
+    own, same-sign bias); uncertainty 2 sqrt(se^2 + bias^2) (coverage factor 2).
+    """
+    from dataclasses import replace
+
+    trunc = np.zeros_like(p_hat)
+    for extra_terms in (1, 2):
+        nxt = _fit_nonlinear(replace(spec, order=spec.order + extra_terms, initial=(), bounds=()), xs, ys)[1].x
+        trunc = np.maximum(trunc, np.abs(nxt[: p_hat.size] - p_hat))
+    return 2.0 * np.sqrt(se**2 + trunc**2), trunc
+
+
+def _bootstrap_ci(spec, xs, ys, p_hat, poly):
+    """95 % percentile bootstrap interval of the parameters, shape (2, n_par); NaN without resamples."""
+    n = ys.size
+    rng = np.random.default_rng(spec.seed)
+    boots = []
+    for _ in range(spec.bootstrap):
+        idx = rng.integers(0, n, n)
+        boots.append(_refit(spec, xs, ys, p_hat, poly, idx))
+    return np.percentile(np.array(boots), [2.5, 97.5], axis=0) if boots else np.full((2, p_hat.size), np.nan)
+
+
+def _parity_table(df, mask, y, pred, cv):
+    """Per-point table (``point``, ``used``, ``y_sim``, ``y_fit``, ``y_cv``) for parity plots."""
+    table = pd.DataFrame({"point": df["point"].to_numpy() if "point" in df else np.arange(len(df)),
+                          "used": mask, "y_sim": y})
+    table["y_fit"] = np.nan
+    table["y_cv"] = np.nan
+    table.loc[mask, "y_fit"] = pred
+    table.loc[mask, "y_cv"] = cv
+    return table
+
+
 def fit(spec: ClosureSpec, df: pd.DataFrame, study: str = "", metadata: dict | None = None):
     """Fit ``spec`` to the simulation table ``df``.
 
@@ -244,27 +283,10 @@ def fit(spec: ClosureSpec, df: pd.DataFrame, study: str = "", metadata: dict | N
     se = _stderr(res, n)
     unc = se.copy()
     if spec.form == "series":
-        # Noise-free integrator data: the Jacobian error only measures scatter, the bias is the
-        # truncated terms.  Estimate it by refitting with one and two terms more (the larger shift:
-        # one term more alone still carries its own, same-sign bias).
-        from dataclasses import replace
-
-        trunc = np.zeros_like(p_hat)
-        for extra_terms in (1, 2):
-            nxt = _fit_nonlinear(replace(spec, order=spec.order + extra_terms, initial=(), bounds=()), xs, ys)[1].x
-            trunc = np.maximum(trunc, np.abs(nxt[: p_hat.size] - p_hat))
-        unc = 2.0 * np.sqrt(se**2 + trunc**2)  # expanded uncertainty, coverage factor 2
+        unc, trunc = _series_uncertainty(spec, xs, ys, p_hat, se)
         info["truncation"] = dict(zip(names, map(float, trunc)))
     pred = forms.evaluate(spec.form, p_hat, xs, **extra)
-
-    rng = np.random.default_rng(spec.seed)
-    boots = []
-    for _ in range(spec.bootstrap):
-        idx = rng.integers(0, n, n)
-        boots.append(_refit(spec, xs, ys, p_hat, poly, idx))
-    ci = (np.percentile(np.array(boots), [2.5, 97.5], axis=0) if boots
-          else np.full((2, p_hat.size), np.nan))
-
+    ci = _bootstrap_ci(spec, xs, ys, p_hat, poly)
     cv = np.empty(n)
     for tr, te in kfold(n, spec.cv_folds, spec.seed):
         cv[te] = forms.evaluate(spec.form, _refit(spec, xs, ys, p_hat, poly, tr), xs[te], **extra)
@@ -288,10 +310,5 @@ def fit(spec: ClosureSpec, df: pd.DataFrame, study: str = "", metadata: dict | N
         ci95={k: [float(a), float(b)] for k, a, b in zip(names, ci[0], ci[1])},
         metrics=m, metadata=meta,
     )
-    table = pd.DataFrame({"point": df["point"].to_numpy() if "point" in df else np.arange(len(df)),
-                          "used": mask, "y_sim": y})
-    table["y_fit"] = np.nan
-    table["y_cv"] = np.nan
-    table.loc[mask, "y_fit"] = pred
-    table.loc[mask, "y_cv"] = cv
+    table = _parity_table(df, mask, y, pred, cv)
     return closure, table

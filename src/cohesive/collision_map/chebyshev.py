@@ -79,6 +79,50 @@ def tails(C: np.ndarray) -> tuple:
     return tx, ty, mx, my
 
 
+def _refinement(tx, ty, mx, my, tol, b, depth, max_depth, min_width, noise):
+    """Whether one patch is halved: (can, want, stalled, ratio).
+
+    ``want``: a tail (per direction, trailing coefficients ``tx``/``ty``
+    against ``tol``) is above the tolerance and not accepted by the noise
+    allowance; ``stalled``: accepted by it (tails within ``noise`` x tol
+    and a plateau, at least a tenth of the middle-order coefficients
+    ``mx``/``my``); ``can``: per direction, wanted and below the depth and
+    width caps; ``ratio``: the largest tail / tol per direction.
+    """
+    wide = (b[1] - b[0] > min_width[0], b[3] - b[2] > min_width[1])
+    ratio = (float((tx / tol).max()), float((ty / tol).max()))
+    want = [ratio[d] > 1.0 for d in (0, 1)]
+    plateau = (bool(((tx <= tol) | (tx >= 0.1 * mx)).all()), bool(((ty <= tol) | (ty >= 0.1 * my)).all()))
+    stalled = [want[d] and ratio[d] <= noise and plateau[d] for d in (0, 1)]
+    noise_limited = any(stalled) and not any(w and not s for w, s in zip(want, stalled))
+    if noise_limited:
+        want = [False, False]
+    can = [want[d] and depth[d] < max_depth[d] and wide[d] for d in (0, 1)]
+    return can, any(want), noise_limited, ratio
+
+
+def _halve(b, can, ratio):
+    """(direction, midpoint, lower half, upper half) of patch ``b``: the direction with the larger tail if both can."""
+    d = 0 if can[0] else 1
+    if can[0] and can[1]:
+        d = 0 if ratio[0] >= ratio[1] else 1
+    mid = 0.5 * (b[2 * d] + b[2 * d + 1])
+    lo, hi = b.copy(), b.copy()
+    lo[2 * d + 1] = mid
+    hi[2 * d] = mid
+    return d, mid, lo, hi
+
+
+def _split_node(nodes, split, nid, d, mid):
+    """Make node ``nid`` an inner node halved in direction ``d`` at ``mid``; returns its two new (empty) children."""
+    left, right = len(nodes), len(nodes) + 1
+    nodes[nid] = [d, left, right]
+    split[nid] = mid
+    nodes += [[-1, -1, -1], [-1, -1, -1]]
+    split += [0.0, 0.0]
+    return left, right
+
+
 def build_tree(func, box, nx, ny, tol, *, keep=None, max_depth=(24, 24), min_width=(0.0, 0.0), noise=1.0):
     """Adaptive patches of ``func`` over ``box``.
 
@@ -136,35 +180,16 @@ def build_tree(func, box, nx, ny, tol, *, keep=None, max_depth=(24, 24), min_wid
             tx, ty, mx, my = tails(C)
             for r, i in enumerate(idx):
                 nid, b, depth = pending[i]
-                wide = (b[1] - b[0] > min_width[0], b[3] - b[2] > min_width[1])
-                ratio = (float((tx[r] / tol).max()), float((ty[r] / tol).max()))
-                want = [ratio[d] > 1.0 for d in (0, 1)]
-                plateau = (bool(((tx[r] <= tol) | (tx[r] >= 0.1 * mx[r])).all()),
-                           bool(((ty[r] <= tol) | (ty[r] >= 0.1 * my[r])).all()))
-                stalled = [want[d] and ratio[d] <= noise and plateau[d] for d in (0, 1)]
-                if any(stalled) and not any(w and not s for w, s in zip(want, stalled)):
-                    noisy += 1
-                    want = [False, False]
-                can = [want[d] and depth[d] < max_depth[d] and wide[d] for d in (0, 1)]
+                can, want, stalled, ratio = _refinement(tx[r], ty[r], mx[r], my[r], tol, b, depth, max_depth, min_width, noise)
+                noisy += stalled
                 if not any(can):
-                    if any(want):
-                        unresolved += 1
+                    unresolved += want
                     nodes[nid] = [-1, len(boxes_out), -1]
                     boxes_out.append(b)
                     coefs_out.append(C[r])
                     continue
-                d = 0 if can[0] else 1
-                if can[0] and can[1]:
-                    d = 0 if ratio[0] >= ratio[1] else 1
-                mid = 0.5 * (b[2 * d] + b[2 * d + 1])
-                lo, hi = b.copy(), b.copy()
-                lo[2 * d + 1] = mid
-                hi[2 * d] = mid
-                left, right = len(nodes), len(nodes) + 1
-                nodes[nid] = [d, left, right]
-                split[nid] = mid
-                nodes += [[-1, -1, -1], [-1, -1, -1]]
-                split += [0.0, 0.0]
+                d, mid, lo, hi = _halve(b, can, ratio)
+                left, right = _split_node(nodes, split, nid, d, mid)
                 dl = (depth[0] + 1, depth[1]) if d == 0 else (depth[0], depth[1] + 1)
                 nxt += [(left, lo, dl), (right, hi, dl)]
         pending = nxt

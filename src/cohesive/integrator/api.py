@@ -18,7 +18,7 @@ from cohesive.physics import jkr, scaling
 from cohesive.physics.validation import InputError, check_array, check_nonnegative, check_positive
 from cohesive.integrator import kernels, outputs as o
 from cohesive.integrator.kernels import METHODS, collide_kernel
-from cohesive.integrator.outputs import EXTRA_KEYS, INPUT_KEYS, OUTPUT_KEYS, STATUS_MESSAGES, STATUS_STUCK
+from cohesive.integrator.outputs import EXTRA_KEYS, INPUT_KEYS, INPUT_KINDS, OUTPUT_KEYS, STATUS_MESSAGES, STATUS_STUCK
 
 #: default relative tolerance of the default method (see benchmarks/: gives
 #: <= 1e-8 relative error in J_c and e)
@@ -92,7 +92,13 @@ class CollisionResult:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
-def _codes(method, dissipation, break_point):
+def _settings(method, dissipation, break_point, rtol, steps_per_hertz_time, max_steps) -> tuple:
+    """Validated settings of :func:`collide` / :func:`collide_batch` as the kernel's arguments.
+
+    Returns (method, law, break, rtol, steps_per_hertz_time, max_steps):
+    the first three as codes, the knobs with their defaults filled in.
+    Raises :class:`InputError` naming the bad setting.
+    """
     try:
         mc = METHODS[method]
     except KeyError:
@@ -102,10 +108,6 @@ def _codes(method, dissipation, break_point):
         bc = jkr.break_code(break_point)
     except ValueError as err:
         raise InputError(str(err)) from None
-    return mc, lc, bc
-
-
-def _knobs(method, rtol, steps_per_hertz_time, max_steps):
     rtol = DEFAULT_RTOL if rtol is None else check_positive("rtol", rtol)
     if not rtol < 1e-2:
         raise InputError(f"rtol = {rtol!r} is out of range; allowed: 0 < rtol < 1e-2")
@@ -113,17 +115,25 @@ def _knobs(method, rtol, steps_per_hertz_time, max_steps):
         "steps_per_hertz_time", steps_per_hertz_time
     )
     cap = DEFAULT_MAX_STEPS[method] if max_steps is None else int(check_positive("max_steps", max_steps))
-    return rtol, n, cap
+    return mc, lc, bc, rtol, n, cap
+
+
+_SCALAR_CHECKS = {"positive": check_positive, "nonnegative": check_nonnegative}
 
 
 def validate_inputs(R_eff, m_eff, E_eff, gamma, A, v0):
     """Check one set of collision inputs; raise :class:`InputError` naming the bad one."""
-    check_positive("R_eff", R_eff)
-    check_positive("m_eff", m_eff)
-    check_positive("E_eff", E_eff)
-    check_nonnegative("gamma", gamma)
-    check_nonnegative("A", A)
-    check_positive("v0", v0)
+    for name, value, kind in zip(INPUT_KEYS, (R_eff, m_eff, E_eff, gamma, A, v0), INPUT_KINDS):
+        _SCALAR_CHECKS[kind](name, value)
+
+
+def _batch_inputs(*inputs) -> tuple:
+    """The six inputs of :func:`collide_batch` broadcast, flat, contiguous float arrays, checked."""
+    arrays = np.broadcast_arrays(*(np.atleast_1d(np.asarray(q, dtype=float)) for q in inputs))
+    flat = tuple(np.ascontiguousarray(a.ravel()) for a in arrays)
+    for name, arr, kind in zip(INPUT_KEYS, flat, INPUT_KINDS):
+        check_array(name, arr, kind)
+    return flat
 
 
 def collide(
@@ -181,16 +191,11 @@ def collide(
     CollisionResult
     """
     validate_inputs(R_eff, m_eff, E_eff, gamma, A, v0)
-    mc, lc, bc = _codes(method, dissipation, break_point)
-    rtol, n, cap = _knobs(method, rtol, steps_per_hertz_time, max_steps)
-    r = collide_kernel(
-        float(R_eff), float(m_eff), float(E_eff), float(gamma), float(A), float(v0), mc, lc, bc, rtol, n, cap
-    )
+    k = _settings(method, dissipation, break_point, rtol, steps_per_hertz_time, max_steps)
+    r = collide_kernel(float(R_eff), float(m_eff), float(E_eff), float(gamma), float(A), float(v0), *k)
     e_m = math.nan
     if partner:
-        e_m = collide_kernel(
-            float(R_eff), float(m_eff), float(E_eff), 0.0, float(A), float(v0), mc, lc, bc, rtol, n, cap
-        )[o.OUT_E]
+        e_m = collide_kernel(float(R_eff), float(m_eff), float(E_eff), 0.0, float(A), float(v0), *k)[o.OUT_E]
     fields = dict(zip(o.KERNEL_FIELDS, r))
     for k in o.INT_KEYS:
         fields[k] = int(fields[k])
@@ -286,45 +291,45 @@ def collide_batch(
         Keys :data:`OUTPUT_KEYS` + :data:`EXTRA_KEYS`; ``stuck`` is bool,
         ``status``, ``n_steps``, ``n_eval`` are int.
     """
-    arrays = np.broadcast_arrays(*(np.atleast_1d(np.asarray(q, dtype=float)) for q in (R_eff, m_eff, E_eff, gamma, A, v0)))
-    R, m, E, g, Ad, v = (np.ascontiguousarray(a.ravel()) for a in arrays)
-    for name, arr, kind in zip(INPUT_KEYS, (R, m, E, g, Ad, v), ("positive", "positive", "positive", "nonnegative", "nonnegative", "positive")):
-        check_array(name, arr, kind)
-    mc, lc, bc = _codes(method, dissipation, break_point)
-    rtol, n, cap = _knobs(method, rtol, steps_per_hertz_time, max_steps)
+    R, m, E, g, Ad, v = _batch_inputs(R_eff, m_eff, E_eff, gamma, A, v0)
+    k = _settings(method, dissipation, break_point, rtol, steps_per_hertz_time, max_steps)
     e_m_map = None
     if partner and e_m_from is not None:
-        if (e_m_from.dissipation, e_m_from.break_point) != (dissipation, break_point):
-            raise InputError(f"e_m_from is a map for {e_m_from.dissipation!r}/{e_m_from.break_point!r}; "
-                             f"the batch runs {dissipation!r}/{break_point!r}")
-        e_m_map = np.asarray(e_m_from.e_m_scaled(scaling.damping_parameter(R, m, E, Ad, v)), dtype=float)
+        e_m_map = _map_e_m(e_m_from, dissipation, break_point, R, m, E, Ad, v)
     out = np.empty((R.shape[0], len(o.BATCH_COLUMNS)))
     old = numba.get_num_threads()
     if threads is not None:
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
     try:
-        starts = range(0, R.shape[0], max(1, int(chunk)))
+        bar = None
         if progress:
             from tqdm import tqdm
 
             bar = tqdm(total=R.shape[0], unit="collision", disable=None)
-        for s in starts:
+        for s in range(0, R.shape[0], max(1, int(chunk))):
             sl = slice(s, s + chunk)
-            _batch_kernel(R[sl], m[sl], E[sl], g[sl], Ad[sl], v[sl], mc, lc, bc, rtol, n, cap,
-                          bool(partner) and e_m_map is None, out[sl])
+            _batch_kernel(R[sl], m[sl], E[sl], g[sl], Ad[sl], v[sl], *k, bool(partner) and e_m_map is None, out[sl])
             if e_m_map is not None:
-                _fill_e_m(R[sl], m[sl], E[sl], g[sl], Ad[sl], v[sl], mc, lc, bc, rtol, n, cap, e_m_map[sl], out[sl])
-            if progress:
+                _fill_e_m(R[sl], m[sl], E[sl], g[sl], Ad[sl], v[sl], *k, e_m_map[sl], out[sl])
+            if bar is not None:
                 bar.update(out[sl].shape[0])
-        if progress:
+        if bar is not None:
             bar.close()
     finally:
         numba.set_num_threads(old)
-    res = {k: out[:, o.BATCH_COLUMNS.index(k)].copy() for k in OUTPUT_KEYS + EXTRA_KEYS}
+    res = {key: out[:, o.BATCH_COLUMNS.index(key)].copy() for key in OUTPUT_KEYS + EXTRA_KEYS}
     res["stuck"] = res["stuck"].astype(bool)
-    for k in o.INT_KEYS:
-        res[k] = res[k].astype(np.int64)
+    for key in o.INT_KEYS:
+        res[key] = res[key].astype(np.int64)
     return res
+
+
+def _map_e_m(e_m_from, dissipation, break_point, R, m, E, A, v0) -> np.ndarray:
+    """e_m per row from a collision map's e_m(beta) (NaN outside its range); the map must match the settings."""
+    if (e_m_from.dissipation, e_m_from.break_point) != (dissipation, break_point):
+        raise InputError(f"e_m_from is a map for {e_m_from.dissipation!r}/{e_m_from.break_point!r}; "
+                         f"the batch runs {dissipation!r}/{break_point!r}")
+    return np.asarray(e_m_from.e_m_scaled(scaling.damping_parameter(R, m, E, A, v0)), dtype=float)
 
 
 def status_message(status: int) -> str:

@@ -87,6 +87,8 @@ _MIN_FACTOR = 0.2
 _MAX_FACTOR = 10.0
 _ERR_EXP = -1.0 / 8.0
 _CONTINUE = 99  # internal: recovery goes on
+_ACCEPT, _RETRY, _FAIL = 0, 1, 2  # internal: verdicts on a step attempt
+_FREE, _TRAPPED, _STUCK_NOW = 0, 1, 2  # internal: trap verdicts
 # Helpers called on every step take scalars only: a call with array
 # arguments (reference counting) made the step loop 13-25 % slower (measured).
 
@@ -272,12 +274,120 @@ def _outputs(g, beta, method, law, brk, status, y, q_turn, J_comp, n_steps, n_ev
     return (nan, nan, nan, nan, nan, nan, nan, nan, status, n_steps, n_eval)
 
 
+@njit(cache=True)
+def _judge_step(err, finite, adaptive, h, err_exp):
+    """(verdict, h) of a step attempt: _ACCEPT, _RETRY with a smaller h, or _FAIL (non-finite)."""
+    if not finite:
+        if adaptive and h > 1e-12:
+            return _RETRY, h * _MIN_FACTOR
+        return _FAIL, h
+    if adaptive and err > 1.0:
+        return _RETRY, h * max(_MIN_FACTOR, _SAFETY * err**err_exp)
+    return _ACCEPT, h
+
+
+@njit(cache=True)
+def _trap_verdict(trap_test, phase, trapped, adaptive, x_state, w, x, g, E_break, w_small, x_settle):
+    """Trap test of an accepted step (scalars only): _FREE, _TRAPPED or _STUCK_NOW.
+
+    Below E_break the pair can never reach the break point again
+    (:func:`_trap_limits`).  In compression at speed >= w_small it is
+    _TRAPPED: stuck, but a_max is still ahead, so the integration goes on
+    to the maximum; otherwise it is _STUCK_NOW (in recovery, or creeping
+    into the well with the maximum reached within w_small).
+    """
+    if not (trap_test and (phase == 1 or w < w_small or (adaptive and not trapped and x_state >= x_settle))):
+        return _FREE
+    if _energy(w, x, g) >= E_break:
+        return _FREE
+    return _TRAPPED if (phase == 0 and w >= w_small) else _STUCK_NOW
+
+
+@njit(cache=True)
+def _integrate(meth, g, beta, law, rtol, max_steps, adaptive, h, target_end, limits, y, f0, K, ynew, fnew, cnt):
+    """Step loop of one collision from contact start: compression, trap test, recovery, break.
+
+    y, f0 hold the state and its derivatives at contact start and, on
+    return, at the end.  limits is :func:`_trap_limits`'s tuple.  Returns
+    (status, q_turn, J_comp, n_steps): q_turn is the first state variable at
+    maximum compression, J_comp the scaled impulse j there.
+    """
+    trap_test, E_break, w_small, x_settle, q_cut = limits
+    err_exp = _ERR_EXP
+    n_steps = 0
+    phase = 0  # 0 compression (w > 0), 1 recovery
+    status = STATUS_MAX_STEPS
+    J_comp = 0.0
+    q_turn = y[0]
+    rejected = False
+    trapped = False  # proved stuck during compression, integrating on to the maximum
+    while n_steps < max_steps:
+        if meth == METHOD_DEFAULT and _stiff(n_steps, h, g, beta, law, y[0]):
+            meth = METHOD_STIFF
+            err_exp = ERR_EXP_STIFF
+        err = step(meth, y, f0, h, g, beta, law, K, ynew, fnew, rtol, cnt)
+        n_steps += 1
+        finite = math.isfinite(err)
+        for i in range(NSTATE):
+            finite = finite and math.isfinite(ynew[i])
+        verdict, h = _judge_step(err, finite, adaptive, h, err_exp)
+        if verdict == _RETRY:
+            rejected = True
+            continue
+        if verdict == _FAIL:
+            status = STATUS_NONFINITE
+            break
+        # accepted step: check events in order
+        if phase == 0 and ynew[1] <= 0.0:  # maximum compression
+            n_steps += _to_maximum_compression(meth, y, f0, h, g, beta, law, K, ynew, fnew, rtol, cnt)
+            phase = 1
+            q_turn = y[0]
+            J_comp = y[3]
+            if trapped:
+                status = STATUS_STUCK
+                break
+            continue
+        trap = _trap_verdict(trap_test, phase, trapped, adaptive, ynew[0], ynew[1],
+                             ynew[0] if adaptive else fnew[NSTATE], g, E_break, w_small, x_settle)
+        if trap == _TRAPPED:
+            trapped = True  # cannot separate any more; a_max is still ahead
+        elif trap == _STUCK_NOW:
+            _copy(y, ynew)
+            if phase == 0:  # creeping into the well: the maximum within w_small
+                q_turn = ynew[0]
+                J_comp = ynew[3]
+            status = STATUS_STUCK
+            break
+        if phase == 1 and (ynew[0] <= target_end or ynew[1] > 0.0 or ynew[0] <= q_cut):
+            status, nit = _recovery(meth, g, beta, law, y, f0, h, target_end, q_cut, K, ynew, fnew, rtol, cnt)
+            n_steps += nit
+            if status != _CONTINUE:
+                break
+            status = STATUS_MAX_STEPS
+        for i in range(NSTATE + 1):
+            y[i] = ynew[i]
+            f0[i] = fnew[i]
+        if adaptive:
+            h = _next_step(h, err, err_exp, rejected)
+            rejected = False
+    if status == STATUS_MAX_STEPS and trapped:
+        status = STATUS_STUCK  # proved; the maximum so far is a lower bound of a_max
+        q_turn = y[0]
+        J_comp = y[3]
+    return status, q_turn, J_comp, n_steps
+
+
 # --------------------------------------------------------------------------
 # one collision, scaled
 # --------------------------------------------------------------------------
 @njit(cache=True)
 def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_steps):
     """One collision in Hertz-scaled variables.
+
+    Phases: :func:`_contact_start`, :func:`_trap_limits`, the step loop
+    :func:`_integrate` (compression, :func:`_to_maximum_compression`,
+    :func:`_trap_verdict`, :func:`_recovery` with the break) and
+    :func:`_outputs` (outputs and their physical checks).
 
     Parameters
     ----------
@@ -306,74 +416,11 @@ def collide_scaled(g, beta, method, law, brk, rtol, steps_per_hertz_time, max_st
     y, f0, ynew, fnew = np.zeros(NSTATE + 1), np.zeros(NSTATE + 1), np.zeros(NSTATE + 1), np.zeros(NSTATE + 1)
     target_end, h = _contact_start(g, beta, method, law, brk, rtol, steps_per_hertz_time, y, f0)
     adaptive = method == METHOD_DEFAULT
-    trap_test, E_break, w_small, x_settle, q_cut = _trap_limits(g, beta, method, brk, rtol, adaptive)
+    limits = _trap_limits(g, beta, method, brk, rtol, adaptive)
     cnt = np.ones(1, dtype=np.int64)  # force evaluations
     meth = METHOD_TIME_U if (method != METHOD_DEFAULT and brk == 1) else method
-    err_exp = _ERR_EXP
-    n_steps = 0
-    phase = 0  # 0 compression (w > 0), 1 recovery
-    status = STATUS_MAX_STEPS
-    J_comp = 0.0
-    q_turn = y[0]
-    rejected = False
-    trapped = False  # proved stuck during compression, integrating on to the maximum
-    while n_steps < max_steps:
-        if meth == METHOD_DEFAULT and _stiff(n_steps, h, g, beta, law, y[0]):
-            meth = METHOD_STIFF
-            err_exp = ERR_EXP_STIFF
-        err = step(meth, y, f0, h, g, beta, law, K, ynew, fnew, rtol, cnt)
-        n_steps += 1
-        finite = math.isfinite(err)
-        for i in range(NSTATE):
-            finite = finite and math.isfinite(ynew[i])
-        if not finite:
-            if adaptive and h > 1e-12:
-                h *= _MIN_FACTOR
-                rejected = True
-                continue
-            status = STATUS_NONFINITE
-            break
-        if adaptive and err > 1.0:
-            h *= max(_MIN_FACTOR, _SAFETY * err**err_exp)
-            rejected = True
-            continue
-        # accepted step: check events in order
-        if phase == 0 and ynew[1] <= 0.0:
-            n_steps += _to_maximum_compression(meth, y, f0, h, g, beta, law, K, ynew, fnew, rtol, cnt)
-            phase = 1
-            q_turn = y[0]
-            J_comp = y[3]
-            if trapped:
-                status = STATUS_STUCK
-                break
-            continue
-        if trap_test and (phase == 1 or ynew[1] < w_small or (adaptive and not trapped and ynew[0] >= x_settle)):
-            if _energy(ynew[1], ynew[0] if adaptive else fnew[NSTATE], g) < E_break:
-                if phase == 0 and ynew[1] >= w_small:
-                    trapped = True  # cannot separate any more; a_max is still ahead
-                else:
-                    _copy(y, ynew)
-                    if phase == 0:  # creeping into the well: the maximum within w_small
-                        q_turn = ynew[0]
-                        J_comp = ynew[3]
-                    status = STATUS_STUCK
-                    break
-        if phase == 1 and (ynew[0] <= target_end or ynew[1] > 0.0 or ynew[0] <= q_cut):
-            status, nit = _recovery(meth, g, beta, law, y, f0, h, target_end, q_cut, K, ynew, fnew, rtol, cnt)
-            n_steps += nit
-            if status != _CONTINUE:
-                break
-            status = STATUS_MAX_STEPS
-        for i in range(NSTATE + 1):
-            y[i] = ynew[i]
-            f0[i] = fnew[i]
-        if adaptive:
-            h = _next_step(h, err, err_exp, rejected)
-            rejected = False
-    if status == STATUS_MAX_STEPS and trapped:
-        status = STATUS_STUCK  # proved; the maximum so far is a lower bound of a_max
-        q_turn = y[0]
-        J_comp = y[3]
+    status, q_turn, J_comp, n_steps = _integrate(meth, g, beta, law, rtol, max_steps, adaptive, h, target_end,
+                                                 limits, y, f0, K, ynew, fnew, cnt)
     return _outputs(g, beta, method, law, brk, status, y, q_turn, J_comp, n_steps, cnt[0])
 
 

@@ -49,6 +49,8 @@ OUTPUT_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delt
 #: further per-collision diagnostics returned by :func:`collide_batch`
 EXTRA_KEYS = ("n_steps", "n_eval", "J_el", "J_dis")
 INPUT_KEYS = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
+#: allowed range of each input (cohesive.physics.validation kinds), in INPUT_KEYS order
+INPUT_KINDS = ("positive", "positive", "positive", "nonnegative", "nonnegative", "positive")
 #: columns of collide_batch's work array: the kernel's fields, then e_m
 BATCH_COLUMNS = KERNEL_FIELDS + ("e_m",)
 COL_E_M = len(KERNEL_FIELDS)
