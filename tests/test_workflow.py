@@ -183,15 +183,20 @@ def check_editing_one_closure_refits_only_it(wd, tmp_path, repo):
     assert jobs.get("scene_pair") == 1  # one job runs every provider of the pair scene
 
 
+def _job_blocks(dry_run_output):
+    """(rule, text) of each job block of a dry run (rules and local rules)."""
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", dry_run_output):
+        m = re.match(r"(?:local)?rule (\w+):", block)
+        if m:
+            yield m.group(1), block
+
+
 def scheduled_wildcards(dry_run_output):
     """{rule: set of wildcard strings} of the jobs of a dry run."""
     out = {}
-    for block in re.split(r"\n(?=rule \w+:)", dry_run_output):
-        m = re.match(r"rule (\w+):", block)
-        if not m:
-            continue
+    for rule, block in _job_blocks(dry_run_output):
         w = re.search(r"^\s*wildcards: (.*)$", block, re.M)
-        out.setdefault(m.group(1), set()).add(w.group(1).strip() if w else "")
+        out.setdefault(rule, set()).add(w.group(1).strip() if w else "")
     return out
 
 
@@ -212,15 +217,12 @@ def _library_modules(files):
 def job_library_files(dry_run_output):
     """{rule: (library modules among the job inputs, those named in "Updated input files")}, per job block."""
     found = {}
-    for block in re.split(r"\n(?=(?:local)?rule \w+:)", dry_run_output):
-        m = re.match(r"(?:local)?rule (\w+):", block)
-        if not m:
-            continue
+    for rule, block in _job_blocks(dry_run_output):
         inputs = re.search(r"^\s*input: (.*)$", block, re.M)
         reason = re.search(r"^\s*reason: (.*)$", block, re.M)
         upd = re.search(r"Updated input files: ([^;]*)", reason.group(1)) if reason else None
         ins = _library_modules(inputs.group(1).split(", ")) if inputs else set()
-        found.setdefault(m.group(1), []).append((ins, _library_modules(upd.group(1).split(", ")) if upd else None))
+        found.setdefault(rule, []).append((ins, _library_modules(upd.group(1).split(", ")) if upd else None))
     return found
 
 

@@ -85,6 +85,10 @@ class ExactCollision:
     J_c: float
 
 
+# This peer is deliberately independent of the integrator: its own potential and quadrature,
+# only the closed-form JKR relations from cohesive.physics.jkr, and its own result type.  It
+# restates the pair quantities R*, m*, E* with their own docstring lines, which `duplicates`
+# reports as a repeat of cohesive/physics/properties.py: intended, keep it.
 def exact_collision(R_eff, m_eff, E_eff, gamma, v0):
     """Exact outcome of an undamped JKR collision by quadrature.
 

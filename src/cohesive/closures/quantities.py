@@ -90,23 +90,29 @@ TARGETS = {
 }
 
 
+#: input name -> its value from (R*, m*, E*, gamma, A, v0): the groups of cohesive.physics.groups
+#: and cohesive.physics.scaling, never re-derived here
+_INPUT_FUNCTIONS = {
+    "Pi1": lambda R, m, E, gamma, A, v0: groups.pi1(R, A, v0),
+    "Pi2": lambda R, m, E, gamma, A, v0: groups.pi2(m, gamma, A),
+    "Pi3": lambda R, m, E, gamma, A, v0: groups.pi3(E, gamma, A, v0),
+    "X": lambda R, m, E, gamma, A, v0: groups.restitution_x(R, m, E, A),
+    "Y": lambda R, m, E, gamma, A, v0: groups.restitution_y(R, A, v0),
+    "g": lambda R, m, E, gamma, A, v0: adhesion_parameter(R, m, E, gamma, v0),
+    "beta": lambda R, m, E, gamma, A, v0: damping_parameter(R, m, E, A, v0),
+    "kappa": lambda R, m, E, gamma, A, v0: viscoelastic_kappa(R, m, E, A, v0),
+    "Pi1Pi3": lambda R, m, E, gamma, A, v0: groups.pi1_pi3(R, E, gamma),
+}
+
+
 def input_values(name: str, R, m, E, gamma, A, v0) -> np.ndarray:
     """Value of input ``name`` (see module table), broadcast over arrays."""
-    R, m, E, gamma, A, v0 = (np.asarray(q, dtype=float) for q in (R, m, E, gamma, A, v0))
+    try:
+        func = _INPUT_FUNCTIONS[name]
+    except KeyError:
+        raise ValueError(f"input {name!r} is unknown; allowed: {INPUTS}") from None
     with np.errstate(divide="ignore", invalid="ignore"):
-        if name in ("Pi1", "Pi2", "Pi3"):
-            return groups.impulse_groups(R, m, E, gamma, A, v0)[int(name[-1]) - 1]
-        if name in ("X", "Y"):
-            return groups.restitution_groups(R, m, E, A, v0)["XY".index(name)]
-        if name == "g":
-            return adhesion_parameter(R, m, E, gamma, v0)
-        if name == "beta":
-            return damping_parameter(R, m, E, A, v0)
-        if name == "kappa":
-            return viscoelastic_kappa(R, m, E, A, v0)
-        if name == "Pi1Pi3":
-            return R * E / gamma
-    raise ValueError(f"input {name!r} is unknown; allowed: {INPUTS}")
+        return func(*(np.asarray(q, dtype=float) for q in (R, m, E, gamma, A, v0)))
 
 
 def scale_values(scale: str, R, m, E, gamma, A, v0) -> np.ndarray:

@@ -34,6 +34,9 @@ class ClosureSpec:
     degrees : tuple of int
         Candidate total degrees of ``poly`` (chosen by cross-validation).
     cv_folds, bootstrap, seed : int
+
+    The field defaults are the defaults of ``from_config`` (and equal the
+    config schema's, tests/test_config_docs.py).
     """
 
     name: str
@@ -86,10 +89,10 @@ class ClosureSpec:
         points = cfg.get("points", "restitution" if target == "e_m" else "impulse")
         if points not in POINT_SETS:
             raise ClosureConfigError(f"{key}.points = {points!r}; allowed: {POINT_SETS}")
-        order = int(cfg.get("order", 2))
+        order = int(cfg.get("order", _default("order")))
         if order < 1:
             raise ClosureConfigError(f"{key}.order = {order}; allowed: >= 1")
-        degrees = tuple(cfg.get("degrees", (1, 2, 3, 4)))
+        degrees = tuple(cfg.get("degrees", _default("degrees")))
         if not degrees or any((not isinstance(d, int)) or d < 0 for d in degrees):
             raise ClosureConfigError(f"{key}.degrees = {list(degrees)}; allowed: non-empty list of integers >= 0")
         where = []
@@ -121,14 +124,20 @@ class ClosureSpec:
         for p, v in initial:
             if p in bd and not bd[p][0] <= v <= bd[p][1]:
                 raise ClosureConfigError(f"{key}.initial.{p} = {v} lies outside bounds.{p} = {list(bd[p])}")
-        cv_folds = int(cfg.get("cv_folds", 5))
+        cv_folds = int(cfg.get("cv_folds", _default("cv_folds")))
         if cv_folds < 2:
             raise ClosureConfigError(f"{key}.cv_folds = {cv_folds}; allowed: >= 2")
-        boot = int(cfg.get("bootstrap", 100))
+        boot = int(cfg.get("bootstrap", _default("bootstrap")))
         if boot < 0:
             raise ClosureConfigError(f"{key}.bootstrap = {boot}; allowed: >= 0")
         return cls(name, target, form, inputs, scale, fit_space, points, tuple(where), tuple(initial),
-                   tuple(bounds), order, degrees, cv_folds, boot, int(cfg.get("seed", 0)))
+                   tuple(bounds), order, degrees, cv_folds, boot, int(cfg.get("seed", _default("seed"))))
+
+
+def _default(field: str):
+    """The dataclass default of a ClosureSpec field: the only copy in Python of the settings' defaults
+    (the config schema states the same values; tests/test_config_docs.py keeps them equal)."""
+    return ClosureSpec.__dataclass_fields__[field].default
 
 
 def _finite(v) -> bool:

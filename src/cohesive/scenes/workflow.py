@@ -70,8 +70,14 @@ def channel_scene(cfg) -> ChannelScene:
     return ChannelScene.from_config(c, material(cfg))
 
 
+def scene_object(cfg, scene):
+    """The scene ``scene`` ("pair", "clouds" or "channel") built from the ``scenes:`` config."""
+    return {"pair": pair_scene, "clouds": clouds_scene, "channel": channel_scene}[scene](cfg)
+
+
 def gammas(cfg, scene):
-    return [float(g) for g in cfg[scene]["gammas"]]
+    """Surface energies [J/m^2] a scene runs (the scene object's, defaults included)."""
+    return list(scene_object(cfg, scene).gammas)
 
 
 def write_json(obj, path):
@@ -109,8 +115,8 @@ def pair_impacts(cfg, df):
     for (prov, g), grp in pp.groupby(["provider", "gamma"]):
         rows += analysis.histogram_rows(prov, g, grp["vn"].to_numpy(), grp["impact_parameter"].to_numpy())
     tab = pd.DataFrame(rows, columns=analysis.IMPACT_COLUMNS)
-    sticks = analysis.sticking_table([provider(cfg, n) for n in scene_providers(cfg, "pair")], material(cfg),
-                                     gammas(cfg, "pair"))
+    sc = pair_scene(cfg)
+    sticks = analysis.sticking_table([provider(cfg, n) for n in scene_providers(cfg, "pair")], sc.material, sc.gammas)
     return tab, sticks
 
 
@@ -143,7 +149,7 @@ def run_clouds_ensemble(cfg, name, gi, json_path, npz_path):
     """All seeds of one (provider, gamma) of the clouds scene."""
     scene = clouds_scene(cfg)
     oc = provider(cfg, name)
-    g = gammas(cfg, "clouds")[int(gi)]
+    g = scene.gammas[int(gi)]
     summaries = []
     arrays = {}
     for seed in seed_list(cfg["clouds"]):
@@ -197,8 +203,8 @@ def efficiency_table(run_jsons, e_m_first=True):
 def scene_impacts(cfg, scene, run_jsons, run_npzs):
     """(impact histogram table, sticking speeds) of a clouds/channel scene's ensembles."""
     tab = analysis.impact_table(run_jsons, run_npzs)
-    sticks = analysis.sticking_table([provider(cfg, n) for n in scene_providers(cfg, scene)], material(cfg),
-                                     gammas(cfg, scene))
+    sc = scene_object(cfg, scene)
+    sticks = analysis.sticking_table([provider(cfg, n) for n in scene_providers(cfg, scene)], sc.material, sc.gammas)
     return tab, sticks
 
 
@@ -236,7 +242,7 @@ def run_channel_flow(cfg, npz_path, check_path):
 def run_channel_ensemble(cfg, name, gi, flow_npz, json_path, npz_path):
     scene = channel_scene(cfg)
     oc = provider(cfg, name)
-    g = gammas(cfg, "channel")[int(gi)]
+    g = scene.gammas[int(gi)]
     u0 = np.load(flow_npz)["u"]
     summaries = []
     arrays = {}
@@ -255,7 +261,8 @@ def clouds_snapshots(cfg, npz_paths):
     """Snapshots of one run for Fig. 11: ``clouds.snapshot`` = {provider, gamma_index, seed}
     (default: first provider, largest gamma, first seed).  Returns ([(t, x, r)], title)."""
     c = cfg["clouds"]
-    gs = gammas(cfg, "clouds")
+    scene = clouds_scene(cfg)
+    gs = scene.gammas
     pick = c.get("snapshot", {})
     prov = pick.get("provider", scene_providers(cfg, "clouds")[0])
     gi = int(pick.get("gamma_index", int(np.argmax(gs))))
@@ -264,6 +271,6 @@ def clouds_snapshots(cfg, npz_paths):
     path = next(p for p in npz_paths if Path(p).name == name)
     z = np.load(path)
     snaps = []
-    for ts in clouds_scene(cfg).snapshots:
+    for ts in scene.snapshots:
         snaps.append((ts, z[f"s{seed}_snap{ts:g}_pos"], z[f"s{seed}_snap{ts:g}_radius"]))
     return snaps, f"Clouds, provider {prov}, gamma = {gs[gi]:g} J/m^2, seed {seed} (paper Fig. 11)"
