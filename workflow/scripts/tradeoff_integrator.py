@@ -5,6 +5,7 @@ import pandas as pd
 
 from cohesive.study import pipeline
 from cohesive.study import tradeoffs_integrator as tradeoffs
+from cohesive.study.plotting import tradeoffs as plots
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(1)  # the costs are per core
@@ -18,4 +19,4 @@ table = tradeoffs.integrator_tradeoff(sample, settings, repeats=int(spec.get("re
 table.insert(0, "study", spec["study"])
 logging.info("\n%s", table.to_string())
 pipeline.write_table(table, snakemake.output.table)
-tradeoffs.plot_integrator_tradeoff(table, snakemake.output.figure)  # PNG + PDF, each atomically
+plots.plot_integrator_tradeoff(table, tradeoffs.pareto_front(table), snakemake.output.figure)  # PNG + PDF, each atomically

@@ -5,6 +5,7 @@ import pandas as pd
 
 from cohesive.study import pipeline
 from cohesive.study import tradeoffs_closures as tradeoffs
+from cohesive.study.plotting import tradeoffs as plots
 from cohesive.closures import ClosureSpec
 
 pipeline.setup_logging(snakemake.log[0])
@@ -16,4 +17,4 @@ table = tradeoffs.learning_curve(points, specs, [int(n) for n in spec["sizes"]],
 table.insert(0, "study", spec["study"])
 logging.info("\n%s", table.to_string())
 pipeline.write_table(table, snakemake.output.table)
-tradeoffs.plot_learning_curve(table, snakemake.output.figure)  # PNG + PDF, each atomically
+plots.plot_learning_curve(table, snakemake.output.figure)  # PNG + PDF, each atomically

@@ -6,6 +6,7 @@ import pandas as pd
 
 from cohesive.study import pipeline
 from cohesive.study import tradeoffs_scenes as tradeoffs
+from cohesive.study.plotting import tradeoffs as plots
 
 pipeline.setup_logging(snakemake.log[0])
 i = snakemake.input
@@ -21,4 +22,4 @@ sources = [(p, r) for _, p, r in tradeoffs.DIFFERENCE_SOURCES]
 diff = tradeoffs.difference_sources(tradeoffs.scene_provider_comparison(pair, thr, runs, sources))
 logging.info("\n%s", diff.to_string())
 pipeline.write_table(diff, snakemake.output.differences)
-tradeoffs.plot_scene_provider_comparison(table, eff, snakemake.output.figure)  # PNG + PDF, each atomically
+plots.plot_scene_provider_comparison(table, eff, snakemake.output.figure)  # PNG + PDF, each atomically

@@ -5,7 +5,6 @@ import numpy as np
 import pandas as pd
 
 
-
 def learning_curve(points: pd.DataFrame, specs, sizes, seed: int, holdout: float = 0.2) -> pd.DataFrame:
     """Each closure's error against the number of design points it is fitted on.
 
@@ -40,18 +39,3 @@ def learning_curve(points: pd.DataFrame, specs, sizes, seed: int, holdout: float
                 "holdout_max_rel": float(np.max(np.abs(rel))),
             })  # fmt: skip
     return pd.DataFrame(rows)
-
-
-def plot_learning_curve(t: pd.DataFrame, path) -> None:
-    """Hold-out RMS relative error vs design size, one line per closure."""
-    from cohesive.study.plotting.style import plt, save_figure
-
-    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
-    for name, g in t.groupby("closure", sort=True):
-        ax.loglog(g["n"], g["holdout_rms_rel"], "o-", label=f"{name} (hold-out)")
-        ax.loglog(g["n"], g["cv_rms_rel"], ":", color=ax.lines[-1].get_color(), lw=0.8)
-    ax.set_xlabel("design points fitted")
-    ax.set_ylabel("RMS relative error (solid: hold-out, dotted: k-fold CV)")
-    ax.grid(True, which="both", lw=0.3)
-    ax.legend(fontsize=7)
-    save_figure(fig, path)

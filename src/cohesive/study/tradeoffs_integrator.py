@@ -3,7 +3,7 @@
 * :func:`integrator_tradeoff` -- error in J_c, e and t_col against cost for
   every method and its knob, on a design sample
   (``results/tradeoffs/integrator.csv``);
-* :func:`pareto_front` / :func:`plot_integrator_tradeoff` -- the figure;
+* :func:`pareto_front` -- the cost-error Pareto front (the figure: :func:`cohesive.study.plotting.tradeoffs.plot_integrator_tradeoff`);
 * :func:`extremes_study` -- Pi sampled over many decades beyond the
   paper's ranges; every point must end physically (status 0 or 1);
   outcome table against a tight reference.
@@ -81,29 +81,6 @@ def pareto_front(t: pd.DataFrame, err: str = "max_rel_err_J") -> pd.Series:
         dominated = (c <= c[i]) & (e <= e[i]) & ((c < c[i]) | (e < e[i]))
         keep[i] = not dominated.any()
     return pd.Series(keep, index=t.index)
-
-
-def plot_integrator_tradeoff(t: pd.DataFrame, path) -> None:
-    """Error vs cost per method (log-log), Pareto front marked; saved to ``path`` (PNG) and its PDF."""
-    from cohesive.study.plotting.style import plt, save_figure
-
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
-    front = pareto_front(t)
-    for ax, err, label in ((axes[0], "max_rel_err_J", "max rel. error of J_c"), (axes[1], "max_rel_err_e", "max rel. error of e")):
-        for method, g in t.groupby("method", sort=False):
-            y = g[err].clip(lower=1e-16)
-            ax.loglog(g["us_per_collision"], y, "o-", label=method)
-            for _, r in g.iterrows():
-                ax.annotate(r["setting"] + (f" ({r['failed']} failed)" if r["failed"] else ""),
-                            (r["us_per_collision"], max(r[err], 1e-16)), fontsize=6, xytext=(3, 3),
-                            textcoords="offset points")  # fmt: skip
-        f = t[front]
-        ax.loglog(f["us_per_collision"], f[err].clip(lower=1e-16), "k--", lw=0.8, label="Pareto front (J_c)")
-        ax.set_xlabel("cost [µs per collision, one core]")
-        ax.set_ylabel(label)
-        ax.grid(True, which="both", lw=0.3)
-    axes[0].legend(fontsize=7)
-    save_figure(fig, path)
 
 
 def extremes_sample(n: int, decades: float, seed: int, box=PAPER_BOX) -> pd.DataFrame:

@@ -6,8 +6,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from cohesive.atomic import atomic_write
-
 
 def scene_dt_study(cfg: dict, spec: dict) -> pd.DataFrame:
     """Collision counts and efficiency of the clouds and channel scenes against dt.
@@ -199,42 +197,3 @@ def difference_sources(table_pairs: pd.DataFrame) -> pd.DataFrame:
     t = table_pairs.copy()
     t.insert(0, "source", [label.get((p, r)) for p, r in zip(t["provider"], t["reference"])])
     return t[t["source"].notna()].reset_index(drop=True)
-
-
-def plot_scene_provider_comparison(t: pd.DataFrame, efficiencies: dict, path) -> None:
-    """Efficiency vs gamma per provider (clouds, channel; log axis) and the pair thresholds (log axis)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from cohesive.study.plotting.scenes import _errorbars
-    from cohesive.study.plotting.style import provider_style
-
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2), constrained_layout=True)
-    for ax, (scene, eff) in zip(axes[:2], efficiencies.items()):
-        _errorbars(ax, eff[eff["efficiency"] > 0], "efficiency", "ci_low", "ci_high", log=True)
-        ax.set_xlabel("gamma [J/m^2]")
-        ax.set_ylabel("collision efficiency (zero not shown)")
-        ax.set_title(scene)
-    ax = axes[2]
-    pair = t[t["scene"] == "pair"]
-    th = pd.concat([pair[["impact_parameter", "provider", "U_threshold"]],
-                    pair[["impact_parameter", "reference", "U_threshold_reference"]].set_axis(
-                        ["impact_parameter", "provider", "U_threshold"], axis=1)]).drop_duplicates()
-    provs = sorted(th["provider"].unique())
-    bs = sorted(th["impact_parameter"].unique())
-    width = 0.8 / max(1, len(provs))
-    for k, prov in enumerate(provs):
-        g = th[th["provider"] == prov].set_index("impact_parameter")["U_threshold"].reindex(bs)
-        c, _ = provider_style(prov, k)
-        ax.bar(np.arange(len(bs)) + k * width, g.to_numpy(), width, color=c, label=prov)
-    ax.set_xticks(np.arange(len(bs)) + 0.4 - width / 2, [f"b/(2r) = {b:g}" for b in bs])
-    ax.set_yscale("log")
-    ax.set_ylabel("largest agglomerating U_init [m/s]")
-    ax.set_title("pair, gamma > 0")
-    ax.legend(fontsize=7)
-    ax.tick_params(axis="x", labelsize=7)
-    from cohesive.study.plotting.style import save_figure
-
-    save_figure(fig, path)

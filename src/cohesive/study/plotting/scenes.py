@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from cohesive.study.plotting.style import plt, provider_style, save_figure
+from cohesive.study.plotting.style import ci_errorbars, plt, provider_style, save_figure
 
 _MARKERS = "osd^v<>"
 
@@ -84,22 +84,6 @@ def fig11(snaps, title, path):
                                 for t, x, r in snaps], ignore_index=True))
 
 
-def _errorbars(ax, df, ycol, lo, hi, log=False):
-    """Mean and CI bars vs gamma, one provider style each; ``log``: log y axis (values spanning decades)."""
-    for k, (prov, grp) in enumerate(df.groupby("provider")):
-        grp = grp.sort_values("gamma")
-        y = grp[ycol].to_numpy()
-        err = np.vstack([y - grp[lo].to_numpy(), grp[hi].to_numpy() - y])
-        err = np.where(np.isfinite(err), np.maximum(err, 0.0), 0.0)
-        if log:  # a bar reaching 0 cannot be drawn on a log axis: clip it at a tenth of the value
-            err[0] = np.minimum(err[0], 0.9 * y)
-        c, mk = provider_style(prov, k)
-        ax.errorbar(grp.gamma, y, yerr=err, fmt=mk + "-", color=c, capsize=3, label=prov)
-    if log:
-        ax.set_yscale("log")
-    ax.legend(fontsize=8)
-
-
 def impact_figure(table, sticking, path, title):
     """Histograms of the normal approach speed (one panel per provider, one line per gamma) with
     each provider's sticking speed (dashed), and of the impact parameter."""
@@ -132,29 +116,30 @@ def impact_figure(table, sticking, path, title):
     _save(fig, path)
 
 
-def fig12(eff, path, t_eff):
+def _clouds_panel(eff, path, cols, ylabel, paper_fig, log=False):
+    """One clouds ensemble quantity against gamma with its 95 % CI bars (Figs. 12, 13)."""
     fig, ax = plt.subplots(figsize=(6, 4))
-    _errorbars(ax, eff, "efficiency", "ci_low", "ci_high", log=True)
+    ci_errorbars(ax, eff, *cols, log=log)
     ax.set_xlabel("$\\gamma$ [J/m$^2$]")
-    ax.set_ylabel(f"collision efficiency at t = {t_eff:g} s [-]")
-    ax.set_title("Clouds (paper Fig. 12); bars: 95 % CI over seeds", fontsize=9)
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"Clouds (paper Fig. {paper_fig}); bars: 95 % CI over seeds", fontsize=9)
     fig.tight_layout()
     _save(fig, path, eff)
+
+
+def fig12(eff, path, t_eff):
+    _clouds_panel(eff, path, ("efficiency", "ci_low", "ci_high"), f"collision efficiency at t = {t_eff:g} s [-]",
+                  12, log=True)
 
 
 def fig13(eff, path, n_first):
-    fig, ax = plt.subplots(figsize=(6, 4))
-    _errorbars(ax, eff, "mean_e_m_first", "e_m_ci_low", "e_m_ci_high")
-    ax.set_xlabel("$\\gamma$ [J/m$^2$]")
-    ax.set_ylabel(f"mean $e_m$ of the first {n_first} collisions [-]")
-    ax.set_title("Clouds (paper Fig. 13); bars: 95 % CI over seeds", fontsize=9)
-    fig.tight_layout()
-    _save(fig, path, eff)
+    _clouds_panel(eff, path, ("mean_e_m_first", "e_m_ci_low", "e_m_ci_high"),
+                  f"mean $e_m$ of the first {n_first} collisions [-]", 13)
 
 
 def fig14(eff, flow, path, t_end):
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
-    _errorbars(a, eff, "efficiency", "ci_low", "ci_high", log=True)
+    ci_errorbars(a, eff, "efficiency", "ci_low", "ci_high", log=True)
     a.set_xlabel("$\\gamma$ [J/m$^2$]")
     a.set_ylabel(f"collision efficiency after {t_end:g} s [-]")
     a.set_title("Channel (paper Fig. 14); bars: 95 % CI over seeds", fontsize=9)

@@ -52,6 +52,47 @@ def auto_scale(ax, values, axis: str = "y", linthresh: float | None = None) -> s
     return "log"
 
 
+def ci_errorbars(ax, df, ycol, lo, hi, log=False):
+    """Mean and CI bars vs gamma, one provider style each; ``log``: log y axis (values spanning decades)."""
+    for k, (prov, grp) in enumerate(df.groupby("provider")):
+        grp = grp.sort_values("gamma")
+        y = grp[ycol].to_numpy()
+        err = np.vstack([y - grp[lo].to_numpy(), grp[hi].to_numpy() - y])
+        err = np.where(np.isfinite(err), np.maximum(err, 0.0), 0.0)
+        if log:  # a bar reaching 0 cannot be drawn on a log axis: clip it at a tenth of the value
+            err[0] = np.minimum(err[0], 0.9 * y)
+        c, mk = provider_style(prov, k)
+        ax.errorbar(grp.gamma, y, yerr=err, fmt=mk + "-", color=c, capsize=3, label=prov)
+    if log:
+        ax.set_yscale("log")
+    ax.legend(fontsize=8)
+
+
+def overlapping_tick_labels(fig) -> list:
+    """Pairs of tick labels of one axis whose drawn boxes overlap: [(axes title or index, axis, text, text)].
+
+    Draws the figure; labels of ticks outside the view limits and empty labels
+    are not drawn and not counted.  Used by tests/test_plotting.py on every figure.
+    """
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    found = []
+    for k, ax in enumerate(fig.axes):
+        for name, axis, lim in (("x", ax.xaxis, ax.get_xlim()), ("y", ax.yaxis, ax.get_ylim())):
+            lo, hi = min(lim), max(lim)
+            labels = []
+            for t in axis.get_ticklabels(which="both"):
+                pos = t.get_position()[0 if name == "x" else 1]
+                if t.get_visible() and t.get_text().strip() and lo <= pos <= hi:
+                    labels.append((t.get_text(), t.get_window_extent(renderer)))
+            for i in range(len(labels)):
+                for j in range(i + 1, len(labels)):
+                    a, b = labels[i][1], labels[j][1]
+                    if min(a.x1, b.x1) - max(a.x0, b.x0) > 0.5 and min(a.y1, b.y1) - max(a.y0, b.y0) > 0.5:  # px
+                        found.append((ax.get_title() or str(k), name, labels[i][0], labels[j][0]))
+    return found
+
+
 def pdf_path(png) -> Path:
     return Path(png).with_suffix(".pdf")
 
