@@ -36,3 +36,34 @@ def test_schema_defaults_are_the_codes_defaults():
     for key, node in SCHEMA["properties"]["integrator"]["properties"].items():
         if "default" in node:
             assert sig[key].default == node["default"], key
+
+
+def _undescribed(node, schema, base, key, out):
+    """Keys below ``node`` (properties, <name> entries, list items) without a description, $refs followed."""
+    node, base = schema.resolve(node, base)
+    if not isinstance(node, dict):
+        return
+    for name, sub in node.get("properties", {}).items():
+        k = f"{key}.{name}" if key else name
+        if not schema.resolve(sub, base)[0].get("description"):
+            out.append(k)
+        _undescribed(sub, schema, base, k, out)
+    for sub, k in ((node.get("additionalProperties"), f"{key}.<name>"), (node.get("items"), f"{key}[]")):
+        if isinstance(sub, dict):
+            _undescribed(sub, schema, base, k, out)
+
+
+def test_every_schema_key_has_a_description():
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        import config_docs
+    finally:
+        sys.path.pop(0)
+    schema = config_docs.Schema(config_docs.SCHEMA)
+    missing = []
+    _undescribed(schema.root, schema, config_docs.SCHEMA, "", missing)
+    assert not missing, f"schema keys without a description: {missing}"
+    # the check itself sees a key without one
+    probe = []
+    _undescribed({"properties": {"a": {"type": "integer"}}}, schema, config_docs.SCHEMA, "", probe)
+    assert probe == ["a"]
