@@ -7,9 +7,13 @@ statement counts, at module level or inside a function.  A new top-level
 module or package fails here until it is given a layer.
 """
 
+from pathlib import Path
+
 import pytest
 
 from cohesive.study import codedeps
+
+ROOT = Path(__file__).resolve().parents[1]
 
 #: rank of each top-level module or package of ``cohesive`` (equal ranks may import each other)
 LAYERS = {"atomic": 0, "_numba_cache": 0, "physics": 1, "integrator": 2, "closures": 3, "hardsphere": 4, "providers": 4,
@@ -61,3 +65,24 @@ def test_the_check_sees_function_level_and_relative_imports(tmp_path):
                                  ("cohesive.physics.hertz", "cohesive.study.tables")}
     assert graph.imports["cohesive.physics.ok"] == {"cohesive", "cohesive.physics", "cohesive.physics.jkr",
                                                     "cohesive.physics.hertz"}
+
+
+def test_readme_layout_names_every_package_and_module():
+    """The README's Layout block describes the current tree: every package and module is named there."""
+    import re
+
+    text = (ROOT / "README.md").read_text()
+    block = text[text.index("## Layout"):]
+    block = block[block.index("```") + 3:]
+    block = block[: block.index("```")]
+    words = set(re.findall(r"[A-Za-z_][A-Za-z0-9_]*", block))
+    pkg = ROOT / "src" / "cohesive"
+    missing = []
+    for path in sorted(pkg.rglob("*.py")):
+        rel = path.relative_to(pkg)
+        for d in rel.parts[:-1]:
+            if f"{d}/" not in block:
+                missing.append(f"{d}/")
+        if path.stem not in ("__init__", "__main__") and path.stem not in words:
+            missing.append(str(rel))
+    assert not missing, f"not in the README's Layout section: {sorted(set(missing))}"
