@@ -42,9 +42,10 @@ def _load(path):
 
 
 def _time(fn):
-    t0 = time.perf_counter()
+    """(wall, process CPU) seconds of one call; CPU time is the robust one on a shared machine."""
+    t0, c0 = time.perf_counter(), time.process_time()
     fn()
-    return time.perf_counter() - t0
+    return np.array([time.perf_counter() - t0, time.process_time() - c0])
 
 
 def main(argv=None):
@@ -77,23 +78,24 @@ def main(argv=None):
         fn()
     result = collide_batch(*arrays, threads=1)
     stub = lambda *args, **kw: result  # noqa: E731  (the integrator replaced by its result)
-    best = {k: np.inf for k in runs}
-    bare = {k: np.inf for k in runs if k != "collide_batch"}
+    best = {k: np.full(2, np.inf) for k in runs}
+    bare = {k: np.full(2, np.inf) for k in runs if k != "collide_batch"}
     for _ in range(a.repeats):
         for k, fn in runs.items():
-            best[k] = min(best[k], _time(fn))
+            best[k] = np.minimum(best[k], _time(fn))
         cohesive.integrator.collide_batch = stub
         try:
             for k in bare:
-                bare[k] = min(bare[k], _time(runs[k]))
+                bare[k] = np.minimum(bare[k], _time(runs[k]))
         finally:
             cohesive.integrator.collide_batch = collide_batch
     base = best["collide_batch"]
-    print(f"{a.n} rows, one thread, best of {a.repeats} (interleaved)")
-    print(f"{'run':<16s} {'us/row':>8s} {'CLI alone us/row':>17s} {'difference us/row':>18s}")
+    print(f"{a.n} rows, one thread, best of {a.repeats} (interleaved); us/row as wall / process CPU")
+    print(f"{'run':<16s} {'us/row':>14s} {'CLI alone us/row':>17s} {'difference us/row':>18s}")
+    us = lambda t: f"{t[0] / a.n * 1e6:.2f} / {t[1] / a.n * 1e6:.2f}"  # noqa: E731
     for k, t in best.items():
-        extra = "" if k == "collide_batch" else f"{bare[k] / a.n * 1e6:17.2f} {(t - base) / a.n * 1e6:18.2f}"
-        print(f"{k:<16s} {t / a.n * 1e6:8.2f} {extra}")
+        extra = "" if k == "collide_batch" else f"{us(bare[k]):>17s} {us(t - base):>18s}"
+        print(f"{k:<16s} {us(t):>14s} {extra}")
 
 
 if __name__ == "__main__":

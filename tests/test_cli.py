@@ -157,6 +157,22 @@ def test_batch_text_cells_carried_verbatim(tmp_path, capsys):
     assert list(pd.read_csv(out, dtype=str)["id"]) == ["007", "a,b"]
 
 
+def test_batch_input_cells_carried_as_written(tmp_path, capsys):
+    """CSV input cells come back as written (no reformatting), blanks around a number are accepted,
+    and a Parquet output of a CSV input holds the inputs as float64."""
+    inp = _write(tmp_path, "R_eff,m_eff,E_eff,gamma,A,v0\n2.50e-3, 2.6e-4 ,3.7E9,0.370,1e-6,.1\n")
+    out = tmp_path / "o.csv"
+    assert run(capsys, "collide", "--from", str(inp), "--out", str(out))[0] == 0
+    row = pd.read_csv(out, dtype=str, keep_default_na=False).iloc[0]
+    assert [row[c] for c in ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")] == ["2.50e-3", " 2.6e-4 ", "3.7E9", "0.370", "1e-6", ".1"]
+    assert float(row["e"]) == collide(0.0025, 2.6e-4, 3.7e9, 0.37, 1e-6, 0.1).e
+    pq_out = tmp_path / "o.parquet"
+    assert run(capsys, "collide", "--from", str(inp), "--out", str(pq_out))[0] == 0
+    df = pd.read_parquet(pq_out)
+    assert all(df[c].dtype == float for c in ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0"))
+    assert df["m_eff"][0] == 2.6e-4 and df["e"][0] == float(row["e"])
+
+
 def test_batch_out_into_missing_folder(tmp_path, capsys):
     inp = _write(tmp_path, "R_eff,m_eff,E_eff,gamma,A,v0\n1,1,1,1,1,1\n")
     rc, _, err = run(capsys, "collide", "--from", str(inp), "--out", str(tmp_path / "nope" / "o.csv"))

@@ -206,6 +206,8 @@ def batch(a) -> int:
     else:
         res = collide_batch(*(v[c] for c in tables.REQUIRED), **_options(a), threads=a.threads,
                             progress=sys.stderr.isatty())
+    if tables.is_parquet(a.out):  # typed numbers in Parquet (a CSV input carries its cells as text)
+        table = tables.with_columns(table, v)
     tables.write(tables.with_columns(table, {k: res[k] for k in OUT_KEYS}), a.out)
     n_bad = int((res["status"] < 0).sum())
     where = "stdout" if a.out == "-" else a.out

@@ -2,11 +2,14 @@
 
 The format follows the file extension (``.parquet``/``.pq`` Parquet, anything else
 CSV); ``-`` is stdin (CSV, or Parquet recognised by its magic bytes) or stdout
-(CSV).  Reading is pyarrow's multi-threaded C++ parser; the required columns are
-parsed as float64 and checked as whole arrays.  Only when a check fails does a
-second, row-by-row pass over the text find the first bad row and column and
-quote the cell as written.  Columns other than the required ones are carried
-through unchanged (as text for CSV).
+(CSV).  Reading is pyarrow's multi-threaded C++ parser, every CSV column as
+text; the required columns are converted to float64 (pyarrow's cast) and
+checked as whole arrays.  Only when a check fails does a second, row-by-row
+pass over the text find the first bad row and column and quote the cell as
+written.  Every input column is carried through unchanged: a CSV cell is
+written back as the user wrote it (no float formatting of the inputs, which
+was a third of the CSV writer's time); Parquet output gets the inputs as
+float64.
 """
 from __future__ import annotations
 
@@ -17,6 +20,7 @@ import sys
 
 import numpy as np
 import pyarrow as pa
+import pyarrow.compute as pc
 import pyarrow.csv as pacsv
 import pyarrow.parquet as pq
 
@@ -27,8 +31,9 @@ REQUIRED = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 RANGE = {"R_eff": "> 0", "m_eff": "> 0", "E_eff": "> 0", "gamma": ">= 0", "A": ">= 0", "v0": "> 0"}
 PARQUET_EXT = (".parquet", ".pq")
 #: no quotes; a table with a comma, quote or newline in a text cell is written quoted (_QUOTED)
-_PLAIN = pacsv.WriteOptions(quoting_style="none", include_header=False)
-_QUOTED = pacsv.WriteOptions(quoting_style="needed", include_header=False)
+#: (batches of 64k rows: ~7 % less CPU than pyarrow's default 1024)
+_PLAIN = pacsv.WriteOptions(quoting_style="none", include_header=False, batch_size=65536)
+_QUOTED = pacsv.WriteOptions(quoting_style="needed", include_header=False, batch_size=65536)
 
 
 def is_parquet(path: str) -> bool:
@@ -72,14 +77,25 @@ def read(path: str, required=REQUIRED) -> tuple:
         raise InputError(f"--from {name}: missing column(s) {', '.join(missing)}; required: {', '.join(required)}")
     values = {}
     for col in required:
-        try:
-            v = table.column(col).cast(pa.float64()).to_numpy(zero_copy_only=False)
-        except (pa.ArrowInvalid, pa.ArrowNotImplementedError):
-            v = None
+        v = _floats(table.column(col))
         if v is None or not _in_range(v, col).all():
             _raise_first_bad(src, name, parquet, table, required)
         values[col] = np.ascontiguousarray(v, dtype=np.float64)
     return table, values
+
+
+def _floats(column):
+    """float64 values of a column (numbers, or text as written in a CSV); None if a cell is not a number."""
+    try:
+        return column.cast(pa.float64()).to_numpy(zero_copy_only=False)
+    except (pa.ArrowInvalid, pa.ArrowNotImplementedError):
+        pass
+    if pa.types.is_string(column.type):  # blanks around a number: accepted, as by pyarrow's CSV number parser
+        try:
+            return pc.utf8_trim_whitespace(column).cast(pa.float64()).to_numpy(zero_copy_only=False)
+        except (pa.ArrowInvalid, pa.ArrowNotImplementedError):
+            pass
+    return None
 
 
 def _header(src) -> list:
@@ -95,7 +111,7 @@ def _read_csv(src, name: str, required) -> pa.Table:
     header = _header(src)
     if not header:
         raise InputError(f"--from {name}: empty file; expected a header with {', '.join(required)}")
-    types = {c: (pa.float64() if c in required else pa.string()) for c in header}
+    types = {c: pa.string() for c in header}  # every cell as written; the required ones are cast in read()
     convert = pacsv.ConvertOptions(column_types=types, strings_can_be_null=False, quoted_strings_can_be_null=False)
     try:
         return pacsv.read_csv(io.BytesIO(src) if isinstance(src, bytes) else src, convert_options=convert)
