@@ -35,10 +35,11 @@ venv: $(PY)
 install: $(PY)
 	$(PY) -m pip install --quiet -e '.[$(EXTRAS)]'
 
-# LAMMPS is an optional independent peer for the integrator tests; the
-# tests that need it skip with a message when it is absent.
+# LAMMPS is an optional independent peer for the integrator tests, gfortran
+# builds the Fortran closure example; the tests that need them skip when absent.
 install-peer:
 	-@command -v lmp >/dev/null 2>&1 || { (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq lammps >/dev/null) || echo "LAMMPS not installed: peer tests will skip"; }
+	-@command -v gfortran >/dev/null 2>&1 || { (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq gfortran >/dev/null) || echo "gfortran not installed: the Fortran closure test will skip"; }
 
 # A one-node SLURM cluster on this machine for the scale-out test
 # (tests/test_slurm.py; tools/slurm/start.sh starts it, the test stops it).
