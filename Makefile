@@ -8,7 +8,7 @@ PY ?= $(VENV)/bin/python
 # the optional extras installed into the venv (make EXTRAS=test,slurm ...)
 EXTRAS ?= test
 
-.PHONY: install install-peer install-slurm results test test-slurm test-floors benchmark venv
+.PHONY: install install-peer install-slurm results test test-slurm test-floors benchmark venv docs-figures
 
 # Create the venv.  Debian/Ubuntu ship `venv` without ensurepip in a separate
 # package (python3-venv): installed here when we are root, otherwise a clear
@@ -52,6 +52,15 @@ results: install
 
 benchmark: install
 	$(PY) benchmarks/bench_collision.py
+
+# The example figures in docs/img/ (docs/img/README.md): the tiny test config run in its own
+# work folder (never results/), the figures copied from there.
+DOCS_WORK ?= .docs-figures
+DOCS_FIGURES = results/figures/fig3.png results/figures/fig5.png results/figures/parity/tiny/jc_power.png
+docs-figures: install
+	$(PY) -m snakemake $(DOCS_FIGURES) -j2 -d $(DOCS_WORK) --configfile $(CURDIR)/config/test.yaml
+	cp $(DOCS_WORK)/results/figures/fig3.png $(DOCS_WORK)/results/figures/fig5.png docs/img/
+	cp $(DOCS_WORK)/results/figures/parity/tiny/jc_power.png docs/img/parity_jc_power.png
 
 # The suite includes the SLURM end-to-end test (tests/test_slurm.py): where Slurm
 # is installed and we are root it must pass (COHESIVE_REQUIRE_SLURM=1); only
