@@ -111,6 +111,8 @@ def check_tables(wd):
         assert any((wd / "results" / d).rglob("*"))
     assert not list((wd / "results").rglob(".tmp-*"))
     check_every_json_is_strict(wd)
+    logs = sorted((wd / "results" / "logs").rglob("*.log"))
+    assert logs and not [p.name for p in logs if "overlapping tick labels" in p.read_text()]  # style.save_figure
 
 
 def _reject_constant(name):

@@ -6,6 +6,7 @@ where a figure has no table of its own beside it.
 """
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 import matplotlib
@@ -102,7 +103,13 @@ def csv_path(png) -> Path:
 
 
 def save_figure(fig, png, data=None) -> None:
-    """Write ``fig`` as PNG and PDF with the same stem (atomically); ``data`` (a DataFrame) as CSV beside."""
+    """Write ``fig`` as PNG and PDF with the same stem (atomically); ``data`` (a DataFrame) as CSV beside.
+
+    Overlapping tick labels are logged as a warning (the job's log; tests/test_workflow.py fails on one).
+    """
+    bad = overlapping_tick_labels(fig)
+    if bad:
+        logging.getLogger(__name__).warning("%s: overlapping tick labels %s", png, bad)
     atomic_write(png, lambda t: fig.savefig(t, dpi=DPI, format="png"))
     atomic_write(pdf_path(png), lambda t: fig.savefig(t, format="pdf"))
     if data is not None:
