@@ -254,8 +254,10 @@ def check_every_module_edit_reruns_its_importers(wd, repo):
     unmasked = {rule for rule, jobs in job_library_files(out).items() for _, upd in jobs if upd is not None}
     assert {"design", "warm_numba"} <= unmasked, unmasked
     for rule in unmasked & expected.keys():
+        # a job of the rule whose own reason is masked by an upstream job (e.g. a scene run fed by a
+        # refitted closure) has upd None; every job that states its reason must name exactly its modules
         for _, upd in job_library_files(out)[rule]:
-            assert upd == expected[rule], (rule, sorted(expected[rule] ^ (upd or set())))
+            assert upd is None or upd == expected[rule], (rule, sorted(expected[rule] ^ upd))
     # by hand: the cases of issue 11 item 1
     importers = {m: {r for r, mods in expected.items() if m in mods} for m in {m for v in expected.values() for m in v}}
     assert {"paper_comparison", "closure_tables"} <= importers["cohesive.study.tables"]
