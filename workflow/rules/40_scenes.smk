@@ -85,7 +85,7 @@ if "scenes" in config:
                 "results/logs/scenes/clouds/{provider}_g{gi}.log",
             benchmark:
                 "results/benchmarks/scenes/clouds/{provider}_g{gi}.tsv"
-            threads: 1
+            threads: SCENE_THREADS
             script:
                 "../scripts/scene_clouds_run.py"
 
@@ -153,7 +153,7 @@ if "scenes" in config:
                 "results/logs/scenes/channel/{provider}_g{gi}.log",
             benchmark:
                 "results/benchmarks/scenes/channel/{provider}_g{gi}.tsv"
-            threads: 1
+            threads: SCENE_THREADS
             script:
                 "../scripts/scene_channel_run.py"
 
@@ -223,7 +223,7 @@ if "scenes" in config:
                 "results/logs/scenes/sensitivity/{scene}/{variant}.log",
             benchmark:
                 "results/benchmarks/scenes/sensitivity/{scene}/{variant}.tsv"
-            threads: 1
+            threads: SCENE_THREADS
             script:
                 "../scripts/scene_sensitivity_run.py"
 

@@ -38,7 +38,7 @@ $defs:
       - {type: "null"}
       - {type: number, minimum: 0, maximum: 1}
 properties:
-  threads: {type: integer, minimum: 1}
+  threads: {type: integer, minimum: 1, description: "numba threads of a scene job (the engine gives the same result bit for bit for any count)"}
   friction_load:
     description: normal impulse that loads Coulomb friction (cohesive.hardsphere.FRICTION_LOADS)
     enum: [net, paper, repulsive]

@@ -1,16 +1,17 @@
 """Cell list and event tree of the scene engine.
 
-* an O(N) cell list (doubly linked lists per cell) built on the virtual
-  start positions x0 at the start of a step; a particle whose trajectory
-  changes is moved to the cell of its new x0 (:func:`rebin`);
-* a tournament tree over the particles, keyed by (event time, index), yields
-  the next event in O(log N).
+* an O(N) cell list (doubly linked lists per cell) on the virtual start
+  positions x0, built at the start of a step from the cell-ordered storage
+  (:mod:`.order`); a particle whose trajectory changes is moved to the cell
+  of its new x0 (:func:`rebin`);
+* a tournament tree over the slots, keyed by (event time, original id),
+  yields the next event in O(log N).
 """
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
-import numpy as np
 from numba import njit
 
 
@@ -94,87 +95,49 @@ def rebin(i, x0, glo, gw, gn, periodic, head, nxt, prv, cell_of):
     cell_insert(i, cell_of_particle(x0, i, glo, gw, gn, periodic), head, nxt, prv, cell_of)
 
 
-@njit(cache=True)
-def build_grid(pos, alive, lo, hi, periodic, rmax, hcell, cap, glo, gw, gn, head, nxt, prv, cell_of):
-    """Cell grid on the start positions and every live particle binned into it.
-
-    Cells of width >= hcell [m] over the box (periodic / walled axes) or the
-    particles' extent plus r_max (open axes); hcell grows by 1.25 until at
-    most ``cap`` cells remain.  Writes glo, gw, gn (grid origin [m], cell
-    width [m], cells per axis) and the lists; returns ``head`` (reallocated
-    when the grid outgrew it).
-    """
-    n = pos.shape[0]
-    ext = np.zeros(3)
-    for ax in range(3):
-        if math.isinf(lo[ax]) or math.isinf(hi[ax]):
-            mn = np.inf
-            mx = -np.inf
-            for i in range(n):
-                if alive[i]:
-                    mn = min(mn, pos[i, ax])
-                    mx = max(mx, pos[i, ax])
-            glo[ax] = mn - rmax
-            ext[ax] = mx - mn + 2.0 * rmax
-        else:
-            glo[ax] = lo[ax]
-            ext[ax] = hi[ax] - lo[ax]
-    while True:
-        total = 1
-        for ax in range(3):
-            gn[ax] = max(1, int(ext[ax] / hcell))
-            gw[ax] = ext[ax] / gn[ax]
-            total *= gn[ax]
-        if total <= cap:
-            break
-        hcell *= 1.25
-    ncell = gn[0] * gn[1] * gn[2]
-    if head.shape[0] < ncell:
-        head = np.full(ncell, -1, dtype=np.int64)
-    else:
-        head[:ncell] = -1
-    for i in range(n):
-        if alive[i]:
-            cell_insert(i, cell_of_particle(pos, i, glo, gw, gn, periodic), head, nxt, prv, cell_of)
-    return head
-
-
 # ---------------------------------------------------------------------------
-# event tree (tournament tree over particles, keyed by (event time, index))
+# event tree (tournament tree over slots, keyed by (event time, original id))
 # ---------------------------------------------------------------------------
 @njit(cache=True)
-def better(a, b, ev_t):
-    """Particle a's event precedes b's (earlier time, then lower index; -1 loses)."""
+def better(a, b, ev_t, ids):
+    """Slot a's event precedes b's (earlier time, then lower original id; -1 loses)."""
     if a < 0:
         return False
     if b < 0:
         return True
     if ev_t[a] < ev_t[b]:
         return True
-    if ev_t[a] == ev_t[b] and a < b:
+    if ev_t[a] == ev_t[b] and ids[a] < ids[b]:
         return True
     return False
 
 
 @njit(cache=True)
-def tree_build(tree, M, n, ev_t):
+def tree_build(tree, M, n, ev_t, ids):
     """Fill the tree (2 M nodes, M >= n leaves) bottom-up from the event times."""
     for k in range(M):
         tree[M + k] = k if k < n else -1
     for node in range(M - 1, 0, -1):
         l = tree[2 * node]
         r = tree[2 * node + 1]
-        tree[node] = l if better(l, r, ev_t) else r
+        tree[node] = l if better(l, r, ev_t, ids) else r
 
 
 @njit(cache=True)
-def tree_update(tree, M, i, ev_t):
+def tree_update(tree, M, i, ev_t, ids):
     """Replay the matches on the path of leaf i after ev_t[i] changed."""
     node = (M + i) // 2
     while node >= 1:
         l = tree[2 * node]
         r = tree[2 * node + 1]
-        tree[node] = l if better(l, r, ev_t) else r
+        tree[node] = l if better(l, r, ev_t, ids) else r
         node //= 2
 
 
+#: The cell grid of a step: list heads per cell, next / previous slot in the
+#: cell, the cell of every slot, grid origin [m], cell width [m], cells per axis.
+Grid = namedtuple("Grid", ["head", "nxt", "prv", "cell_of", "glo", "gw", "gn"])
+#: The event queue of a step: every slot's earliest event (time [s from the
+#: step start], partner code, the partner's collision counter at prediction)
+#: and the tournament tree (2 M nodes, M = tree.shape[0] // 2 leaves).
+Queue = namedtuple("Queue", ["ev_t", "ev_p", "ev_c", "tree"])

@@ -4,7 +4,7 @@ Collisions are processed by :mod:`cohesive.hardsphere` kernels with the
 (e_m, J_c) of the configured provider (:func:`cohesive.providers.provider_outcome`,
 whose :func:`cohesive.providers.provider_in_range` flag is recorded too);
 agglomerating pairs are merged into one sphere of the summed volume at the
-centre of mass (slot min(i, j) survives).  Every collision is appended to
+centre of mass (the sphere of the lower original id survives).  Every collision is appended to
 the record (:func:`record`, columns ``RF_*`` / ``RI_*``).
 """
 from __future__ import annotations
@@ -49,8 +49,11 @@ def record(rec_f, rec_i, n_rec, t, vn, e_m, J_c, i, j, agg, inside, xf):
 
 
 @njit(cache=True)
-def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf, mati, ip, fp):
-    """Collide spheres i and j at time t of the step (state updated in place).
+def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf, mati, ip, fp):
+    """Collide spheres a and b at time t of the step (state updated in place).
+
+    The pair is ordered: a is the sphere of the lower original id (the
+    separation is evaluated as x_a - x_b, and a survives a merge).
 
     Returns
     -------
@@ -66,8 +69,6 @@ def process_pair(i, j, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         Record extras: tangential speed [m/s], R* [m], m* [kg], kinetic-energy
         change of the collision and of the merge [J].
     """
-    a = min(i, j)
-    b = max(i, j)
     d = np.empty(3)
     dv = np.empty(3)
     for k in range(3):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from cohesive.scenes.engine.layout import FL_H, FL_LX, FL_LZ, FL_NU, FL_RHO, FL_TWOWAY, FL_UBULK
@@ -19,20 +20,29 @@ from cohesive.scenes.fluid import channel_step
 
 @njit(cache=True)
 def drag_kick(h, pos, vel, rad, mass, alive, u, fluid, g, src):
+    """:func:`drag_kick_ordered` over the slots in index order."""
+    drag_kick_ordered(h, np.arange(pos.shape[0]), pos, vel, rad, mass, alive, u, fluid, g, src)
+
+
+@njit(cache=True)
+def drag_kick_ordered(h, order, pos, vel, rad, mass, alive, u, fluid, g, src):
     """Exact exponential drag (+ body acceleration) update over h [s].
 
     dv/dt = (u_f - v)/tau + g with the Schiller-Naumann relaxation time
     tau = m/(3 pi mu d (1 + 0.15 Re^0.687)), Re = |u_f - v| d/nu, frozen at
     the start of the kick.  The fluid velocity is (u(y), 0, 0), u linear
     between the nodes y_k = k H/nf.  The x-momentum the drag gives the
-    particles is subtracted from ``src`` [kg m/s per node] (two-way coupling).
+    particles is subtracted from ``src`` [kg m/s per node] (two-way coupling),
+    summed over the slots in the order ``order`` (the engine passes the slots
+    in original-id order, so the sums do not depend on the storage order).
     """
     H = fluid[FL_H]
     nu = fluid[FL_NU]
     mu = fluid[FL_RHO] * nu
     nf = u.shape[0] - 1
     dy = H / nf
-    for i in range(pos.shape[0]):
+    for q in range(order.shape[0]):
+        i = order[q]
         if not alive[i]:
             continue
         s = pos[i, 1] / dy
@@ -67,8 +77,6 @@ def drag_kick(h, pos, vel, rad, mass, alive, u, fluid, g, src):
         src[k + 1] -= wgt * px
 
 
-
-
 @njit(cache=True)
 def body_kick(h, vel, alive, g):
     """v += h g for the live particles (body acceleration g [m/s^2] over h [s])."""
@@ -79,20 +87,21 @@ def body_kick(h, vel, alive, g):
 
 
 @njit(cache=True)
-def first_half(dt, pos, vel, rad, mass, alive, u, fluid, g, src, fluid_on, has_g):
-    """Coupling before the ballistic part of a step of dt [s] (clears the drag source)."""
+def first_half(dt, order, pos, vel, rad, mass, alive, u, fluid, g, src, fluid_on, has_g):
+    """Coupling before the ballistic part of a step of dt [s] (clears the drag source;
+    ``order``: the slots in original-id order)."""
     if fluid_on:
         src[:] = 0.0
-        drag_kick(0.5 * dt, pos, vel, rad, mass, alive, u, fluid, g, src)
+        drag_kick_ordered(0.5 * dt, order, pos, vel, rad, mass, alive, u, fluid, g, src)
     elif has_g:
         body_kick(0.5 * dt, vel, alive, g)
 
 
 @njit(cache=True)
-def second_half(dt, pos, vel, rad, mass, alive, u, fluid, g, src, e_resp, fluid_on, has_g):
+def second_half(dt, order, pos, vel, rad, mass, alive, u, fluid, g, src, e_resp, fluid_on, has_g):
     """Coupling after the ballistic part: second drag half-kick and the fluid step."""
     if fluid_on:
-        drag_kick(0.5 * dt, pos, vel, rad, mass, alive, u, fluid, g, src)
+        drag_kick_ordered(0.5 * dt, order, pos, vel, rad, mass, alive, u, fluid, g, src)
         if fluid[FL_TWOWAY] == 0.0:
             src[:] = 0.0
         channel_step(u, src, e_resp, fluid[FL_H], fluid[FL_NU], fluid[FL_RHO], fluid[FL_UBULK],

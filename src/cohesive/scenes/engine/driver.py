@@ -1,10 +1,11 @@
 """The driver of the scene engine: :func:`advance` and its phases.
 
-One step of dt, in phases:
+One step of dt, in phases (:func:`one_step`):
 
 1. ``first_half`` (:mod:`.coupling`): drag / body-force half kick;
 2. :func:`grid_phase`: speed and radius bounds, the step-size check along
-   periodic axes, the cell grid on the start positions (:mod:`.cells`);
+   periodic axes, the cell grid on the start positions and the particles
+   re-sorted along it (:mod:`.order`);
 3. :func:`predict_all`: every live particle's earliest event
    (:mod:`.events`) and the event tree;
 4. :func:`event_loop`: pop the earliest event, drop stale ones
@@ -12,23 +13,30 @@ One step of dt, in phases:
    :func:`wall_event` via :mod:`.collisions`), re-bin and re-predict the
    particles whose trajectories changed;
 5. :func:`free_flight`: move to the end of the step (or to the event at
-   which the run stopped), wrap periodic axes, empty the cells;
+   which the run stopped), wrap periodic axes;
 6. ``second_half`` (:mod:`.coupling`): second half kick and the fluid step.
+
+Phases 2, 3 and 5 run in parallel over fixed chunks of slots (numba's
+thread count, ``scenes.threads``); 4 is serial.  The result does not depend
+on the thread count, bit for bit.
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
-from cohesive.scenes.engine.cells import build_grid, cell_remove, rebin, tree_build, tree_update
+from cohesive.scenes.engine.cells import Grid, Queue, cell_remove, rebin, tree_build, tree_update
 from cohesive.scenes.engine.collisions import process_pair, process_wall, record
 from cohesive.scenes.engine.coupling import first_half, second_half
 from cohesive.scenes.engine.events import predict
 from cohesive.scenes.engine.layout import (
     FL_H, FL_NU, FL_ON, MF_EWALL, MF_GX, MF_GY, MF_GZ, MI_MAXEV,
     STATUS_EVENT_CAP, STATUS_OK, STATUS_OUT_OF_RANGE, STATUS_PROVIDER_FAILED, STATUS_STEP_TOO_LARGE,
+)
+from cohesive.scenes.engine.order import (
+    N_BOUNDS, N_CHUNKS, State, bounds, cell_keys, chunk, counting_sort, grid_shape, inverse, permute,
 )
 from cohesive.scenes.fluid import unit_forcing_response
 
@@ -40,73 +48,82 @@ def speed(vel, i):
 
 
 @njit(cache=True)
-def grid_phase(pos, vel, rad, alive, lo, hi, periodic, dt, glo, gw, gn, head, nxt, prv, cell_of):
-    """Bounds of the step and the cell grid on the start positions.
+def grid_phase(a, b, lo, hi, periodic, dt, g, start, dest, part):
+    """Bounds of the step, the cell grid on the start positions, state a sorted along it into b.
 
     Returns
     -------
-    head : ndarray
-        Cell heads (possibly reallocated).
+    s, spare : State
+        The sorted state (b, or a if the grid was not built) and the other one.
+    g : Grid
+        The cell lists of s (``head`` possibly reallocated).
+    start : ndarray
+        Counting-sort scratch (possibly reallocated).
     vmax, rmax : float
         Largest speed [m/s] and radius [m] of the live particles.
     ok : bool
         False if 2 r_max + 2 v_max dt >= L/2 along a periodic axis (the
         minimum image at the start of the step must stay the colliding image
-        for the whole step); the grid is then not built.
+        for the whole step); nothing is sorted then.
     """
-    n = pos.shape[0]
-    vmax = 0.0
-    rmax = 0.0
-    for i in range(n):
-        if alive[i]:
-            vmax = max(vmax, speed(vel, i))
-            rmax = max(rmax, rad[i])
+    vmax, rmax, mn, mx, n_alive = bounds(a.pos, a.vel, a.rad, a.alive, part)
     hcell = 2.0 * rmax + 2.0 * vmax * dt
     for ax in range(3):
         if periodic[ax] and not hcell < 0.5 * (hi[ax] - lo[ax]):
-            return head, vmax, rmax, False
-    n_alive = 0
-    for i in range(n):
-        if alive[i]:
-            n_alive += 1
-    cap = max(64, 8 * n_alive)
-    head = build_grid(pos, alive, lo, hi, periodic, rmax, hcell, cap, glo, gw, gn, head, nxt, prv, cell_of)
-    return head, vmax, rmax, True
+            return a, b, g, start, vmax, rmax, False
+    ncell = grid_shape(lo, hi, mn, mx, rmax, hcell, max(64, 8 * n_alive), g.glo, g.gw, g.gn)
+    head = g.head
+    if head.shape[0] < ncell:
+        head = np.empty(ncell, dtype=np.int64)
+        g = Grid(head, g.nxt, g.prv, g.cell_of, g.glo, g.gw, g.gn)
+    if start.shape[0] < ncell + 2:
+        start = np.empty(ncell + 2, dtype=np.int64)
+    cell_keys(a.pos, a.alive, g.glo, g.gw, g.gn, periodic, ncell, a.key)
+    counting_sort(a.key, ncell, start, dest, g.head, b.key)
+    permute(dest, a, b, ncell, g.nxt, g.prv, g.cell_of)
+    return b, a, g, start, vmax, rmax, True
 
 
 @njit(cache=True)
-def predict_all(dt, pos, vel, rad, alive, cnt, lo, hi, periodic, walls, head, nxt, glo, gw, gn,
-                rmax, vmax, ev_t, ev_p, ev_c, tree, M):
+def predict_all(dt, s, lo, hi, periodic, walls, g, q, rmax, vmax):
     """Earliest event in [0, dt] of every live particle, and the event tree."""
+    predict_slots(dt, s.pos, s.vel, s.rad, s.alive, s.cnt, s.ids, lo, hi, periodic, walls,
+                  g.head, g.nxt, g.glo, g.gw, g.gn, rmax, vmax, q.ev_t, q.ev_p, q.ev_c)
+    tree_build(q.tree, q.tree.shape[0] // 2, s.pos.shape[0], q.ev_t, s.ids)
+
+
+@njit(cache=True, parallel=True)
+def predict_slots(dt, pos, vel, rad, alive, cnt, ids, lo, hi, periodic, walls, head, nxt, glo, gw, gn,
+                  rmax, vmax, ev_t, ev_p, ev_c):
+    """The predictions of :func:`predict_all`, in parallel over chunks of slots."""
     n = pos.shape[0]
-    for i in range(n):
-        if alive[i]:
-            predict(i, 0.0, dt, pos, vel, rad, cnt, lo, hi, periodic, walls,
-                    head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c)
-        else:
-            ev_t[i] = np.inf
-    tree_build(tree, M, n, ev_t)
+    for c in prange(N_CHUNKS):
+        s0, s1 = chunk(c, n)
+        for i in range(s0, s1):
+            if alive[i]:
+                predict(i, 0.0, dt, pos, vel, rad, cnt, ids, lo, hi, periodic, walls,
+                        head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c)
+            else:
+                ev_t[i] = np.inf
 
 
 @njit(cache=True)
-def repredict(i, t, dt, pos, vel, rad, cnt, lo, hi, periodic, walls, head, nxt, glo, gw, gn,
-              rmax, vmax, ev_t, ev_p, ev_c, tree, M):
-    """Predict particle i's next event from time t and update the tree."""
-    predict(i, t, dt, pos, vel, rad, cnt, lo, hi, periodic, walls,
-            head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c)
-    tree_update(tree, M, i, ev_t)
+def repredict(i, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax):
+    """Predict slot i's next event from time t and update the tree."""
+    predict(i, t, dt, s.pos, s.vel, s.rad, s.cnt, s.ids, lo, hi, periodic, walls,
+            g.head, g.nxt, g.glo, g.gw, g.gn, rmax, vmax, q.ev_t, q.ev_p, q.ev_c)
+    tree_update(q.tree, q.tree.shape[0] // 2, i, q.ev_t, s.ids)
 
 
 @njit(cache=True)
-def pair_event(i, p, t, tstep, dt, pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls,
-               matf, mati, ip, fp, head, nxt, prv, cell_of, glo, gw, gn, rmax, vmax,
-               ev_t, ev_p, ev_c, tree, M, rec_f, rec_i, n_rec):
-    """Resolve the collision of i and p at time t, re-bin and re-predict both.
+def pair_event(i, p, t, tstep, dt, s, lo, hi, periodic, walls, matf, mati, ip, fp, g, q, rmax, vmax,
+               rec_f, rec_i, n_rec):
+    """Resolve the collision of slots i and p at time t, re-bin and re-predict both.
 
     Returns
     -------
     rec_f, rec_i, n_rec
-        The record with the collision appended.
+        The record with the collision appended (original ids, lower first).
     vmax, rmax : float
         Updated bounds [m/s], [m].
     status : int
@@ -114,60 +131,51 @@ def pair_event(i, p, t, tstep, dt, pos, vel, omg, rad, mass, alive, cnt, lo, hi,
         STATUS_OUT_OF_RANGE if it was out of range and the model refuses
         (in both cases nothing changed, nothing recorded).
     """
-    vn, e_m, J_c, inside, dead, xf = process_pair(i, p, t, pos, vel, omg, rad, mass, alive,
+    a, b = (i, p) if s.ids[i] < s.ids[p] else (p, i)
+    vn, e_m, J_c, inside, dead, xf = process_pair(a, b, t, s.pos, s.vel, s.omg, s.rad, s.mass, s.alive,
                                                   lo, hi, periodic, matf, mati, ip, fp)
     if dead == -2:
         return rec_f, rec_i, n_rec, vmax, rmax, STATUS_PROVIDER_FAILED
     if dead == -3:
         return rec_f, rec_i, n_rec, vmax, rmax, STATUS_OUT_OF_RANGE
-    a = min(i, p)
-    b = max(i, p)
-    rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, e_m, J_c, a, b, 1 if dead >= 0 else 0,
-                                 inside, xf)
-    cnt[a] += 1
-    cnt[b] += 1
-    rebin(a, pos, glo, gw, gn, periodic, head, nxt, prv, cell_of)
-    vmax = max(vmax, speed(vel, a))
-    rmax = max(rmax, rad[a])
+    rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, e_m, J_c, s.ids[a], s.ids[b],
+                                 1 if dead >= 0 else 0, inside, xf)
+    s.cnt[a] += 1
+    s.cnt[b] += 1
+    rebin(a, s.pos, g.glo, g.gw, g.gn, periodic, g.head, g.nxt, g.prv, g.cell_of)
+    vmax = max(vmax, speed(s.vel, a))
+    rmax = max(rmax, s.rad[a])
     if dead >= 0:
-        cell_remove(b, head, nxt, prv, cell_of)
-        ev_t[b] = np.inf
-        ev_p[b] = -1
-        tree_update(tree, M, b, ev_t)
+        cell_remove(b, g.head, g.nxt, g.prv, g.cell_of)
+        q.ev_t[b] = np.inf
+        q.ev_p[b] = -1
+        tree_update(q.tree, q.tree.shape[0] // 2, b, q.ev_t, s.ids)
     else:
-        rebin(b, pos, glo, gw, gn, periodic, head, nxt, prv, cell_of)
-        vmax = max(vmax, speed(vel, b))
-        repredict(b, t, dt, pos, vel, rad, cnt, lo, hi, periodic, walls, head, nxt, glo, gw, gn,
-                  rmax, vmax, ev_t, ev_p, ev_c, tree, M)
-    repredict(a, t, dt, pos, vel, rad, cnt, lo, hi, periodic, walls, head, nxt, glo, gw, gn,
-              rmax, vmax, ev_t, ev_p, ev_c, tree, M)
+        rebin(b, s.pos, g.glo, g.gw, g.gn, periodic, g.head, g.nxt, g.prv, g.cell_of)
+        vmax = max(vmax, speed(s.vel, b))
+        repredict(b, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax)
+    repredict(a, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax)
     return rec_f, rec_i, n_rec, vmax, rmax, STATUS_OK
 
 
 @njit(cache=True)
-def wall_event(i, w, t, tstep, dt, pos, vel, omg, rad, mass, cnt, lo, hi, periodic, walls,
-               matf, mati, head, nxt, prv, cell_of, glo, gw, gn, rmax, vmax,
-               ev_t, ev_p, ev_c, tree, M, rec_f, rec_i, n_rec):
-    """Resolve particle i's collision with wall w at time t, re-bin and re-predict it.
+def wall_event(i, w, t, tstep, dt, s, lo, hi, periodic, walls, matf, mati, g, q, rmax, vmax, rec_f, rec_i, n_rec):
+    """Resolve slot i's collision with wall w at time t, re-bin and re-predict it.
 
     Returns (rec_f, rec_i, n_rec, vmax).
     """
-    n = pos.shape[0]
-    vn, xf = process_wall(i, walls[w], t, pos, vel, omg, rad, mass, matf, mati)
-    rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, matf[MF_EWALL], 0.0, i, -1 - w, 0, 1, xf)
-    cnt[i] += 1
-    rebin(i, pos, glo, gw, gn, periodic, head, nxt, prv, cell_of)
-    vmax = max(vmax, speed(vel, i))
-    repredict(i, t, dt, pos, vel, rad, cnt, lo, hi, periodic, walls, head, nxt, glo, gw, gn,
-              rmax, vmax, ev_t, ev_p, ev_c, tree, M)
+    vn, xf = process_wall(i, walls[w], t, s.pos, s.vel, s.omg, s.rad, s.mass, matf, mati)
+    rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, matf[MF_EWALL], 0.0, s.ids[i], -1 - w, 0, 1, xf)
+    s.cnt[i] += 1
+    rebin(i, s.pos, g.glo, g.gw, g.gn, periodic, g.head, g.nxt, g.prv, g.cell_of)
+    vmax = max(vmax, speed(s.vel, i))
+    repredict(i, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax)
     return rec_f, rec_i, n_rec, vmax
 
 
 @njit(cache=True)
-def event_loop(tstep, dt, pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls,
-               matf, mati, ip, fp, head, nxt, prv, cell_of, glo, gw, gn, rmax, vmax,
-               ev_t, ev_p, ev_c, tree, M, rec_f, rec_i, n_rec):
-    """All events of one step, in time order.
+def event_loop(tstep, dt, s, lo, hi, periodic, walls, matf, mati, ip, fp, g, q, rmax, vmax, rec_f, rec_i, n_rec):
+    """All events of one step, in time order (ties: lower original id first).
 
     Returns
     -------
@@ -181,49 +189,129 @@ def event_loop(tstep, dt, pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic
         End of the free flight of this step [s from its start]: dt, or the
         time of the event at which the run stopped.
     """
-    n = pos.shape[0]
+    n = s.pos.shape[0]
     max_ev = mati[MI_MAXEV]
     n_step_events = 0
     while True:
-        i = tree[1]
-        t = ev_t[i]
+        i = q.tree[1]
+        t = q.ev_t[i]
         if not t <= dt:
             break
         n_step_events += 1
         if n_step_events > max_ev:
             return rec_f, rec_i, n_rec, STATUS_EVENT_CAP, n_step_events, t
-        p = ev_p[i]
+        p = q.ev_p[i]
         if p < n:
-            if (not alive[p]) or cnt[p] != ev_c[i]:  # stale: the partner collided since
-                repredict(i, t, dt, pos, vel, rad, cnt, lo, hi, periodic, walls, head, nxt, glo, gw, gn,
-                          rmax, vmax, ev_t, ev_p, ev_c, tree, M)
+            if (not s.alive[p]) or s.cnt[p] != q.ev_c[i]:  # stale: the partner collided since
+                repredict(i, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax)
                 continue
             rec_f, rec_i, n_rec, vmax, rmax, st = pair_event(
-                i, p, t, tstep, dt, pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls,
-                matf, mati, ip, fp, head, nxt, prv, cell_of, glo, gw, gn, rmax, vmax,
-                ev_t, ev_p, ev_c, tree, M, rec_f, rec_i, n_rec)
+                i, p, t, tstep, dt, s, lo, hi, periodic, walls, matf, mati, ip, fp, g, q, rmax, vmax,
+                rec_f, rec_i, n_rec)
             if st != STATUS_OK:
                 return rec_f, rec_i, n_rec, st, n_step_events, t
         else:
             rec_f, rec_i, n_rec, vmax = wall_event(
-                i, p - n, t, tstep, dt, pos, vel, omg, rad, mass, cnt, lo, hi, periodic, walls,
-                matf, mati, head, nxt, prv, cell_of, glo, gw, gn, rmax, vmax,
-                ev_t, ev_p, ev_c, tree, M, rec_f, rec_i, n_rec)
+                i, p - n, t, tstep, dt, s, lo, hi, periodic, walls, matf, mati, g, q, rmax, vmax,
+                rec_f, rec_i, n_rec)
     return rec_f, rec_i, n_rec, STATUS_OK, n_step_events, dt
 
 
+@njit(cache=True, parallel=True)
+def free_flight(t_flight, pos, vel, alive, lo, hi, periodic):
+    """Move the live particles by t_flight [s] and wrap periodic axes."""
+    n = pos.shape[0]
+    for c in prange(N_CHUNKS):
+        s0, s1 = chunk(c, n)
+        for i in range(s0, s1):
+            if alive[i]:
+                for ax in range(3):
+                    x = pos[i, ax] + vel[i, ax] * t_flight
+                    if periodic[ax]:
+                        L = hi[ax] - lo[ax]
+                        x = x - L * math.floor((x - lo[ax]) / L)
+                    pos[i, ax] = x
+
+
 @njit(cache=True)
-def free_flight(t_flight, pos, vel, alive, lo, hi, periodic, head, nxt, prv, cell_of):
-    """Move the live particles by t_flight [s], wrap periodic axes, empty the cells."""
-    for i in range(pos.shape[0]):
-        if alive[i]:
-            cell_remove(i, head, nxt, prv, cell_of)
-            for ax in range(3):
-                x = pos[i, ax] + vel[i, ax] * t_flight
-                if periodic[ax]:
-                    L = hi[ax] - lo[ax]
-                    x = x - L * math.floor((x - lo[ax]) / L)
-                pos[i, ax] = x
+def load_state(pos, vel, omg, rad, mass, alive, cnt):
+    """The working state (a copy in the caller's order, ids 0..N-1) and the spare one."""
+    n = pos.shape[0]
+    a = State(pos.copy(), vel.copy(), omg.copy(), rad.copy(), mass.copy(), alive.copy(), cnt.copy(),
+              np.arange(n), np.zeros(n, dtype=np.int64))
+    b = State(np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3)), np.empty(n), np.empty(n),
+              np.empty(n, dtype=np.bool_), np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64),
+              np.empty(n, dtype=np.int64))
+    return a, b
+
+
+@njit(cache=True)
+def store_state(s, pos, vel, omg, rad, mass, alive, cnt):
+    """Write the working state back into the caller's arrays, in original-id order."""
+    n = s.pos.shape[0]
+    for k in range(n):
+        j = s.ids[k]
+        for ax in range(3):
+            pos[j, ax] = s.pos[k, ax]
+            vel[j, ax] = s.vel[k, ax]
+            omg[j, ax] = s.omg[k, ax]
+        rad[j] = s.rad[k]
+        mass[j] = s.mass[k]
+        alive[j] = s.alive[k]
+        cnt[j] = s.cnt[k]
+
+
+@njit(cache=True)
+def workspace(n):
+    """Cell grid, event queue and scratch of an N-slot engine (allocated once per call of :func:`advance`)."""
+    M = 1
+    while M < n:
+        M *= 2
+    g = Grid(np.full(1, -1, dtype=np.int64), np.full(n, -1, dtype=np.int64), np.full(n, -1, dtype=np.int64),
+             np.full(n, -1, dtype=np.int64), np.zeros(3), np.ones(3), np.ones(3, dtype=np.int64))
+    q = Queue(np.full(n, np.inf), np.full(n, -1, dtype=np.int64), np.zeros(n, dtype=np.int64),
+              np.empty(2 * M, dtype=np.int64))
+    return g, q, np.zeros(2, dtype=np.int64), np.empty(n, dtype=np.int64), np.empty((N_CHUNKS, N_BOUNDS))
+
+
+@njit(cache=True)
+def forcing(matf, u, fluid, dt):
+    """Body acceleration g [m/s^2], whether it is on, whether the fluid is on, the drag
+    source [kg m/s per node] and the fluid's unit-forcing response."""
+    g = np.empty(3)
+    g[0] = matf[MF_GX]
+    g[1] = matf[MF_GY]
+    g[2] = matf[MF_GZ]
+    has_g = g[0] != 0.0 or g[1] != 0.0 or g[2] != 0.0
+    fluid_on = fluid[FL_ON] != 0.0
+    e_resp = np.zeros(u.shape[0])
+    if fluid_on:
+        e_resp = unit_forcing_response(u.shape[0] - 1, fluid[FL_H], fluid[FL_NU], dt)
+    return g, has_g, fluid_on, np.zeros(u.shape[0]), e_resp
+
+
+@njit(cache=True)
+def one_step(tstep, dt, a, b, lo, hi, periodic, walls, matf, mati, ip, fp, u, fluid, force, g, q, start, dest,
+             part, order, rec_f, rec_i, n_rec):
+    """One step of dt [s] starting at tstep [s] (the phases of the module docstring).
+
+    Returns the working and spare states, the grid and sort scratch (possibly
+    reallocated), the record, the status and the events popped.
+    """
+    acc, has_g, fluid_on, src, e_resp = force
+    first_half(dt, order, a.pos, a.vel, a.rad, a.mass, a.alive, u, fluid, acc, src, fluid_on, has_g)
+    a, b, g, start, vmax, rmax, ok = grid_phase(a, b, lo, hi, periodic, dt, g, start, dest, part)
+    if not ok:
+        return a, b, g, start, rec_f, rec_i, n_rec, STATUS_STEP_TOO_LARGE, 0
+    if fluid_on:
+        inverse(a.ids, order)
+    predict_all(dt, a, lo, hi, periodic, walls, g, q, rmax, vmax)
+    rec_f, rec_i, n_rec, status, n_step_events, t_flight = event_loop(
+        tstep, dt, a, lo, hi, periodic, walls, matf, mati, ip, fp, g, q, rmax, vmax, rec_f, rec_i, n_rec)
+    free_flight(t_flight, a.pos, a.vel, a.alive, lo, hi, periodic)
+    if status == STATUS_OK:
+        second_half(dt, order, a.pos, a.vel, a.rad, a.mass, a.alive, u, fluid, acc, src, e_resp, fluid_on, has_g)
+    return a, b, g, start, rec_f, rec_i, n_rec, status, n_step_events
 
 
 @njit(cache=True)
@@ -278,50 +366,18 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
     n_events : int
         Events popped (valid collisions and stale re-predictions).
     """
-    n = pos.shape[0]
-    M = 1
-    while M < n:
-        M *= 2
-    tree = np.empty(2 * M, dtype=np.int64)
-    ev_t = np.full(n, np.inf)
-    ev_p = np.full(n, -1, dtype=np.int64)
-    ev_c = np.zeros(n, dtype=np.int64)
-    nxt = np.full(n, -1, dtype=np.int64)
-    prv = np.full(n, -1, dtype=np.int64)
-    cell_of = np.full(n, -1, dtype=np.int64)
-    head = np.full(1, -1, dtype=np.int64)
-    glo = np.zeros(3)
-    gw = np.ones(3)
-    gn = np.ones(3, dtype=np.int64)
-    g = np.empty(3)
-    g[0] = matf[MF_GX]
-    g[1] = matf[MF_GY]
-    g[2] = matf[MF_GZ]
-    has_g = g[0] != 0.0 or g[1] != 0.0 or g[2] != 0.0
-    fluid_on = fluid[FL_ON] != 0.0
-    src = np.zeros(u.shape[0])
-    e_resp = np.zeros(u.shape[0])
-    if fluid_on:
-        e_resp = unit_forcing_response(u.shape[0] - 1, fluid[FL_H], fluid[FL_NU], dt)
+    a, b = load_state(pos, vel, omg, rad, mass, alive, cnt)
+    g, q, start, dest, part = workspace(pos.shape[0])
+    force = forcing(matf, u, fluid, dt)
+    order = np.arange(pos.shape[0])
     status = STATUS_OK
     n_events = 0
     for step in range(nsteps):
-        tstep = t0 + step * dt
-        first_half(dt, pos, vel, rad, mass, alive, u, fluid, g, src, fluid_on, has_g)
-        head, vmax, rmax, ok = grid_phase(pos, vel, rad, alive, lo, hi, periodic, dt,
-                                          glo, gw, gn, head, nxt, prv, cell_of)
-        if not ok:
-            status = STATUS_STEP_TOO_LARGE
-            break
-        predict_all(dt, pos, vel, rad, alive, cnt, lo, hi, periodic, walls, head, nxt, glo, gw, gn,
-                    rmax, vmax, ev_t, ev_p, ev_c, tree, M)
-        rec_f, rec_i, n_rec, status, n_step_events, t_flight = event_loop(
-            tstep, dt, pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls,
-            matf, mati, ip, fp, head, nxt, prv, cell_of, glo, gw, gn, rmax, vmax,
-            ev_t, ev_p, ev_c, tree, M, rec_f, rec_i, n_rec)
+        a, b, g, start, rec_f, rec_i, n_rec, status, n_step_events = one_step(
+            t0 + step * dt, dt, a, b, lo, hi, periodic, walls, matf, mati, ip, fp, u, fluid, force, g, q, start,
+            dest, part, order, rec_f, rec_i, n_rec)
         n_events += n_step_events
-        free_flight(t_flight, pos, vel, alive, lo, hi, periodic, head, nxt, prv, cell_of)
         if status != STATUS_OK:
             break
-        second_half(dt, pos, vel, rad, mass, alive, u, fluid, g, src, e_resp, fluid_on, has_g)
+    store_state(a, pos, vel, omg, rad, mass, alive, cnt)
     return rec_f, rec_i, n_rec, status, n_events

@@ -132,13 +132,14 @@ def wall_time(x0, vel, rad, i, wall, tnow, dt):
 # prediction
 # ---------------------------------------------------------------------------
 @njit(cache=True)
-def predict(i, tnow, dt, x0, vel, rad, cnt, lo, hi, periodic, walls,
-             head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c):
-    """Earliest event of particle i in [tnow, dt] (writes ev_t/ev_p/ev_c).
+def predict(i, tnow, dt, x0, vel, rad, cnt, ids, lo, hi, periodic, walls,
+            head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c):
+    """Earliest event of slot i in [tnow, dt] (writes ev_t/ev_p/ev_c).
 
     Candidates: the particles in the cells within ceil(reach/w) layers of
     i's cell, reach = r_i + r_max + (|v_i| + v_max) dt, and the walls.
-    Ties go to the lower partner code (particles before walls).
+    A pair is evaluated in the order (lower, higher) original id ``ids``;
+    ties go to the partner of lower id, particles before walls.
     """
     n = x0.shape[0]
     best_t = np.inf
@@ -150,6 +151,8 @@ def predict(i, tnow, dt, x0, vel, rad, cnt, lo, hi, periodic, walls,
     vi1 = vel[i, 1]
     vi2 = vel[i, 2]
     ri = rad[i]
+    idi = ids[i]
+    best_id = -1
     L0 = hi[0] - lo[0]
     L1 = hi[1] - lo[1]
     L2 = hi[2] - lo[2]
@@ -178,7 +181,7 @@ def predict(i, tnow, dt, x0, vel, rad, cnt, lo, hi, periodic, walls,
                 while j >= 0:
                     if j != i:
                         # evaluated as the ordered pair (min, max): bitwise symmetric
-                        if i < j:
+                        if idi < ids[j]:
                             t = contact_time(
                                 min_image(xi0 - x0[j, 0], L0, p0), min_image(xi1 - x0[j, 1], L1, p1),
                                 min_image(xi2 - x0[j, 2], L2, p2),
@@ -188,9 +191,10 @@ def predict(i, tnow, dt, x0, vel, rad, cnt, lo, hi, periodic, walls,
                                 min_image(x0[j, 0] - xi0, L0, p0), min_image(x0[j, 1] - xi1, L1, p1),
                                 min_image(x0[j, 2] - xi2, L2, p2),
                                 vel[j, 0] - vi0, vel[j, 1] - vi1, vel[j, 2] - vi2, rad[j] + ri, tnow, dt)
-                        if t < best_t or (t == best_t and t < np.inf and j < best_p):
+                        if t < best_t or (t == best_t and t < np.inf and ids[j] < best_id):
                             best_t = t
                             best_p = j
+                            best_id = ids[j]
                     j = nxt[j]
     for w in range(walls.shape[0]):
         t = wall_time(x0, vel, rad, i, walls[w], tnow, dt)
