@@ -88,3 +88,35 @@ def test_one_and_two_threads_give_the_same_run_bit_for_bit(case):
         for name in ("pos", "vel", "omega", "radius", "mass", "alive", "cnt"):
             np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
         assert a.n_events == b.n_events
+
+
+def test_parallel_sort_and_tree_equal_their_serial_definitions():
+    from cohesive.scenes.engine.cells import better, tree_build
+    from cohesive.scenes.engine.order import N_CHUNKS, counting_sort
+
+    rng = np.random.default_rng(1)
+    for n, ncell in [(1, 1), (5, 3), (1000, 63), (1000, 64), (1000, 65), (5000, 40000), (3, 1000)]:
+        key = rng.integers(0, ncell + 1, n)  # ncell: a dead slot
+        dest, ks, head = np.zeros(n, np.int64), np.zeros(n, np.int64), np.zeros(ncell, np.int64)
+        counting_sort(key, ncell, np.zeros(ncell + 2, np.int64), dest, head, ks, np.zeros(n, np.int64),
+                      np.zeros((N_CHUNKS + 1, N_CHUNKS), np.int64))
+        order = np.argsort(key, kind="stable")
+        np.testing.assert_array_equal(dest[order], np.arange(n))
+        np.testing.assert_array_equal(ks, key[order])
+        first = np.full(ncell, -1)
+        cells, where = np.unique(key[order], return_index=True)
+        first[cells[cells < ncell]] = where[cells < ncell]
+        np.testing.assert_array_equal(head, first)
+        # the tournament tree: every node the (time, id) winner of its children, as a serial build
+        M = 1 << max(0, int(np.ceil(np.log2(n))))
+        ev = rng.integers(0, 5, n).astype(float)
+        ev[rng.random(n) < 0.3] = np.inf
+        ids = rng.permutation(n)
+        tree = np.zeros(2 * M, np.int64)
+        tree_build(tree, M, n, ev, ids)
+        ref = np.zeros(2 * M, np.int64)
+        ref[M:] = [k if k < n else -1 for k in range(M)]
+        for node in range(M - 1, 0, -1):
+            l, r = ref[2 * node], ref[2 * node + 1]
+            ref[node] = l if better(l, r, ev, ids) else r
+        np.testing.assert_array_equal(tree[1:], ref[1:])

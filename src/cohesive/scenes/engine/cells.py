@@ -12,7 +12,10 @@ from __future__ import annotations
 import math
 from collections import namedtuple
 
-from numba import njit
+from numba import njit, prange
+
+#: subtrees of the event tree built in parallel (independent of the thread count)
+TREE_SUBTREES = 64
 
 
 # ---------------------------------------------------------------------------
@@ -112,12 +115,30 @@ def better(a, b, ev_t, ids):
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def tree_build(tree, M, n, ev_t, ids):
-    """Fill the tree (2 M nodes, M >= n leaves) bottom-up from the event times."""
-    for k in range(M):
-        tree[M + k] = k if k < n else -1
-    for node in range(M - 1, 0, -1):
+    """Fill the tree (2 M nodes, M >= n leaves, M a power of 2) bottom-up from the event times.
+
+    The subtrees below level ``top`` (at most TREE_SUBTREES of them) are built
+    in parallel, then the nodes above them; every node is the same match of
+    its two children as in a serial build.
+    """
+    top = 1
+    while top < TREE_SUBTREES and top < M:
+        top *= 2
+    width = M // top  # leaves per subtree
+    for t in prange(top):
+        for k in range(t * width, (t + 1) * width):
+            tree[M + k] = k if k < n else -1
+        span = 1
+        while span < width:  # levels from the leaves up to the subtree's root, top + t
+            span *= 2
+            first = (M + t * width) // span
+            for node in range(first, first + width // span):
+                l = tree[2 * node]
+                r = tree[2 * node + 1]
+                tree[node] = l if better(l, r, ev_t, ids) else r
+    for node in range(top - 1, 0, -1):
         l = tree[2 * node]
         r = tree[2 * node + 1]
         tree[node] = l if better(l, r, ev_t, ids) else r

@@ -48,7 +48,7 @@ def speed(vel, i):
 
 
 @njit(cache=True)
-def grid_phase(a, b, lo, hi, periodic, dt, g, start, dest, part):
+def grid_phase(a, b, lo, hi, periodic, dt, g, start, scratch):
     """Bounds of the step, the cell grid on the start positions, state a sorted along it into b.
 
     Returns
@@ -66,6 +66,7 @@ def grid_phase(a, b, lo, hi, periodic, dt, g, start, dest, part):
         minimum image at the start of the step must stay the colliding image
         for the whole step); nothing is sorted then.
     """
+    dest, part, tmp, counts = scratch
     vmax, rmax, mn, mx, n_alive = bounds(a.pos, a.vel, a.rad, a.alive, part)
     hcell = 2.0 * rmax + 2.0 * vmax * dt
     for ax in range(3):
@@ -79,7 +80,7 @@ def grid_phase(a, b, lo, hi, periodic, dt, g, start, dest, part):
     if start.shape[0] < ncell + 2:
         start = np.empty(ncell + 2, dtype=np.int64)
     cell_keys(a.pos, a.alive, g.glo, g.gw, g.gn, periodic, ncell, a.key)
-    counting_sort(a.key, ncell, start, dest, g.head, b.key)
+    counting_sort(a.key, ncell, start, dest, g.head, b.key, tmp, counts)
     permute(dest, a, b, ncell, g.nxt, g.prv, g.cell_of)
     return b, a, g, start, vmax, rmax, True
 
@@ -271,7 +272,9 @@ def workspace(n):
              np.full(n, -1, dtype=np.int64), np.zeros(3), np.ones(3), np.ones(3, dtype=np.int64))
     q = Queue(np.full(n, np.inf), np.full(n, -1, dtype=np.int64), np.zeros(n, dtype=np.int64),
               np.empty(2 * M, dtype=np.int64))
-    return g, q, np.zeros(2, dtype=np.int64), np.empty(n, dtype=np.int64), np.empty((N_CHUNKS, N_BOUNDS))
+    scratch = (np.empty(n, dtype=np.int64), np.empty((N_CHUNKS, N_BOUNDS)), np.empty(n, dtype=np.int64),
+               np.empty((N_CHUNKS + 1, N_CHUNKS), dtype=np.int64))  # dest, bounds, tmp, counts
+    return g, q, np.zeros(2, dtype=np.int64), scratch
 
 
 @njit(cache=True)
@@ -291,8 +294,8 @@ def forcing(matf, u, fluid, dt):
 
 
 @njit(cache=True)
-def one_step(tstep, dt, a, b, lo, hi, periodic, walls, matf, mati, ip, fp, u, fluid, force, g, q, start, dest,
-             part, order, rec_f, rec_i, n_rec):
+def one_step(tstep, dt, a, b, lo, hi, periodic, walls, matf, mati, ip, fp, u, fluid, force, g, q, start, scratch,
+             order, rec_f, rec_i, n_rec):
     """One step of dt [s] starting at tstep [s] (the phases of the module docstring).
 
     Returns the working and spare states, the grid and sort scratch (possibly
@@ -300,7 +303,7 @@ def one_step(tstep, dt, a, b, lo, hi, periodic, walls, matf, mati, ip, fp, u, fl
     """
     acc, has_g, fluid_on, src, e_resp = force
     first_half(dt, order, a.pos, a.vel, a.rad, a.mass, a.alive, u, fluid, acc, src, fluid_on, has_g)
-    a, b, g, start, vmax, rmax, ok = grid_phase(a, b, lo, hi, periodic, dt, g, start, dest, part)
+    a, b, g, start, vmax, rmax, ok = grid_phase(a, b, lo, hi, periodic, dt, g, start, scratch)
     if not ok:
         return a, b, g, start, rec_f, rec_i, n_rec, STATUS_STEP_TOO_LARGE, 0
     if fluid_on:
@@ -367,7 +370,7 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
         Events popped (valid collisions and stale re-predictions).
     """
     a, b = load_state(pos, vel, omg, rad, mass, alive, cnt)
-    g, q, start, dest, part = workspace(pos.shape[0])
+    g, q, start, scratch = workspace(pos.shape[0])
     force = forcing(matf, u, fluid, dt)
     order = np.arange(pos.shape[0])
     status = STATUS_OK
@@ -375,7 +378,7 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
     for step in range(nsteps):
         a, b, g, start, rec_f, rec_i, n_rec, status, n_step_events = one_step(
             t0 + step * dt, dt, a, b, lo, hi, periodic, walls, matf, mati, ip, fp, u, fluid, force, g, q, start,
-            dest, part, order, rec_f, rec_i, n_rec)
+            scratch, order, rec_f, rec_i, n_rec)
         n_events += n_step_events
         if status != STATUS_OK:
             break

@@ -118,26 +118,87 @@ def cell_keys(pos, alive, glo, gw, gn, periodic, ncell, key):
 
 
 @njit(cache=True)
-def counting_sort(key, ncell, start, dest, head, key_sorted):
-    """Stable counting sort of the slots by cell key.
+def key_range(k, ncell):
+    """The key range (0 .. N_CHUNKS - 1) of cell key k in 0 .. ncell: contiguous, non-decreasing in k."""
+    return (k * N_CHUNKS) // (ncell + 1)
+
+
+@njit(cache=True)
+def counting_sort(key, ncell, start, dest, head, key_sorted, tmp, counts):
+    """Stable sort of the slots by cell key, in two parallel passes.
 
     Writes dest[s] (the new slot of slot s), key_sorted[dest[s]] = key[s] and
     head[c] (the first new slot of cell c, -1 if empty; c < ncell).
-    ``start`` is scratch of at least ncell + 2 entries.
+    ``start`` (>= ncell + 1 entries), ``tmp`` (N) and ``counts``
+    (N_CHUNKS + 1, N_CHUNKS) are scratch.  Pass 1 splits the slots into
+    N_CHUNKS contiguous key ranges (stable, from per-chunk counts); pass 2
+    sorts every range by counting its cells.  The result is the serial
+    stable counting sort's, for any number of threads.
     """
+    range_counts(key, ncell, counts)
+    c_hi = counts.shape[0] - 1
+    total = 0
+    for r in range(N_CHUNKS):  # offsets, range-major then chunk: counts[c, r] -> first slot
+        for c in range(c_hi):
+            m = counts[c, r]
+            counts[c, r] = total
+            total += m
+    for r in range(N_CHUNKS):
+        counts[c_hi, r] = counts[0, r]
+    split_ranges(key, ncell, counts, tmp)
+    sort_ranges(key, ncell, counts[c_hi], start, dest, head, key_sorted, tmp)
+
+
+@njit(cache=True, parallel=True)
+def range_counts(key, ncell, counts):
+    """counts[c, r]: slots of chunk c in key range r."""
     n = key.shape[0]
-    start[: ncell + 2] = 0
-    for s in range(n):
-        start[key[s] + 1] += 1
-    for c in range(ncell + 1):
-        if c < ncell:
-            head[c] = start[c] if start[c + 1] > 0 else -1
-        start[c + 1] += start[c]
-    for s in range(n):
-        k = key[s]
-        dest[s] = start[k]
-        key_sorted[start[k]] = k
-        start[k] += 1
+    for c in prange(N_CHUNKS):
+        for r in range(N_CHUNKS):
+            counts[c, r] = 0
+        s0, s1 = chunk(c, n)
+        for s in range(s0, s1):
+            counts[c, key_range(key[s], ncell)] += 1
+
+
+@njit(cache=True, parallel=True)
+def split_ranges(key, ncell, offsets, tmp):
+    """tmp: the slots grouped by key range, in slot order within a range (offsets[c, r]: first position)."""
+    n = key.shape[0]
+    for c in prange(N_CHUNKS):
+        s0, s1 = chunk(c, n)
+        for s in range(s0, s1):
+            r = key_range(key[s], ncell)
+            tmp[offsets[c, r]] = s
+            offsets[c, r] += 1
+
+
+@njit(cache=True, parallel=True)
+def sort_ranges(key, ncell, first, start, dest, head, key_sorted, tmp):
+    """Counting sort of every key range r (slots tmp[first[r]:first[r+1]], keys of the range only)."""
+    n = key.shape[0]
+    for r in prange(N_CHUNKS):
+        k0 = -((-r * (ncell + 1)) // N_CHUNKS)  # the smallest key of range r
+        k1 = -((-(r + 1) * (ncell + 1)) // N_CHUNKS)
+        p0 = first[r]
+        p1 = first[r + 1] if r + 1 < N_CHUNKS else n
+        for k in range(k0, k1):
+            start[k] = 0
+        for p in range(p0, p1):
+            start[key[tmp[p]]] += 1
+        pos = p0
+        for k in range(k0, k1):
+            m = start[k]
+            if k < ncell:
+                head[k] = pos if m > 0 else -1
+            start[k] = pos
+            pos += m
+        for p in range(p0, p1):
+            s = tmp[p]
+            k = key[s]
+            dest[s] = start[k]
+            key_sorted[start[k]] = k
+            start[k] += 1
 
 
 @njit(cache=True)
