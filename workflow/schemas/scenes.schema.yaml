@@ -59,7 +59,11 @@ properties:
       (eq34_reading_A, eq34_reading_B, eq37_printed), and on_out_of_range: warn (default; the
       scene tables' out_of_range_fraction column counts the collisions outside the closures'
       fitted region) | error (a run stops at the first such collision) | ignore; kind fixed:
-      constant e_m [-], J_c [kg m/s]; kind none | direct: the soft-sphere integrator.
+      constant e_m [-], J_c [kg m/s]; kind none | direct: the soft-sphere integrator; kind map:
+      the collision map {file: results/collision_map/<dissipation>_<break point>.npz (built by
+      the pipeline from collision_map.maps, declared as a rule input), impulse: paper (its J_c) |
+      consistent (J_eff)}, collisions outside the map's domain integrated as by kind direct and
+      counted in out_of_range_fraction (on_out_of_range: ignore by default).
     type: object
     minProperties: 1
     additionalProperties:
@@ -71,6 +75,7 @@ properties:
         impulse: {type: string}
         v_stick: {type: string}
         J_c: {type: number}
+        file: {type: string}
         on_out_of_range: {enum: [warn, error, ignore]}
   pair:
     type: object

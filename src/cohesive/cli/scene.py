@@ -100,12 +100,12 @@ def _scenes_config(path) -> dict:
 
 
 def _provider(cfg, name, config_path):
-    from cohesive.providers import closure_files, make_provider
+    from cohesive.providers import make_provider, provider_files
 
     providers = cfg.get("providers", {})
     if name not in providers:
         raise InputError(f"--provider {name!r} is not in scenes.providers of {config_path}; allowed: {sorted(providers)}")
-    missing = [f for f in closure_files(providers[name]) if not Path(f).is_file()]
+    missing = [f for f in provider_files(providers[name]) if not Path(f).is_file()]
     if missing:
         raise InputError(f"--provider {name!r} reads {', '.join(missing)}, which does not exist; the workflow makes it "
                          f"(snakemake -j2 {missing[0]})")

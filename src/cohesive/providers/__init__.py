@@ -16,6 +16,10 @@ Kinds (one module each)
     or J_eff = m*(e_m - e) v0 (``consistent``).
 ``closure`` (:mod:`.closure`; config kinds ``paper`` / ``consistent``)
     Fitted or printed closures of :mod:`cohesive.closures`.
+``map`` (:mod:`.map`)
+    The collision map of :mod:`cohesive.collision_map` (``impulse``
+    ``paper``: its J_c, ``consistent``: J_eff); the integrator outside the
+    map's domain.
 
 Two forms of each provider:
 
@@ -24,7 +28,8 @@ Two forms of each provider:
   outside their fitted range as configured);
 * a numba form: ``provider.kernel_arrays()`` returns (kind, iparams,
   fparams) for :func:`provider_outcome` -> (e_m, J_c, J_c_comp, J_c_rec)
-  and :func:`provider_in_range` -> bool, both ``@njit`` (:mod:`.kernel`);
+  and :func:`provider_in_range` -> bool (closure kinds: inside the fitted
+  region; kind map: inside the map's domain), both ``@njit`` (:mod:`.kernel`);
   NaN in all four fields when the integrator fails (status < 0).
 
 Array layouts and kind codes: :mod:`.layout`; config mappings:
@@ -33,17 +38,19 @@ Array layouts and kind codes: :mod:`.layout`; config mappings:
 from cohesive.closures.printed import PRINTED
 from cohesive.providers.base import Provider
 from cohesive.providers.closure import CLOSURE_KINDS, ClosureProvider, closure_arrays, closure_files, load_closure
-from cohesive.providers.config import make_provider
+from cohesive.providers.config import make_provider, provider_files
 from cohesive.providers.fixed import FixedOutcome
 from cohesive.providers.integrated import DirectIntegrator, NoCohesion
 from cohesive.providers.kernel import provider_in_range, provider_outcome
 from cohesive.providers.layout import (
-    IMPULSE_CONSISTENT, IMPULSE_PAPER, IMPULSES, KIND_CLOSURE, KIND_DIRECT, KIND_FIXED, KIND_NONE, PROVIDER_KINDS,
+    IMPULSE_CONSISTENT, IMPULSE_PAPER, IMPULSES, KIND_CLOSURE, KIND_DIRECT, KIND_FIXED, KIND_MAP, KIND_NONE,
+    PROVIDER_KINDS,
 )
+from cohesive.providers.map import MapProvider, map_files
 
 __all__ = [
     "PRINTED", "Provider", "CLOSURE_KINDS", "ClosureProvider", "closure_arrays", "closure_files", "load_closure",
-    "make_provider", "FixedOutcome", "DirectIntegrator", "NoCohesion", "provider_in_range", "provider_outcome",
-    "IMPULSE_CONSISTENT", "IMPULSE_PAPER", "IMPULSES", "KIND_CLOSURE", "KIND_DIRECT", "KIND_FIXED", "KIND_NONE",
+    "make_provider", "provider_files", "MapProvider", "map_files", "FixedOutcome", "DirectIntegrator", "NoCohesion", "provider_in_range", "provider_outcome",
+    "IMPULSE_CONSISTENT", "IMPULSE_PAPER", "IMPULSES", "KIND_CLOSURE", "KIND_DIRECT", "KIND_FIXED", "KIND_MAP", "KIND_NONE",
     "PROVIDER_KINDS",
 ]

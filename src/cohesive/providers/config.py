@@ -2,9 +2,10 @@
 from __future__ import annotations
 
 from cohesive.physics.validation import InputError
-from cohesive.providers.closure import CLOSURE_KINDS, ClosureProvider
+from cohesive.providers.closure import CLOSURE_KINDS, ClosureProvider, closure_files
 from cohesive.providers.fixed import FixedOutcome
 from cohesive.providers.integrated import DirectIntegrator, NoCohesion
+from cohesive.providers.map import MapProvider, map_files
 
 #: config kinds built from their dataclass fields (closure kinds: :data:`CLOSURE_KINDS`)
 FIELD_KINDS = {"none": NoCohesion, "direct": DirectIntegrator, "fixed": FixedOutcome}
@@ -21,7 +22,9 @@ def make_provider(config: dict, name: str = ""):
         ``{"kind": "none"}`` (e_m from the integrator),
         ``{"kind": "direct", "impulse": "consistent", "method": "default", ...}``,
         ``{"kind": "paper", "e_m": PATH, "impulse": PATH_J_c, "v_stick": PATH}``,
-        ``{"kind": "consistent", "e_m": PATH, "impulse": PATH_J_eff, ...}``
+        ``{"kind": "consistent", "e_m": PATH, "impulse": PATH_J_eff, ...}``,
+        ``{"kind": "map", "file": PATH_NPZ, "impulse": "paper"}`` (the
+        collision map; ``impulse: consistent`` for J_eff)
         (``kind: closure`` takes either impulse target; a PATH may be
         ``printed:<name>`` for the paper's own fits); the remaining keys are
         the dataclass fields.
@@ -30,22 +33,31 @@ def make_provider(config: dict, name: str = ""):
 
     Returns
     -------
-    FixedOutcome, NoCohesion, DirectIntegrator or ClosureProvider
+    FixedOutcome, NoCohesion, DirectIntegrator, ClosureProvider or MapProvider
 
     Raises
     ------
     cohesive.physics.validation.InputError
-        On an unknown kind or key, or a closure of the wrong target.
+        On an unknown kind or key, a closure of the wrong target or a
+        missing map file.
     """
     cfg = dict(config)
     kind = cfg.pop("kind", None)
     if kind in CLOSURE_KINDS:
         return ClosureProvider.from_config(kind, cfg, name=name)
+    if kind == "map":
+        return MapProvider.from_config(cfg, name=name)
     if kind not in FIELD_KINDS:
-        raise InputError(f"provider kind = {kind!r} is unknown; allowed: {sorted(FIELD_KINDS) + sorted(CLOSURE_KINDS)}")
+        allowed = sorted(FIELD_KINDS) + sorted(CLOSURE_KINDS) + ["map"]
+        raise InputError(f"provider kind = {kind!r} is unknown; allowed: {allowed}")
     cls = FIELD_KINDS[kind]
     fields = set(cls.__dataclass_fields__) - {"name"}
     unknown = sorted(set(cfg) - fields)
     if unknown:
         raise InputError(f"provider {kind!r}: unknown key(s) {unknown}; allowed: {sorted(fields)}")
     return cls(**cfg, name=name)
+
+
+def provider_files(spec) -> list:
+    """The files a provider's config mapping reads (closure JSONs, the map file): a rule's inputs."""
+    return closure_files(spec) + map_files(spec)

@@ -5,7 +5,7 @@
 R* [m], m* [kg], E* [Pa], gamma [J/m^2], A [s], v0 [m/s] (valid input
 assumed); they are ``@njit`` and callable from the scene engine's kernels.
 Each kind's kernel lives in its own module (:mod:`.fixed`,
-:mod:`.integrated`, :mod:`.closure`); a new kind adds its module and one
+:mod:`.integrated`, :mod:`.closure`, :mod:`.map`); a new kind adds its module and one
 branch in each dispatcher.
 """
 from __future__ import annotations
@@ -17,8 +17,9 @@ from numba import njit, prange
 from cohesive.providers.closure import closure_in_range, closure_outcome
 from cohesive.providers.fixed import fixed_outcome
 from cohesive.providers.integrated import direct_outcome, none_outcome
+from cohesive.providers.map import map_in_range, map_outcome
 from cohesive.providers.layout import (
-    KIND_CLOSURE, KIND_DIRECT, KIND_FIXED, KIND_NONE, OUT_E_M, OUT_J_C, OUT_J_C_COMP, OUT_J_C_REC,
+    KIND_CLOSURE, KIND_DIRECT, KIND_FIXED, KIND_MAP, KIND_NONE, OUT_E_M, OUT_J_C, OUT_J_C_COMP, OUT_J_C_REC,
 )
 
 
@@ -45,6 +46,8 @@ def provider_outcome(kind, iparams, fparams, R, m, E, gamma, A, v0):
         return fixed_outcome(iparams, fparams, R, m, E, gamma, A, v0)
     if kind == KIND_CLOSURE:
         return closure_outcome(iparams, fparams, R, m, E, gamma, A, v0)
+    if kind == KIND_MAP:
+        return map_outcome(iparams, fparams, R, m, E, gamma, A, v0)
     if kind == KIND_NONE:
         return none_outcome(iparams, fparams, R, m, E, gamma, A, v0)
     if kind == KIND_DIRECT:
@@ -56,10 +59,14 @@ def provider_outcome(kind, iparams, fparams, R, m, E, gamma, A, v0):
 def provider_in_range(kind, iparams, fparams, R, m, E, gamma, A, v0):
     """True if the collision's inputs lie inside the provider's fitted region.
 
-    Only closure kinds have one; fixed, none and direct are in range everywhere.
+    Closure kinds: their fitted region; kind map: the map's domain (outside
+    it the collision falls back to the integrator); fixed, none and direct
+    are in range everywhere.
     """
     if kind == KIND_CLOSURE:
         return closure_in_range(iparams, fparams, R, m, E, gamma, A, v0)
+    if kind == KIND_MAP:
+        return map_in_range(iparams, fparams, R, m, E, gamma, A, v0)
     return True
 
 

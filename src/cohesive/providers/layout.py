@@ -13,7 +13,9 @@ KIND_NONE = 0
 KIND_DIRECT = 1
 KIND_CLOSURE = 2
 KIND_FIXED = 3
-PROVIDER_KINDS = {"none": KIND_NONE, "direct": KIND_DIRECT, "closure": KIND_CLOSURE, "fixed": KIND_FIXED}
+KIND_MAP = 4
+PROVIDER_KINDS = {"none": KIND_NONE, "direct": KIND_DIRECT, "closure": KIND_CLOSURE, "fixed": KIND_FIXED,
+                  "map": KIND_MAP}
 
 #: fields of the outcome tuple / columns of a batch of outcomes
 OUT_E_M, OUT_J_C, OUT_J_C_COMP, OUT_J_C_REC = range(4)
@@ -39,7 +41,21 @@ IP_CL_NI = 0
 IP_CL_NF = N_CL
 CL_HEADER = 2 * N_CL
 
-#: which impulse a ``direct`` provider returns (iparams[IP_IMPULSE])
+# kind map (the collision map, cohesive.collision_map): iparams = [the integrator's
+# iparams of the fall-back outside the map's domain (N_IP_INTEGRATOR, IP_IMPULSE
+# included), the length of meta, per tree (strip, boundary, zero; the order of
+# CollisionMap.data) its shape (n_nodes, n_patches, n_out, nx, ny), then each tree's
+# nodes (n_nodes x 3, row-major)]; fparams = [the integrator's fparams
+# (N_FP_INTEGRATOR), meta, then per tree split, box (n_patches x 4), coef
+# (n_patches x n_out x nx x ny), row-major]
+IP_MAP_NMETA = N_IP_INTEGRATOR
+IP_MAP_TREES = N_IP_INTEGRATOR + 1
+N_MAP_TREES = 3
+N_MAP_SHAPE = 5
+MAP_HEADER = IP_MAP_TREES + N_MAP_TREES * N_MAP_SHAPE
+FP_MAP_META = N_FP_INTEGRATOR
+
+#: which impulse a ``direct`` or ``map`` provider returns (iparams[IP_IMPULSE])
 IMPULSE_PAPER = 0
 IMPULSE_CONSISTENT = 1
 IMPULSES = {"paper": IMPULSE_PAPER, "consistent": IMPULSE_CONSISTENT}

@@ -16,7 +16,8 @@ import pandas as pd
 from cohesive import atomic as P
 from cohesive.scenes.channel import ChannelScene, run_channel, spun_up_flow
 from cohesive.scenes.clouds import CloudsScene, run_clouds
-from cohesive.providers import closure_files, make_provider
+from cohesive.providers import make_provider
+from cohesive.providers import provider_files as _provider_files
 from cohesive.scenes.common import Material, mean_ci, seed_list
 from cohesive.scenes.fluid import poiseuille, startup_constant_flux
 from cohesive.scenes import analysis
@@ -32,8 +33,8 @@ def material(cfg) -> Material:
 
 
 def provider_files(cfg, name):
-    """Files a provider reads (closure JSONs), for the rule's input."""
-    return closure_files(cfg["providers"][name])
+    """Files a provider reads (closure JSONs, the collision map), for the rule's input."""
+    return _provider_files(cfg["providers"][name])
 
 
 def provider(cfg, name):

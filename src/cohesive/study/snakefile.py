@@ -69,6 +69,7 @@ def check_config(config: dict) -> None:
         if name is not None and name not in sc.get("providers", {}):
             raise ConfigError(f"tradeoffs.{block}.{key} = {name!r} is not a scenes provider; "
                               f"allowed: {sorted(sc.get('providers', {}))}")
+    check_map_files(config)
     f = config.get("figures", {})
     if "gamma" in f:
         lo, hi, n = f["gamma"]["min"], f["gamma"]["max"], f["gamma"]["n"]
@@ -76,6 +77,26 @@ def check_config(config: dict) -> None:
             raise ConfigError(f"figures.gamma: need 0 <= min < max, got min = {lo}, max = {hi}")
         if n < 2:
             raise ConfigError(f"figures.gamma.n = {n}; allowed: >= 2")
+
+
+def map_outputs(config: dict) -> list:
+    """The collision-map files the pipeline builds (``collision_map.maps``)."""
+    return [f"results/collision_map/{m['dissipation']}_{m['break_point']}.npz"
+            for m in config.get("collision_map", {}).get("maps", [])]
+
+
+def check_map_files(config: dict) -> None:
+    """Every scene provider of kind map reads a map the pipeline builds or an existing file."""
+    built = map_outputs(config)
+    for name, spec in config.get("scenes", {}).get("providers", {}).items():
+        if spec.get("kind") != "map":
+            continue
+        path = spec.get("file")
+        if path is None:
+            raise ConfigError(f"scenes.providers.{name}: kind map needs a file (one of {built})")
+        if str(path) not in built and not Path(path).is_file():
+            raise ConfigError(f"scenes.providers.{name}.file = {path!r}: no such file, and the pipeline builds "
+                              f"only {built} (collision_map.maps)")
 
 
 def canonical(obj):
