@@ -175,7 +175,8 @@ tradeoffs:
 # by the pipeline on the study `scene_box`, whose box covers the scenes' collisions;
 # `direct` = the soft-sphere integrator at every collision (the accuracy
 # reference; impulse J_c as the paper defines it); `direct_consistent` = the
-# integrator with J_eff.
+# integrator with J_eff; `map` / `map_consistent` = the same two from the
+# collision map (results/collision_map/, the integrator outside its domain).
 scenes:
   threads: 1
   material: {radius: 0.005, density: 1000.0, youngs_modulus: 7.0e+9, poisson_ratio: 0.25, A: 1.0e-6}
@@ -190,6 +191,8 @@ scenes:
       v_stick: results/closures/wide/vstick_poly.json
     direct: {kind: direct, impulse: paper}
     direct_consistent: {kind: direct, impulse: consistent}
+    map: {kind: map, file: results/collision_map/consistent_pull-off.npz, impulse: paper}
+    map_consistent: {kind: map, file: results/collision_map/consistent_pull-off.npz, impulse: consistent}
   pair:
     friction: 0.15
     gammas: [0.0, 0.37]
@@ -197,7 +200,7 @@ scenes:
     impact_parameters: [0.0, 0.5]
     initial_gap: 1.0e-3
   clouds:
-    providers: [paper, refit, consistent, direct, direct_consistent]
+    providers: [paper, refit, consistent, direct, direct_consistent, map, map_consistent]
     snapshot: {provider: paper, gamma_index: 2}
     n_per_cloud: 4096
     size: [0.853, 0.64, 0.64]
@@ -216,7 +219,7 @@ scenes:
     # reduced default (the 10-minute budget of `snakemake -j2`): 2 seeds, four gammas
     # and t_end = 1000 s; the full study is seeds: 5, t_end: 3000.0 and
     # gammas: [0.0, 0.0074, 0.0148, 0.0222, 0.0296, 0.037] (docs/scenes.md, section 9)
-    providers: [paper, refit, consistent, direct, direct_consistent]
+    providers: [paper, refit, consistent, direct, direct_consistent, map, map_consistent]
     size: [0.256, 0.64, 0.64]
     fluid: {density: 1.0, viscosity: 1.0e-5, bulk_velocity: 0.015625, n_cells: 128, two_way: false}
     spin_up: 2000.0

@@ -66,6 +66,7 @@ scenes:
       v_stick: results/closures/tiny/vstick_power.json
     refit: {kind: closure, e_m: results/closures/tiny/em_exp.json, impulse: results/closures/tiny/jc_power.json}
     direct: {kind: direct, impulse: paper}
+    map: {kind: map, file: results/collision_map/consistent_pull-off.npz, impulse: paper}
   pair:
     friction: 0.15
     gammas: [0.0, 0.37]
@@ -73,7 +74,7 @@ scenes:
     impact_parameters: [0.0, 0.5]
     initial_gap: 1.0e-3
   clouds:
-    providers: [paper, refit, direct]
+    providers: [paper, refit, direct, map]
     snapshot: {provider: paper, gamma_index: 1}
     n_per_cloud: 300
     size: [0.853, 0.64, 0.64]

@@ -159,3 +159,62 @@ def test_config_names_the_missing_map_file(tmp_path, map_file):
     bad = {"collision_map": built, "scenes": {"providers": {"map": {"kind": "map", "file": missing}}}}
     with pytest.raises(ConfigError, match="scenes.providers.map.file = .*nope.npz.*no such file"):
         check_map_files(bad)
+
+
+def test_agreement_and_coverage_tables_replay_recorded_collisions(tmp_path, providers):
+    """The tables of cohesive.study.map_scenes on a record written like a scene run's (two seeds, one
+    wall collision that must be skipped, one collision outside the map's domain)."""
+    import json
+
+    from cohesive.scenes.common import Material
+    from cohesive.study import map_scenes as MS
+
+    mat = Material.from_config({"radius": 5e-3, "density": 1000.0, "youngs_modulus": 7e9, "poisson_ratio": 0.25,
+                                "A": A})
+    vn = {1: np.array([1e-4, 0.03, 0.2, 1e-7]), 2: np.array([0.05, 0.5])}
+    arrays = {}
+    for s, v in vn.items():
+        arrays.update({f"s{s}_vn": v, f"s{s}_R_eff": np.full(v.size, PAIR.R_eff),
+                       f"s{s}_m_eff": np.full(v.size, PAIR.m_eff), f"s{s}_j": np.arange(v.size)})
+    arrays["s2_j"] = np.array([-1, 1])  # a wall collision: no provider
+    runs = tmp_path / "clouds" / "runs"
+    runs.mkdir(parents=True)
+    np.savez(runs / "direct_g0.npz", **arrays)
+    (runs / "direct_g0.json").write_text(json.dumps({"provider": "direct", "gamma": 0.37,
+                                                     "runs": [{"seed": 1}, {"seed": 2}]}))
+    col = MS.scene_collisions(mat, None, MS.runs_by_scene([runs / "direct_g0.json"], [runs / "direct_g0.npz"]))
+    assert [(s, p, g, c["vn"].size) for s, p, g, c in col] == [("clouds", "direct", 0.37, 5)]
+    p = providers["paper"]
+    cov = MS.coverage_table({"consistent_pull-off": p.map}, mat, col)
+    assert cov["collisions"].tolist() == [5] and cov["inside_fraction"].tolist() == [0.8]
+    tab = MS.agreement_table({"map": p, "direct": p.reference}, {"clouds": [("map", "direct")]}, mat, col)
+    row = tab.iloc[0]
+    assert row["collisions"] == 5 and row["fallback_fraction"] == 0.2
+    assert row["outcome_agreement"] == 1.0 and row["stuck_agreement"] == 1.0
+    assert 0 < row["max_rel_diff_J_c"] < 1e-4 and row["max_rel_diff_e_m"] < 1e-5
+    assert row["us_per_collision"] > 0 and row["us_per_collision_reference"] > 0
+    # a provider that is not the reference's is not replayed
+    assert MS.agreement_table({"map": p}, {"clouds": [("map", "direct_consistent")]}, mat, col).empty
+
+
+def test_study_option_e_m_from_map(providers):
+    """studies.<name>.e_m_from: map (issue 10, item 8): the config names the map of the integrator's law,
+    and the chunk simulation takes e_m from it."""
+    from cohesive.study.simulation import point_outputs
+    from cohesive.study.snakefile import ConfigError, e_m_map
+
+    cfg = {"studies": {"s": {"e_m_from": "map"}, "t": {}},
+           "collision_map": {"maps": [{"dissipation": "consistent", "break_point": "pull-off"}]}}
+    assert e_m_map(cfg, "s") == "results/collision_map/consistent_pull-off.npz"
+    assert e_m_map(cfg, "t") is None
+    with pytest.raises(ConfigError, match="e_m_from = 'map' needs results/collision_map/paper_pull-off.npz"):
+        e_m_map(dict(cfg, integrator={"dissipation": "paper"}), "s")
+    cm = providers["paper"].map
+    flat = _sample(50, 3, gammas=(0.0074, 0.37))
+    inputs = dict(zip(("R_eff", "m_eff", "E_eff", "gamma", "A", "v0"), flat))
+    a = point_outputs(inputs, {}, e_m_from=cm)
+    b = point_outputs(inputs, {})
+    beta = scaling.damping_parameter(*flat[:3], flat[4], flat[5])
+    np.testing.assert_array_equal(a["e_m"], cm.e_m_scaled(beta))
+    np.testing.assert_allclose(a["e_m"], b["e_m"], rtol=1e-5)
+    np.testing.assert_array_equal(a["J_c"], b["J_c"])  # the collision itself is still integrated

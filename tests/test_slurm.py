@@ -50,6 +50,7 @@ TIMING_COLUMNS = {"tradeoffs/integrator.csv": ["us_per_collision"], "tradeoffs/s
                   "tradeoffs/scene_providers.csv": ["wall_time_s", "wall_time_reference_s", "cpu_time_s",
                                                      "cpu_time_reference_s", "us_per_collision",
                                                      "us_per_collision_reference"],
+                  "tradeoffs/map_agreement.csv": ["us_per_collision", "us_per_collision_reference"],
                   "scenes/sensitivity.csv": ["wall_time_s", "baseline_wall_time_s", "cpu_time_s",
                                              "baseline_cpu_time_s"],
                   "scenes/clouds/efficiency.csv": ["mean_wall_time", "mean_cpu_time"],

@@ -83,6 +83,9 @@ groups:
   tradeoff_scene_providers: scenes
   scene_sensitivity_run: scenes
   scene_sensitivity: scenes
+  # the map's agreement with the direct providers and its coverage of the scenes' collisions
+  tradeoff_map_agreement: scenes
+  collision_map_coverage: scenes
 group-components:
   # all of it in one job
   prep: 100

@@ -36,10 +36,12 @@ rule design:
 
 
 rule simulate_chunk:
-    """One chunk of design points through collide_batch (with the gamma = 0 partner)."""
+    """One chunk of design points through collide_batch (with the gamma = 0 partner, or e_m from the map)."""
     input:
         design="results/{study}/design.parquet",
         warm=rules.warm_numba.output,
+        # studies.<name>.e_m_from: map -- the collision map (else nothing)
+        e_m_map=lambda wc: [m for m in [P.e_m_map(config, wc.study)] if m],
         code=code("simulate_chunk.py"),
     output:
         "results/{study}/chunks/{chunk}.parquet",

@@ -154,3 +154,52 @@ if "scene_providers" in TRADEOFFS and {"pair", "clouds", "channel"} <= set(confi
             "../scripts/tradeoff_scene_providers.py"
 
     ALL_TARGETS.extend(rules.tradeoff_scene_providers.output)
+
+
+# Map providers against their direct references collision by collision (issue 10): the
+# reference runs' recorded collisions replayed through both; the map file is an input.
+if "scenes" in config:
+    from cohesive.study import map_scenes as MS
+
+    MAP_PAIRS = {s: MS.agreement_pairs(SC, s, TRADEOFFS.get("scene_providers")) for s in SW.SCENES if s in SC}
+    MAP_PAIRS = {s: prs for s, prs in MAP_PAIRS.items() if prs}
+    MAP_REF_RUNS = [
+        f"results/scenes/{s}/runs/{r}_g{i}"
+        for s, prs in MAP_PAIRS.items()
+        if s != "pair"
+        for r in sorted({r for _, r in prs})
+        for i in range(len(SC[s]["gammas"]))
+    ]
+
+    if MAP_PAIRS:
+
+        rule tradeoff_map_agreement:
+            input:
+                maps=sorted({f for prs in MAP_PAIRS.values() for p, _ in prs for f in SW.provider_files(SC, p)}),
+                pair=["results/scenes/pair/pair.csv"] if "pair" in MAP_PAIRS else [],
+                json=[f"{r}.json" for r in MAP_REF_RUNS],
+                npz=[f"{r}.npz" for r in MAP_REF_RUNS],
+                code=code("tradeoff_map_agreement.py"),
+            output:
+                table=report(
+                    "results/tradeoffs/map_agreement.csv",
+                    category="Trade-offs",
+                    caption="../report/tradeoff_scene_providers.rst",
+                ),
+            log:
+                "results/logs/tradeoffs/map_agreement.log",
+            benchmark:
+                "results/benchmarks/tradeoffs/map_agreement.tsv"
+            threads: 1
+            params:
+                cfg=P.canonical(
+                    {
+                        "material": SC.get("material", {}),
+                        "providers": {n: SC["providers"][n] for prs in MAP_PAIRS.values() for pr in prs for n in pr},
+                    }
+                ),
+                pairs=MAP_PAIRS,
+            script:
+                "../scripts/tradeoff_map_agreement.py"
+
+        ALL_TARGETS.extend(rules.tradeoff_map_agreement.output)

@@ -82,3 +82,41 @@ if CMAP:
         ALL_TARGETS.extend(expand("results/figures/parity/{study}/map.png", study=STUDIES))
         ALL_TARGETS.extend(expand("results/collision_map/{stem}.npz", stem=CMAP_STEMS))
         ALL_TARGETS.extend(rules.collision_map_validation.output)
+
+
+# Share of the scenes' recorded collisions inside each map's domain (issue 10, item 1).
+if CMAP and "scenes" in config:
+    COVERAGE_RUNS = [
+        f"results/scenes/{s}/runs/{p}_g{i}"
+        for s in ("clouds", "channel")
+        if s in SC
+        for p in SW.scene_providers(SC, s)
+        for i in range(len(SC[s]["gammas"]))
+    ]
+
+    rule collision_map_coverage:
+        """Share of the scenes' recorded collisions inside each map's domain."""
+        input:
+            maps=expand("results/collision_map/{stem}.npz", stem=CMAP_STEMS),
+            pair=["results/scenes/pair/pair.csv"] if "pair" in SC else [],
+            json=[f"{r}.json" for r in COVERAGE_RUNS],
+            npz=[f"{r}.npz" for r in COVERAGE_RUNS],
+            code=code("collision_map_coverage.py"),
+        output:
+            table=report(
+                "results/collision_map/scene_coverage.csv",
+                category="Collision map",
+                caption="../report/collision_map.rst",
+            ),
+        log:
+            "results/logs/collision_map/scene_coverage.log",
+        benchmark:
+            "results/benchmarks/collision_map/scene_coverage.tsv"
+        threads: 1
+        params:
+            material=P.canonical(SC.get("material", {})),
+            stems=CMAP_STEMS,
+        script:
+            "../scripts/collision_map_coverage.py"
+
+    ALL_TARGETS.extend(rules.collision_map_coverage.output)

@@ -23,7 +23,8 @@ log = logging.getLogger(__name__)
 DIM = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 
 
-def point_outputs(inputs, options: dict, threads: int | None = None, progress: bool = False) -> dict:
+def point_outputs(inputs, options: dict, threads: int | None = None, progress: bool = False,
+                  e_m_from=None) -> dict:
     """The simulated columns of design points, from their dimensional inputs.
 
     Parameters
@@ -37,12 +38,15 @@ def point_outputs(inputs, options: dict, threads: int | None = None, progress: b
         numba threads of ``collide_batch``.
     progress : bool
         Show collide_batch's tqdm bar (drawn only when stderr is a terminal).
+    e_m_from : cohesive.collision_map.CollisionMap, optional
+        Take e_m from the map's e_m(beta) instead of integrating the gamma = 0
+        partner (``collide_batch(e_m_from=...)``; docs/collision_map.md §6).
 
     Returns
     -------
     dict of numpy.ndarray
-        Every output of ``collide_batch`` (run with its gamma = 0 partner for
-        e_m), ``J_eff`` = m* (e_m - e) v0 [kg m/s], ``ok`` (status 0 or 1) and
+        Every output of ``collide_batch`` (run with its gamma = 0 partner, or
+        the map, for e_m), ``J_eff`` = m* (e_m - e) v0 [kg m/s], ``ok`` (status 0 or 1) and
         ``status_message`` (the integrator's text for the status code), in
         this order.
     """
@@ -50,7 +54,7 @@ def point_outputs(inputs, options: dict, threads: int | None = None, progress: b
 
     dims = [np.asarray(inputs[k], dtype=float) for k in DIM]
     out = {k: np.asarray(v) for k, v in collide_batch(*dims, partner=True, threads=threads, progress=progress,
-                                                       **options).items()}
+                                                       e_m_from=e_m_from, **options).items()}
     status = out["status"]
     out["J_eff"] = dims[1] * (out["e_m"] - out["e"]) * dims[5]
     out["ok"] = np.isin(status, (0, 1))
@@ -81,10 +85,11 @@ def simulate(points: pd.DataFrame, options: dict, threads: int | None = None, pr
     return df
 
 
-def simulate_rows(rows, chunk: int, options: dict, threads=None):
+def simulate_rows(rows, chunk: int, options: dict, threads=None, e_m_from=None):
     """Design rows (a pyarrow Table) with a ``chunk`` column (second) and the
     outputs of :func:`point_outputs` appended (built without pandas)."""
-    out = point_outputs({k: chunks.column(rows, k) for k in (*DIM, "point")}, options, threads=threads)
+    out = point_outputs({k: chunks.column(rows, k) for k in (*DIM, "point")}, options, threads=threads,
+                        e_m_from=e_m_from)
     table = rows.replace_schema_metadata(None)
     table = table.add_column(1, "chunk", chunks.arrow_array(np.full(rows.num_rows, int(chunk), dtype=np.int64)))
     for k, v in out.items():
@@ -93,7 +98,7 @@ def simulate_rows(rows, chunk: int, options: dict, threads=None):
 
 
 def simulate_chunk(design, output, chunk: int, chunk_size: int, options: dict, threads=None,
-                   progress: bool = False) -> dict:
+                   progress: bool = False, e_m_map=None) -> dict:
     """Simulate the rows of chunk ``chunk`` of ``design`` (Parquet) into ``output`` (Parquet), atomically.
 
     Parameters
@@ -108,12 +113,19 @@ def simulate_chunk(design, output, chunk: int, chunk_size: int, options: dict, t
         numba threads.
     progress : bool
         A tqdm bar over the chunk's rows (only when stderr is a terminal).
+    e_m_map : path, optional
+        A collision map: e_m of every row from its e_m(beta) (``studies.<name>.e_m_from: map``).
 
     Returns
     -------
     dict
         ``start``, ``stop`` (the rows) and ``row_groups`` (how many were read).
     """
+    cm = None
+    if e_m_map is not None:
+        from cohesive.collision_map import CollisionMap
+
+        cm = CollisionMap.load(e_m_map)
     start, stop = chunks.chunk_rows(chunks.n_rows(design), chunk, chunk_size)
     bar = None
     if progress:
@@ -127,7 +139,7 @@ def simulate_chunk(design, output, chunk: int, chunk_size: int, options: dict, t
         writer = None
         try:
             for rows in chunks.iter_rows(design, start, stop):
-                table = simulate_rows(rows, chunk, options, threads=threads)
+                table = simulate_rows(rows, chunk, options, threads=threads, e_m_from=cm)
                 if writer is None:
                     writer = pq.ParquetWriter(tmp, table.schema)
                 writer.write_table(table)

@@ -70,6 +70,8 @@ def check_config(config: dict) -> None:
             raise ConfigError(f"tradeoffs.{block}.{key} = {name!r} is not a scenes provider; "
                               f"allowed: {sorted(sc.get('providers', {}))}")
     check_map_files(config)
+    for sname in studies:
+        e_m_map(config, sname)
     f = config.get("figures", {})
     if "gamma" in f:
         lo, hi, n = f["gamma"]["min"], f["gamma"]["max"], f["gamma"]["n"]
@@ -97,6 +99,27 @@ def check_map_files(config: dict) -> None:
         if str(path) not in built and not Path(path).is_file():
             raise ConfigError(f"scenes.providers.{name}.file = {path!r}: no such file, and the pipeline builds "
                               f"only {built} (collision_map.maps)")
+
+
+def e_m_map(config: dict, study_name: str, schema=SCHEMA):
+    """The map a study takes e_m from (``studies.<name>.e_m_from: map``), or None (the default:
+    e_m from the integrated gamma = 0 partner).  The map is the one of the integrator's
+    dissipation law and break point.
+
+    Raises
+    ------
+    ConfigError
+        If the study asks for a map the pipeline does not build.
+    """
+    if config["studies"][study_name].get("e_m_from", "integrator") != "map":
+        return None
+    opts = integrator_settings(config, schema)
+    path = f"results/collision_map/{opts['dissipation']}_{opts['break_point']}.npz"
+    if path not in map_outputs(config):
+        raise ConfigError(f"studies.{study_name}.e_m_from = 'map' needs {path} (the integrator's dissipation "
+                          f"{opts['dissipation']!r} and break point {opts['break_point']!r}); collision_map.maps "
+                          f"builds only {map_outputs(config)}")
+    return path
 
 
 def canonical(obj):
