@@ -28,7 +28,7 @@ import pandas as pd
 from cohesive.physics import scaling
 from cohesive.providers import MapProvider
 from cohesive.providers.kernel import in_range_batch, outcome_batch
-from cohesive.providers.layout import N_OUT, OUT_E_M, OUT_J_C
+from cohesive.providers.layout import N_PO, PO_E_M, PO_J_C
 
 #: timing: best of REPEATS interleaved passes over at most TIMING_ROWS collisions
 REPEATS = 3
@@ -130,7 +130,7 @@ def coverage_table(maps: dict, material, collisions) -> pd.DataFrame:
 
 
 def _outcomes(provider, flat):
-    out = np.empty((flat[0].size, N_OUT))
+    out = np.empty((flat[0].size, N_PO))
     outcome_batch(*provider.kernel_arrays(), *flat, out)
     return out
 
@@ -176,19 +176,19 @@ def agree(provider: MapProvider, reference, flat) -> dict:
     n = flat[0].size
     a, b = _outcomes(provider, flat), _outcomes(reference, flat)
     m, v = flat[1], flat[5]
-    agg = [(x[:, OUT_J_C] > 0) & (x[:, OUT_J_C] >= x[:, OUT_E_M] * m * v) for x in (a, b)]
-    stuck = [np.isinf(x[:, OUT_J_C]) for x in (a, b)]
+    agg = [(x[:, PO_J_C] > 0) & (x[:, PO_J_C] >= x[:, PO_E_M] * m * v) for x in (a, b)]
+    stuck = [np.isinf(x[:, PO_J_C]) for x in (a, b)]
     inside = np.empty(n, dtype=np.bool_)
     in_range_batch(*provider.kernel_arrays(), *flat, inside)
     fin = ~stuck[0] & ~stuck[1]
-    dJ = np.abs(a[fin, OUT_J_C] - b[fin, OUT_J_C]) / (m * v)[fin]
+    dJ = np.abs(a[fin, PO_J_C] - b[fin, PO_J_C]) / (m * v)[fin]
     us, us_ref = _cpu_us([provider, reference], flat) if n else (np.nan, np.nan)
     return {"collisions": int(n), "outcome_agreement": float((agg[0] == agg[1]).mean()) if n else np.nan,
             "outcome_disagreements": int((agg[0] != agg[1]).sum()),
             "stuck_agreement": float((stuck[0] == stuck[1]).mean()) if n else np.nan,
             "fallback_fraction": float((~inside).mean()) if n else np.nan,
-            "max_rel_diff_e_m": _rel(a[:, OUT_E_M], b[:, OUT_E_M]),
-            "max_rel_diff_J_c": _rel(a[fin, OUT_J_C], b[fin, OUT_J_C]),
+            "max_rel_diff_e_m": _rel(a[:, PO_E_M], b[:, PO_E_M]),
+            "max_rel_diff_J_c": _rel(a[fin, PO_J_C], b[fin, PO_J_C]),
             "max_diff_J_c_per_mv": float(dJ.max()) if dJ.size else np.nan,
             "us_per_collision": us, "us_per_collision_reference": us_ref}
 
