@@ -60,18 +60,23 @@ properties:
       (eq34_reading_A, eq34_reading_B, eq37_printed), and on_out_of_range: warn (default; the
       scene tables' out_of_range_fraction column counts the collisions outside the closures'
       fitted region) | error (a run stops at the first such collision) | ignore; kind fixed:
-      constant e_m [-], J_c [kg m/s]; kind none | direct: the soft-sphere integrator.
+      constant e_m [-], J_c [kg m/s]; kind none | direct: the soft-sphere integrator; kind map:
+      the collision map {file: results/collision_map/<dissipation>_<break point>.npz (built by
+      the pipeline from collision_map.maps, declared as a rule input), impulse: paper (its J_c) |
+      consistent (J_eff)}, collisions outside the map's domain integrated as by kind direct and
+      counted in out_of_range_fraction (on_out_of_range: ignore by default).
     type: object
     minProperties: 1
     additionalProperties:
       type: object
       required: [kind]
       properties:
-        kind: {type: string, description: "none, direct, fixed, closure, paper or consistent (cohesive.providers.make_provider)"}
+        kind: {type: string, description: "none, direct, fixed, closure, map, paper or consistent (cohesive.providers.make_provider)"}
         e_m: {type: [string, number], description: "e_m closure (JSON path or printed:<name>); kind fixed: the constant e_m [-]"}
         impulse: {type: string, description: "cohesive-impulse closure (JSON path or printed:<name>); kind direct: paper or consistent impulse"}
         v_stick: {type: string, description: "optional sticking-speed closure (JSON path or printed:<name>)"}
         J_c: {type: number, description: "kind fixed: the constant cohesive impulse J_c [kg m/s]"}
+        file: {type: string, description: "kind map: the collision-map file (results/collision_map/<dissipation>_<break point>.npz)"}
         on_out_of_range: {enum: [warn, error, ignore], description: "collisions outside a closure's fitted region: warn (default), error or ignore"}
   pair:
     description: "two particles, head-on and oblique, over a range of approach speeds (paper Figs. 8, 9)"

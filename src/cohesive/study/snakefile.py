@@ -69,6 +69,9 @@ def check_config(config: dict) -> None:
         if name is not None and name not in sc.get("providers", {}):
             raise ConfigError(f"tradeoffs.{block}.{key} = {name!r} is not a scenes provider; "
                               f"allowed: {sorted(sc.get('providers', {}))}")
+    check_map_files(config)
+    for sname in studies:
+        e_m_map(config, sname)
     f = config.get("figures", {})
     if "gamma" in f:
         lo, hi, n = f["gamma"]["min"], f["gamma"]["max"], f["gamma"]["n"]
@@ -76,6 +79,47 @@ def check_config(config: dict) -> None:
             raise ConfigError(f"figures.gamma: need 0 <= min < max, got min = {lo}, max = {hi}")
         if n < 2:
             raise ConfigError(f"figures.gamma.n = {n}; allowed: >= 2")
+
+
+def map_outputs(config: dict) -> list:
+    """The collision-map files the pipeline builds (``collision_map.maps``)."""
+    return [f"results/collision_map/{m['dissipation']}_{m['break_point']}.npz"
+            for m in config.get("collision_map", {}).get("maps", [])]
+
+
+def check_map_files(config: dict) -> None:
+    """Every scene provider of kind map reads a map the pipeline builds or an existing file."""
+    built = map_outputs(config)
+    for name, spec in config.get("scenes", {}).get("providers", {}).items():
+        if spec.get("kind") != "map":
+            continue
+        path = spec.get("file")
+        if path is None:
+            raise ConfigError(f"scenes.providers.{name}: kind map needs a file (one of {built})")
+        if str(path) not in built and not Path(path).is_file():
+            raise ConfigError(f"scenes.providers.{name}.file = {path!r}: no such file, and the pipeline builds "
+                              f"only {built} (collision_map.maps)")
+
+
+def e_m_map(config: dict, study_name: str, schema=SCHEMA):
+    """The map a study takes e_m from (``studies.<name>.e_m_from: map``), or None (the default:
+    e_m from the integrated gamma = 0 partner).  The map is the one of the integrator's
+    dissipation law and break point.
+
+    Raises
+    ------
+    ConfigError
+        If the study asks for a map the pipeline does not build.
+    """
+    if config["studies"][study_name].get("e_m_from", "integrator") != "map":
+        return None
+    opts = integrator_settings(config, schema)
+    path = f"results/collision_map/{opts['dissipation']}_{opts['break_point']}.npz"
+    if path not in map_outputs(config):
+        raise ConfigError(f"studies.{study_name}.e_m_from = 'map' needs {path} (the integrator's dissipation "
+                          f"{opts['dissipation']!r} and break point {opts['break_point']!r}); collision_map.maps "
+                          f"builds only {map_outputs(config)}")
+    return path
 
 
 def canonical(obj):
