@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cohesive.study.plotting import parity, scenes, section6, style, tradeoffs
+from cohesive.study.plotting import collision_map, parity, scenes, section6, style, tradeoffs
 
 
 @pytest.fixture
@@ -118,3 +118,28 @@ def test_tradeoff_figures(tmp_path, saved):
                         for p in ("paper", "direct") for g, e in ((0.0074, 1e-3), (0.037, 0.2))])
     tradeoffs.plot_scene_provider_comparison(comp, {"clouds": eff, "channel": eff}, tmp_path / "scene_providers.png")
     _no_overlaps(saved, 3)
+
+
+def test_collision_map_figures(tmp_path, saved):
+    lg, lb = np.linspace(-3, 3, 21), np.linspace(-4, 1.5, 21)
+    G, B = np.meshgrid(lg[:-1], lb[:-1], indexing="ij")
+    grid = pd.DataFrame({"log10_g_low": G.ravel(), "log10_g_high": G.ravel() + 0.3, "log10_beta_low": B.ravel(),
+                         "log10_beta_high": B.ravel() + 0.275})
+    for k in ("J_c", "e", "t_col", "a_max", "delta_max"):
+        grid[k] = 10 ** (-11 + 0.5 * np.sin(G.ravel() + B.ravel()))
+    cm = SimpleNamespace(header={"domain": {"g_min": 1e-3, "g_max": 1e3, "beta_min": 1e-4, "beta_max": 30.0, "beta_end": 30.0}},
+                         boundary_ln_g=lambda beta: np.log(2.0 + beta), dissipation="consistent", break_point="pull-off")
+    boxes = pd.DataFrame({"study": ["paper"], "g_min": [0.1], "g_max": [10.0], "beta_min": [1e-3], "beta_max": [0.1]})
+    collision_map.error_figure(cm, grid, boxes, tmp_path / "errors.png")
+    rng = np.random.default_rng(2)
+    n = 200
+    points = pd.DataFrame({"point": np.arange(n), "J_c": 10 ** rng.uniform(-9, -5, n), "e": rng.uniform(0.1, 0.9, n),
+                           "e_m": rng.uniform(0.5, 0.95, n), "t_col": 10 ** rng.uniform(-5, -3, n),
+                           "a_max": 10 ** rng.uniform(-5, -3, n), "m_eff": 1e-3, "v0": 0.01})
+    mapped = pd.DataFrame({"point": np.arange(n), **{f"{t}_map": points[t] * (1 + 1e-9) for t in ("J_c", "e", "t_col", "a_max", "e_m")}})
+    mapped["J_eff_map"] = points["m_eff"] * (points["e_m"] - points["e"]) * points["v0"]
+    used = {t: list(range(n)) for t in ("J_c", "e", "t_col", "a_max", "e_m")}
+    metrics = pd.DataFrame({"target": list(used), "n": n, "rms_rel": 1e-9, "max_rel": 3e-9})
+    collision_map.map_parity_plot("paper", points, mapped, used, metrics, tmp_path / "map.png")
+    assert (tmp_path / "map.pdf").exists() and (tmp_path / "errors.pdf").exists()
+    _no_overlaps(saved, 2)

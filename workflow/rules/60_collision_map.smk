@@ -71,6 +71,7 @@ if CMAP:
                     subcategory="{study}",
                     caption="../report/parity.rst",
                 ),
+                pdf="results/figures/parity/{study}/map.pdf",
             log:
                 "results/logs/collision_map/closures_{study}.log",
             benchmark:

@@ -6,7 +6,8 @@ import pandas as pd
 
 from cohesive.collision_map import CollisionMap
 from cohesive.study import pipeline
-from cohesive.study.collision_map import map_metrics, map_on_points, map_parity_plot
+from cohesive.study.collision_map import map_metrics, map_on_points
+from cohesive.study.plotting.collision_map import map_parity_plot
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(snakemake.threads)

@@ -5,7 +5,8 @@ import pandas as pd
 
 from cohesive.collision_map import CollisionMap
 from cohesive.study import pipeline
-from cohesive.study.collision_map import coverage, error_figure, error_grid, study_boxes
+from cohesive.study.collision_map import coverage, error_grid, study_boxes
+from cohesive.study.plotting.collision_map import error_figure
 
 pipeline.setup_logging(snakemake.log[0])
 tables = []
@@ -19,4 +20,4 @@ boxes = study_boxes(snakemake.params.boxes)
 logging.getLogger(__name__).info("study boxes in the domain:\n%s", coverage(cm, boxes).to_string())
 grid = error_grid(pd.read_parquet(snakemake.input.points[0]))
 pipeline.write_table(grid, snakemake.output.data)
-error_figure(cm, grid, boxes, snakemake.output.png, snakemake.output.pdf)
+error_figure(cm, grid, boxes, snakemake.output.png)  # and snakemake.output.pdf, same stem
