@@ -11,6 +11,11 @@ the cost per particle-second (engine CPU time / (N t_end); the wall-clock one
 beside it) and each ratio to the smallest N; with several thread counts the
 wall-clock speed-up over one thread.
 
+The engine's phases that touch every particle run on numba threads and
+give the same result bit for bit for any thread count; with 2 threads the
+CPU time sums both threads, so the speed-up is the wall-clock one (it needs
+a quiet machine to mean anything).  The README table is printed at the end.
+
 Designs: a chunk job (``cohesive.study.simulation.simulate_chunk``, the job
 of the workflow's ``simulate_chunk`` rule) in a fresh Python process, on
 designs of 10^4 ... 10^6 points, for a chunk of 10^4 points (and the whole
@@ -91,11 +96,31 @@ def scenes(sizes, threads):
                   f"{r['us_per_particle_s']:6.2f} us CPU/particle-s (wall: {r['wall_us_per_particle_s']:6.2f})  "
                   f"({r['events']} events)", flush=True)
     base = {k: next(r for r in rows if r["threads"] == k) for k in threads}
+    ref = {k: next((r for r in rows if r["threads"] == k and r["N"] == 8192), base[k]) for k in threads}
     for r in rows:
         r["ratio_to_smallest"] = r["us_per_particle_s"] / base[r["threads"]]["us_per_particle_s"]
+        r["ratio_to_8192"] = r["us_per_particle_s"] / ref[r["threads"]]["us_per_particle_s"]
         one = next((q for q in rows if q["N"] == r["N"] and q["threads"] == 1), None)
         r["speedup"] = one["wall_s"] / r["wall_s"] if one else float("nan")
     return rows
+
+
+def scene_table(rows):
+    """The README "How cost grows" scene table (markdown) of these rows."""
+    sizes = sorted({r["N"] for r in rows})
+    one = {r["N"]: r for r in rows if r["threads"] == 1}
+    two = {r["N"]: r for r in rows if r["threads"] == 2}
+    lines = ["| scene: clouds, `direct`, γ = 0.37 J/m², 10 s | " + " | ".join(f"{n:,}".replace(",", " ") for n in sizes)
+             + " particles |", "| --- " * (len(sizes) + 1) + "|"]
+    if one:
+        lines.append("| engine CPU per particle-second, 1 thread | "
+                     + " | ".join(f"{one[n]['us_per_particle_s']:.1f} µs" if n in one else "" for n in sizes) + " |")
+        lines.append("| ratio to 8 192 | " + " | ".join(f"{one[n]['ratio_to_8192']:.2f}" if n in one else ""
+                                                     for n in sizes) + " |")
+    if two:
+        lines.append("| 2 threads: wall-clock speed-up over 1 thread | "
+                     + " | ".join(f"{two[n]['speedup']:.2f}" if n in two else "" for n in sizes) + " |")
+    return "\n".join(lines)
 
 
 # ----------------------------------------------------------------- designs
@@ -189,6 +214,8 @@ def main(argv=None):
             design_rows, model = designs([n for n in (10_000, 100_000, 1_000_000) if n <= a.designs_max], d)
         print(f"  start-up {model['startup_cpu_s']:.2f} s CPU, {model['us_per_point']:.1f} us CPU per point: "
               f"start-up is 20 % of a job of {model['chunk_for_20pct_startup']} points")
+    if scene_rows:
+        print(scene_table(scene_rows))
     print(f"load average at end: {os.getloadavg()}")
     out = {"load_average": os.getloadavg(), "scenes": scene_rows, "designs": design_rows, "design_model": model}
     Path(a.json).parent.mkdir(parents=True, exist_ok=True)

@@ -1,6 +1,6 @@
 """Performance of the scene engine (docs/scenes.md, section 7).
 
-    PYTHONPATH=src python benchmarks/bench_scenes.py [--quick] [--json results/scenes/benchmark.json]
+    PYTHONPATH=src python benchmarks/bench_scenes.py [--quick] [--threads K] [--json results/scenes/benchmark.json]
 
 Measured in one run, after a warm-up that compiles every kernel:
 
@@ -17,13 +17,16 @@ Measured in one run, after a warm-up that compiles every kernel:
 * the cost of the engine step dt on the full clouds scene (collisions are
   exact for any dt; large dt approaches an event-driven run with big cells).
 
-Wall-clock and CPU (process) times are both reported; the engine is
-single-threaded, so CPU time is the one-core cost even on a loaded machine.
+Wall-clock and CPU (process) times are both reported.  The engine runs on
+``--threads`` numba threads (default 1: then CPU time is the one-core cost
+even on a loaded machine; with more threads the CPU time sums the threads and
+the wall time is the one to compare, on a quiet machine only).
 """
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -106,7 +109,12 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="reduced reference comparison only at 2 x 256")
     ap.add_argument("--json", default=None, help="write the numbers to this JSON file")
+    ap.add_argument("--threads", type=int, default=1, help="numba threads of the engine (default 1)")
     args = ap.parse_args(argv)
+    import numba
+
+    numba.set_num_threads(args.threads)
+    print(f"threads {args.threads}, load average {os.getloadavg()}", flush=True)
     t0 = time.perf_counter()
     warm_up()
     print(f"warm-up (compilation or cache load): {time.perf_counter() - t0:.1f} s", flush=True)

@@ -21,9 +21,9 @@ MAT = Material()
 R = MAT.radius
 
 
-def clouds_system(n=150, seed=5):
+def clouds_system(n=150, seed=5, size=(0.12, 0.1, 0.1)):
     """Two colliding clouds in open space; the slower collisions agglomerate."""
-    sc = CloudsScene(material=MAT, n_per_cloud=n, size=(0.12, 0.1, 0.1), speed=0.05, gap=0.02,
+    sc = CloudsScene(material=MAT, n_per_cloud=n, size=size, speed=0.05, gap=0.02,
                      t_end=4.0, t_efficiency=4.0, snapshots=(), dt=0.1)
     pos, vel = initial_state(sc, seed)
     oc = FixedOutcome(0.9, 0.9 * 0.5 * MAT.mass * 0.05)
@@ -38,9 +38,13 @@ def box_system(n=300, seed=6, L=0.25):
     return pos, vel, dom, CollisionModel.fixed(0.9, 0.0, friction=0.2, e_wall=0.8, f_wall=0.1)
 
 
-def system(case):
-    pos, vel, dom, model = case()
+def system(case, **kw):
+    pos, vel, dom, model = case(**kw)
     return ParticleSystem(pos.copy(), vel.copy(), R, MAT.density, dom, model)
+
+
+#: systems above the engine's PARALLEL_MIN (smaller ones always run on one thread)
+LARGE = {clouds_system: {"n": 8192, "size": (0.3, 0.3, 0.3)}, box_system: {"n": 16400, "L": 0.6}}
 
 
 @pytest.mark.parametrize("case", [clouds_system, box_system])
@@ -70,18 +74,22 @@ def test_sorted_storage_matches_brute_force(case):
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs 2 numba threads")
 @pytest.mark.parametrize("case", [clouds_system, box_system])
 def test_one_and_two_threads_give_the_same_run_bit_for_bit(case):
+    from cohesive.scenes.engine.driver import PARALLEL_MIN
+
     old = numba.get_num_threads()
     runs = []
     try:
         for k in (1, 2, 1):
             numba.set_num_threads(k)
-            s = system(case)
-            s.run(3.0, 0.05)
+            s = system(case, **LARGE[case])
+            assert s.pos.shape[0] >= PARALLEL_MIN
+            s.run(1.0, 0.05)
+            assert numba.get_num_threads() == k  # the engine restores the caller's count
             runs.append(s)
     finally:
         numba.set_num_threads(old)
     a = runs[0]
-    assert len(a.record) > 50
+    assert len(a.record) > 200
     for b in runs[1:]:
         for k, v in a.record.as_columns().items():
             np.testing.assert_array_equal(v, b.record.as_columns()[k], err_msg=k)
@@ -92,14 +100,18 @@ def test_one_and_two_threads_give_the_same_run_bit_for_bit(case):
 
 def test_parallel_sort_and_tree_equal_their_serial_definitions():
     from cohesive.scenes.engine.cells import better, tree_build
-    from cohesive.scenes.engine.order import N_CHUNKS, counting_sort
+    from cohesive.scenes.engine.order import N_CHUNKS, chunk, counting_sort, key_range
 
     rng = np.random.default_rng(1)
     for n, ncell in [(1, 1), (5, 3), (1000, 63), (1000, 64), (1000, 65), (5000, 40000), (3, 1000)]:
         key = rng.integers(0, ncell + 1, n)  # ncell: a dead slot
         dest, ks, head = np.zeros(n, np.int64), np.zeros(n, np.int64), np.zeros(ncell, np.int64)
-        counting_sort(key, ncell, np.zeros(ncell + 2, np.int64), dest, head, ks, np.zeros(n, np.int64),
-                      np.zeros((N_CHUNKS + 1, N_CHUNKS), np.int64))
+        counts = np.zeros((N_CHUNKS + 1, N_CHUNKS), np.int64)  # slots of chunk c in key range r
+        for c in range(N_CHUNKS):
+            s0, s1 = chunk(c, n)
+            for s in range(s0, s1):
+                counts[c, key_range(key[s], ncell)] += 1
+        counting_sort(key, ncell, np.zeros(ncell + 2, np.int64), dest, head, ks, np.zeros(n, np.int64), counts)
         order = np.argsort(key, kind="stable")
         np.testing.assert_array_equal(dest[order], np.arange(n))
         np.testing.assert_array_equal(ks, key[order])

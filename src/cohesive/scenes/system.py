@@ -420,11 +420,12 @@ class ParticleSystem:
     def _advance(self, t0, h, nsteps):
         lo, hi, per, walls = self._dom
         matf, mati, ip, fp = self._mod
-        out = engine.advance(
-            self.pos, self.vel, self.omega, self.radius, self.mass, self.alive, self.cnt,
-            lo, hi, per, walls, matf, mati, ip, fp, self.u, self._fl,
-            t0, h, nsteps, self._rec_f, self._rec_i, self._n_rec,
-        )
+        with engine.engine_threads(self.pos.shape[0]):
+            out = engine.advance(
+                self.pos, self.vel, self.omega, self.radius, self.mass, self.alive, self.cnt,
+                lo, hi, per, walls, matf, mati, ip, fp, self.u, self._fl,
+                t0, h, nsteps, self._rec_f, self._rec_i, self._n_rec,
+            )
         self._rec_f, self._rec_i, self._n_rec, self.status, nev = out
         self.n_events += int(nev)
 

@@ -36,9 +36,9 @@ from __future__ import annotations
 from cohesive.scenes.engine.layout import *  # noqa: F401,F403  (the named indices)
 from cohesive.scenes.engine.collisions import process_pair, process_wall
 from cohesive.scenes.engine.coupling import drag_kick
-from cohesive.scenes.engine.driver import advance
+from cohesive.scenes.engine.driver import PARALLEL_MIN, advance, engine_threads
 from cohesive.scenes.engine.events import contact_time, pair_time, wall_time
 from cohesive.scenes.engine.reference import advance_reference
 
-__all__ = ["advance", "advance_reference", "contact_time", "pair_time", "wall_time", "process_pair",
+__all__ = ["PARALLEL_MIN", "advance", "engine_threads", "advance_reference", "contact_time", "pair_time", "wall_time", "process_pair",
            "process_wall", "drag_kick"]

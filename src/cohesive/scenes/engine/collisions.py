@@ -121,19 +121,7 @@ def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
     ke1 = kinetic_energy_kernel(ma, ra, va_n, wa_n) + kinetic_energy_kernel(mb, rb, vb_n, wb_n)
     xf[3] = ke1 - ke0
     if regime == AGGLOMERATED:
-        xc, vc, wc, rc, mc = merge_kernel(xa, va, wa, ra, ma, xb, vb, wb, rb, mb)
-        if norot:
-            wc[:] = 0.0
-        xf[4] = kinetic_energy_kernel(mc, rc, vc, wc) - ke1
-        for k in range(3):
-            vel[a, k] = vc[k]
-            omg[a, k] = wc[k]
-            x0[a, k] = xc[k] - vc[k] * t
-            vel[b, k] = 0.0
-            omg[b, k] = 0.0
-        rad[a] = rc
-        mass[a] = mc
-        alive[b] = False
+        xf[4] = merge_pair(a, b, t, xa, va, wa, xb, vb, wb, ke1, norot, x0, vel, omg, rad, mass, alive)
         return vn, e_m, J_c, inside, b, xf
     for k in range(3):
         vel[a, k] = va_n[k]
@@ -143,6 +131,29 @@ def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         x0[a, k] = xa[k] - va_n[k] * t
         x0[b, k] = xb[k] - vb_n[k] * t
     return vn, e_m, J_c, inside, -1, xf
+
+
+@njit(cache=True)
+def merge_pair(a, b, t, xa, va, wa, xb, vb, wb, ke1, norot, x0, vel, omg, rad, mass, alive):
+    """Replace spheres a and b (at xa, xb with the pre-collision va, wa, vb, wb at time t)
+    by :func:`cohesive.hardsphere.merge_kernel`'s sphere in slot a; b is removed.
+
+    Returns the kinetic-energy change of the merge [J] from ke1 (the rigid two-sphere body's).
+    """
+    xc, vc, wc, rc, mc = merge_kernel(xa, va, wa, rad[a], mass[a], xb, vb, wb, rad[b], mass[b])
+    if norot:
+        wc[:] = 0.0
+    dke = kinetic_energy_kernel(mc, rc, vc, wc) - ke1
+    for k in range(3):
+        vel[a, k] = vc[k]
+        omg[a, k] = wc[k]
+        x0[a, k] = xc[k] - vc[k] * t
+        vel[b, k] = 0.0
+        omg[b, k] = 0.0
+    rad[a] = rc
+    mass[a] = mc
+    alive[b] = False
+    return dke
 
 
 @njit(cache=True)

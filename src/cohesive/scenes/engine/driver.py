@@ -17,13 +17,16 @@ One step of dt, in phases (:func:`one_step`):
 6. ``second_half`` (:mod:`.coupling`): second half kick and the fluid step.
 
 Phases 2, 3 and 5 run in parallel over fixed chunks of slots (numba's
-thread count, ``scenes.threads``); 4 is serial.  The result does not depend
-on the thread count, bit for bit.
+thread count, ``scenes.threads``; one thread below :data:`PARALLEL_MIN`
+particles); 4 is serial.  The result does not depend on the thread count,
+bit for bit.
 """
 from __future__ import annotations
 
+import contextlib
 import math
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -39,6 +42,26 @@ from cohesive.scenes.engine.order import (
     N_BOUNDS, N_CHUNKS, State, bounds, cell_keys, chunk, counting_sort, grid_shape, inverse, permute,
 )
 from cohesive.scenes.fluid import unit_forcing_response
+
+#: Fewer particles run on one thread whatever numba's thread count
+#: (:func:`engine_threads`, applied by ``ParticleSystem``): a step's
+#: parallel regions would be too short to pay for waking the other threads
+#: (and on an oversubscribed machine every region waits for a descheduled
+#: thread: 2 threads were 15x slower than 1 at 8 192 particles under load 11).
+PARALLEL_MIN = 16384
+
+
+@contextlib.contextmanager
+def engine_threads(n):
+    """numba's thread count for an engine call on n slots: 1 below PARALLEL_MIN, else unchanged
+    (restored on exit; not inside the kernel, where it would stop numba from caching it)."""
+    k = numba.get_num_threads()
+    if n < PARALLEL_MIN and k > 1:
+        numba.set_num_threads(1)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(k)
 
 
 @njit(cache=True)
@@ -79,7 +102,7 @@ def grid_phase(a, b, lo, hi, periodic, dt, g, start, scratch):
         g = Grid(head, g.nxt, g.prv, g.cell_of, g.glo, g.gw, g.gn)
     if start.shape[0] < ncell + 2:
         start = np.empty(ncell + 2, dtype=np.int64)
-    cell_keys(a.pos, a.alive, g.glo, g.gw, g.gn, periodic, ncell, a.key)
+    cell_keys(a.pos, a.alive, g.glo, g.gw, g.gn, periodic, ncell, a.key, counts)
     counting_sort(a.key, ncell, start, dest, g.head, b.key, tmp, counts)
     permute(dest, a, b, ncell, g.nxt, g.prv, g.cell_of)
     return b, a, g, start, vmax, rmax, True

@@ -107,20 +107,25 @@ def grid_shape(lo, hi, mn, mx, rmax, hcell, cap, glo, gw, gn):
         hcell *= 1.25
 
 
-@njit(cache=True, parallel=True)
-def cell_keys(pos, alive, glo, gw, gn, periodic, ncell, key):
-    """key[s]: the cell of slot s (ncell for a dead slot)."""
-    n = pos.shape[0]
-    for c in prange(N_CHUNKS):
-        s0, s1 = chunk(c, n)
-        for s in range(s0, s1):
-            key[s] = cell_of_particle(pos, s, glo, gw, gn, periodic) if alive[s] else ncell
-
-
 @njit(cache=True)
 def key_range(k, ncell):
     """The key range (0 .. N_CHUNKS - 1) of cell key k in 0 .. ncell: contiguous, non-decreasing in k."""
     return (k * N_CHUNKS) // (ncell + 1)
+
+
+@njit(cache=True, parallel=True)
+def cell_keys(pos, alive, glo, gw, gn, periodic, ncell, key, counts):
+    """key[s]: the cell of slot s (ncell for a dead slot); counts[c, r]: the slots of
+    chunk c in key range r (:func:`key_range`), the first pass of :func:`counting_sort`."""
+    n = pos.shape[0]
+    for c in prange(N_CHUNKS):
+        for r in range(N_CHUNKS):
+            counts[c, r] = 0
+        s0, s1 = chunk(c, n)
+        for s in range(s0, s1):
+            k = cell_of_particle(pos, s, glo, gw, gn, periodic) if alive[s] else ncell
+            key[s] = k
+            counts[c, key_range(k, ncell)] += 1
 
 
 @njit(cache=True)
@@ -129,13 +134,13 @@ def counting_sort(key, ncell, start, dest, head, key_sorted, tmp, counts):
 
     Writes dest[s] (the new slot of slot s), key_sorted[dest[s]] = key[s] and
     head[c] (the first new slot of cell c, -1 if empty; c < ncell).
-    ``start`` (>= ncell + 1 entries), ``tmp`` (N) and ``counts``
-    (N_CHUNKS + 1, N_CHUNKS) are scratch.  Pass 1 splits the slots into
-    N_CHUNKS contiguous key ranges (stable, from per-chunk counts); pass 2
-    sorts every range by counting its cells.  The result is the serial
-    stable counting sort's, for any number of threads.
+    ``start`` (>= ncell + 1 entries) and ``tmp`` (N) are scratch; ``counts``
+    (N_CHUNKS + 1, N_CHUNKS) holds the per-chunk counts of the key ranges
+    (:func:`cell_keys`).  Pass 1 splits the slots into N_CHUNKS contiguous
+    key ranges (stable, from the per-chunk counts); pass 2 sorts every range
+    by counting its cells.  The result is the serial stable counting sort's,
+    for any number of threads.
     """
-    range_counts(key, ncell, counts)
     c_hi = counts.shape[0] - 1
     total = 0
     for r in range(N_CHUNKS):  # offsets, range-major then chunk: counts[c, r] -> first slot
@@ -147,18 +152,6 @@ def counting_sort(key, ncell, start, dest, head, key_sorted, tmp, counts):
         counts[c_hi, r] = counts[0, r]
     split_ranges(key, ncell, counts, tmp)
     sort_ranges(key, ncell, counts[c_hi], start, dest, head, key_sorted, tmp)
-
-
-@njit(cache=True, parallel=True)
-def range_counts(key, ncell, counts):
-    """counts[c, r]: slots of chunk c in key range r."""
-    n = key.shape[0]
-    for c in prange(N_CHUNKS):
-        for r in range(N_CHUNKS):
-            counts[c, r] = 0
-        s0, s1 = chunk(c, n)
-        for s in range(s0, s1):
-            counts[c, key_range(key[s], ncell)] += 1
 
 
 @njit(cache=True, parallel=True)
