@@ -1,7 +1,9 @@
 """How cost grows with the size of a scene and of a design (issue 15, README "How cost grows").
 
     PYTHONPATH=src python benchmarks/bench_scaling.py [--scenes-max 262144] [--designs-max 1000000]
-        [--threads 1 2] [--json results/benchmarks/scaling.json] [--figure results/figures/scaling.png]
+        [--threads 1 2] [--parts scenes designs] [--json results/benchmarks/scaling.json]
+        [--figure results/figures/scaling.png]
+    PYTHONPATH=src python benchmarks/bench_scaling.py --table results/benchmarks/scaling.json
 
 Scenes: the clouds scene (``direct`` provider, gamma = 0.37 J/m^2) at the
 paper's number density (2 x 4096 particles in 0.853 x 0.64 x 0.64 m clouds),
@@ -118,8 +120,11 @@ def scene_table(rows):
         lines.append("| ratio to 8 192 | " + " | ".join(f"{one[n]['ratio_to_8192']:.2f}" if n in one else ""
                                                      for n in sizes) + " |")
     if two:
+        from cohesive.scenes.engine import PARALLEL_MIN
+
         lines.append("| 2 threads: wall-clock speed-up over 1 thread | "
-                     + " | ".join(f"{two[n]['speedup']:.2f}" if n in two else "" for n in sizes) + " |")
+                     + " | ".join((f"{two[n]['speedup']:.2f}" if n >= PARALLEL_MIN else "(1 thread)") if n in two else ""
+                                  for n in sizes) + " |")
     return "\n".join(lines)
 
 
@@ -201,7 +206,11 @@ def main(argv=None):
     ap.add_argument("--parts", nargs="+", choices=("scenes", "designs"), default=["scenes", "designs"])
     ap.add_argument("--json", default="results/benchmarks/scaling.json")
     ap.add_argument("--figure", default="results/figures/scaling.png")
+    ap.add_argument("--table", metavar="JSON", help="only print the README scene table of a saved run's JSON")
     a = ap.parse_args(argv)
+    if a.table:
+        print(scene_table(json.loads(Path(a.table).read_text())["scenes"]))
+        return
     print(f"load average at start: {os.getloadavg()}  ({os.cpu_count()} CPUs)")
     sizes = [n for n in (1024, 8192, 32768, 131072, 262144, 1048576) if n <= a.scenes_max]
     scene_rows, design_rows, model = [], [], {}
