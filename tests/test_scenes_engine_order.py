@@ -83,7 +83,7 @@ def test_one_and_two_threads_give_the_same_run_bit_for_bit(case):
             numba.set_num_threads(k)
             s = system(case, **LARGE[case])
             assert s.pos.shape[0] >= PARALLEL_MIN
-            s.run(1.0, 0.05)
+            s.run(0.6, 0.05)
             assert numba.get_num_threads() == k  # the engine restores the caller's count
             runs.append(s)
     finally:

@@ -10,10 +10,12 @@ original particle id of slot s: every decision that depends on an index
 merge, the record) uses ids, so the run is bit-identical to one in the
 original order.  Dead slots (removed by a merge) go to the end.
 
-The phases that touch every particle are ``prange`` loops over fixed chunks
-(:data:`N_CHUNKS`), each writing only its own slots or its own partial
-maximum; the counting sort and the event loop are serial.  Results are
-therefore the same bit for bit for any number of threads.
+The phases that touch every particle, the two passes of the counting sort
+included, are ``prange`` loops over fixed chunks (:data:`N_CHUNKS`, also
+the number of key ranges of the sort), each writing only its own slots or
+its own partial maximum; only the sort's offsets (N_CHUNKS² counts) are
+serial here.  Results are therefore the same bit for bit for any number of
+threads.
 """
 from __future__ import annotations
 
