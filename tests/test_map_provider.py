@@ -191,6 +191,7 @@ def test_agreement_and_coverage_tables_replay_recorded_collisions(tmp_path, prov
     row = tab.iloc[0]
     assert row["collisions"] == 5 and row["fallback_fraction"] == 0.2
     assert row["outcome_agreement"] == 1.0 and row["stuck_agreement"] == 1.0
+    assert row["stuck_reference"] == 2 and row["agglomerations_reference"] == 3  # 1e-7, 1e-4 (+ 0.03) m/s
     assert 0 < row["max_rel_diff_J_c"] < 1e-4 and row["max_rel_diff_e_m"] < 1e-5
     assert row["us_per_collision"] > 0 and row["us_per_collision_reference"] > 0
     # a provider that is not the reference's is not replayed

@@ -33,7 +33,11 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.core import cgutils
+from numba.core.imputils import impl_ret_untracked
+from numba.extending import intrinsic
+from numba.np.arrayobj import make_array, populate_array
 
 from cohesive.closures import ClosureRangeError, ClosureRangeWarning
 from cohesive.collision_map import STATUS_OUTSIDE, CollisionMap, MapFileError, in_domain_scaled, map_collide
@@ -73,24 +77,58 @@ def map_arrays(cm: CollisionMap, fallback_ip, fallback_fp):
     return np.concatenate(iparts), np.concatenate(fparts)
 
 
+@intrinsic
+def _view(typingctx, arr, start, shape):
+    """C-contiguous view of ``arr[start:start + prod(shape)]`` with ``shape`` (a tuple of ints), borrowed.
+
+    What ``arr[start:stop].reshape(shape)`` returns, without the run-time
+    reshape algorithm and without reference counting (the view has no
+    meminfo): the nine views of one provider call cost ~0.1 µs instead of
+    ~0.5 µs, which was as much as the map evaluation itself.  Valid only while
+    ``arr`` is alive, so only inside the kernel that received ``arr``: never
+    return a view (or :func:`_map_data`) from a kernel.  No bounds check: the
+    layout comes from :func:`map_arrays`.
+    """
+    if not (isinstance(arr, types.Array) and arr.ndim == 1 and arr.layout == "C"
+            and isinstance(shape, types.BaseTuple) and all(isinstance(t, types.Integer) for t in shape.types)):
+        return None
+    ret = types.Array(arr.dtype, len(shape.types), "C")
+
+    def codegen(context, builder, sig, args):
+        a, st, shp = args
+        src = make_array(sig.args[0])(context, builder, a)
+        dst = make_array(ret)(context, builder)
+        dims = [context.cast(builder, d, t, types.intp)
+                for d, t in zip(cgutils.unpack_tuple(builder, shp, len(shape.types)), shape.types)]
+        strides, acc = [], src.itemsize
+        for d in reversed(dims):
+            strides.insert(0, acc)
+            acc = builder.mul(acc, d)
+        data = builder.gep(src.data, [context.cast(builder, st, sig.args[1], types.intp)])
+        populate_array(dst, data=data, shape=dims, strides=strides, itemsize=src.itemsize, meminfo=None)
+        return impl_ret_untracked(context, builder, ret, dst._getvalue())
+
+    return ret(arr, start, shape), codegen
+
+
 @njit(cache=True)
 def _tree(iparams, fparams, t, io, fo):
     """Tree t (nodes, split, box, coef) viewed in the flat arrays from offsets io, fo; the next offsets."""
     h = IP_MAP_TREES + N_MAP_SHAPE * t
     nn, npat, nout, nx, ny = iparams[h], iparams[h + 1], iparams[h + 2], iparams[h + 3], iparams[h + 4]
-    nodes = iparams[io:io + 3 * nn].reshape((nn, 3))
+    nodes = _view(iparams, io, (nn, 3))
     split = fparams[fo:fo + nn]
     fo += nn
-    box = fparams[fo:fo + 4 * npat].reshape((npat, 4))
+    box = _view(fparams, fo, (npat, 4))
     fo += 4 * npat
-    nc = npat * nout * nx * ny
-    coef = fparams[fo:fo + nc].reshape((npat, nout, nx, ny))
-    return (nodes, split, box, coef), io + 3 * nn, fo + nc
+    coef = _view(fparams, fo, (npat, nout, nx, ny))
+    return (nodes, split, box, coef), io + 3 * nn, fo + npat * nout * nx * ny
 
 
 @njit(cache=True)
-def map_data(iparams, fparams):
-    """The map's ``data`` tuple (:attr:`CollisionMap.data`) as views of a map provider's arrays."""
+def _map_data(iparams, fparams):
+    """The map's ``data`` tuple (:attr:`CollisionMap.data`) as borrowed views of a map provider's arrays
+    (:func:`_view`: use inside the calling kernel only)."""
     nmeta = iparams[IP_MAP_NMETA]
     meta = fparams[FP_MAP_META:FP_MAP_META + nmeta]
     strip, io, fo = _tree(iparams, fparams, 0, MAP_HEADER, FP_MAP_META + nmeta)
@@ -102,7 +140,7 @@ def map_data(iparams, fparams):
 @njit(cache=True)
 def map_outcome(iparams, fparams, R, m, E, gamma, A, v0):
     """(e_m, J_c, J_c_comp, J_c_rec) from the map; the ``direct`` kind outside its domain."""
-    J_c, J_cc, J_cr, e, e_m, t, a, d, stuck, st = map_collide(map_data(iparams, fparams), R, m, E, gamma, A, v0)
+    J_c, J_cc, J_cr, e, e_m, t, a, d, stuck, st = map_collide(_map_data(iparams, fparams), R, m, E, gamma, A, v0)
     if st == STATUS_OUTSIDE:
         return direct_outcome(iparams, fparams, R, m, E, gamma, A, v0)
     if stuck != 0.0:

@@ -35,8 +35,8 @@ REPEATS = 3
 TIMING_ROWS = 5000
 COVERAGE_COLUMNS = ["scene", "provider", "gamma", "map", "collisions", "inside", "inside_fraction",
                     "g_min", "g_max", "beta_min", "beta_max"]
-AGREEMENT_COLUMNS = ["scene", "gamma", "provider", "reference", "collisions", "outcome_agreement",
-                     "outcome_disagreements", "stuck_agreement", "fallback_fraction", "max_rel_diff_e_m",
+AGREEMENT_COLUMNS = ["scene", "gamma", "provider", "reference", "collisions", "agglomerations_reference",
+                     "stuck_reference", "outcome_agreement", "outcome_disagreements", "stuck_agreement", "fallback_fraction", "max_rel_diff_e_m",
                      "max_rel_diff_J_c", "max_diff_J_c_per_mv", "us_per_collision", "us_per_collision_reference"]
 
 
@@ -164,8 +164,10 @@ def agree(provider: MapProvider, reference, flat) -> dict:
     Returns
     -------
     dict
-        ``collisions``, ``outcome_agreement`` (share with the same Eq. 12
-        agglomerated/rebound outcome, J_c > 0 and J_c >= e_m m* v_n),
+        ``collisions``, ``agglomerations_reference`` and ``stuck_reference``
+        (how many the reference agglomerates / finds stuck: what the shares
+        below are taken over), ``outcome_agreement`` (share with the same
+        Eq. 12 agglomerated/rebound outcome, J_c > 0 and J_c >= e_m m* v_n),
         ``outcome_disagreements``, ``stuck_agreement`` (same soft-sphere
         stuck flag, J_c = inf), ``fallback_fraction`` (outside the map's
         domain), ``max_rel_diff_e_m``, ``max_rel_diff_J_c`` (both finite and
@@ -183,7 +185,8 @@ def agree(provider: MapProvider, reference, flat) -> dict:
     fin = ~stuck[0] & ~stuck[1]
     dJ = np.abs(a[fin, PO_J_C] - b[fin, PO_J_C]) / (m * v)[fin]
     us, us_ref = _cpu_us([provider, reference], flat) if n else (np.nan, np.nan)
-    return {"collisions": int(n), "outcome_agreement": float((agg[0] == agg[1]).mean()) if n else np.nan,
+    return {"collisions": int(n), "agglomerations_reference": int(agg[1].sum()),
+            "stuck_reference": int(stuck[1].sum()), "outcome_agreement": float((agg[0] == agg[1]).mean()) if n else np.nan,
             "outcome_disagreements": int((agg[0] != agg[1]).sum()),
             "stuck_agreement": float((stuck[0] == stuck[1]).mean()) if n else np.nan,
             "fallback_fraction": float((~inside).mean()) if n else np.nan,
