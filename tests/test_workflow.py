@@ -183,15 +183,20 @@ def check_editing_one_closure_refits_only_it(wd, tmp_path, repo):
     assert jobs.get("scene_pair") == 1  # one job runs every provider of the pair scene
 
 
+def _job_blocks(dry_run_output):
+    """(rule, text) of each job block of a dry run (rules and local rules)."""
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", dry_run_output):
+        m = re.match(r"(?:local)?rule (\w+):", block)
+        if m:
+            yield m.group(1), block
+
+
 def scheduled_wildcards(dry_run_output):
     """{rule: set of wildcard strings} of the jobs of a dry run."""
     out = {}
-    for block in re.split(r"\n(?=rule \w+:)", dry_run_output):
-        m = re.match(r"rule (\w+):", block)
-        if not m:
-            continue
+    for rule, block in _job_blocks(dry_run_output):
         w = re.search(r"^\s*wildcards: (.*)$", block, re.M)
-        out.setdefault(m.group(1), set()).add(w.group(1).strip() if w else "")
+        out.setdefault(rule, set()).add(w.group(1).strip() if w else "")
     return out
 
 
@@ -212,15 +217,12 @@ def _library_modules(files):
 def job_library_files(dry_run_output):
     """{rule: (library modules among the job inputs, those named in "Updated input files")}, per job block."""
     found = {}
-    for block in re.split(r"\n(?=(?:local)?rule \w+:)", dry_run_output):
-        m = re.match(r"(?:local)?rule (\w+):", block)
-        if not m:
-            continue
+    for rule, block in _job_blocks(dry_run_output):
         inputs = re.search(r"^\s*input: (.*)$", block, re.M)
         reason = re.search(r"^\s*reason: (.*)$", block, re.M)
         upd = re.search(r"Updated input files: ([^;]*)", reason.group(1)) if reason else None
         ins = _library_modules(inputs.group(1).split(", ")) if inputs else set()
-        found.setdefault(m.group(1), []).append((ins, _library_modules(upd.group(1).split(", ")) if upd else None))
+        found.setdefault(rule, []).append((ins, _library_modules(upd.group(1).split(", ")) if upd else None))
     return found
 
 
@@ -254,8 +256,10 @@ def check_every_module_edit_reruns_its_importers(wd, repo):
     unmasked = {rule for rule, jobs in job_library_files(out).items() for _, upd in jobs if upd is not None}
     assert {"design", "warm_numba"} <= unmasked, unmasked
     for rule in unmasked & expected.keys():
+        # a job of the rule whose own reason is masked by an upstream job (e.g. a scene run fed by a
+        # refitted closure) has upd None; every job that states its reason must name exactly its modules
         for _, upd in job_library_files(out)[rule]:
-            assert upd == expected[rule], (rule, sorted(expected[rule] ^ (upd or set())))
+            assert upd is None or upd == expected[rule], (rule, sorted(expected[rule] ^ upd))
     # by hand: the cases of issue 11 item 1
     importers = {m: {r for r, mods in expected.items() if m in mods} for m in {m for v in expected.values() for m in v}}
     assert {"paper_comparison", "closure_tables"} <= importers["cohesive.study.tables"]
