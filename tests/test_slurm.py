@@ -45,16 +45,10 @@ RULES = ("warm_numba", "design", "simulate_chunk", "thresholds", "combine_chunks
          "tradeoff_extremes", "tradeoff_learning_curve", "scene_pair", "scene_clouds_run", "scene_clouds_summary",
          "scene_channel_flow", "scene_channel_run", "scene_channel_summary", "tradeoff_scene_dt",
          "tradeoff_scene_providers", "collision_map", "collision_map_validation", "collision_map_closures")
-# wall-clock columns: the only outputs that legitimately differ between two runs
-TIMING_COLUMNS = {"tradeoffs/integrator.csv": ["us_per_collision"], "tradeoffs/scene_dt.csv": ["cpu_s"],
-                  "tradeoffs/scene_providers.csv": ["wall_time_s", "wall_time_reference_s", "cpu_time_s",
-                                                     "cpu_time_reference_s", "us_per_collision",
-                                                     "us_per_collision_reference"],
-                  "tradeoffs/map_agreement.csv": ["us_per_collision", "us_per_collision_reference"],
-                  "scenes/sensitivity.csv": ["wall_time_s", "baseline_wall_time_s", "cpu_time_s",
-                                             "baseline_cpu_time_s"],
-                  "scenes/clouds/efficiency.csv": ["mean_wall_time", "mean_cpu_time"],
-                  "scenes/channel/efficiency.csv": ["mean_wall_time", "mean_cpu_time"]}
+# timing columns (wall-clock and CPU times, costs per collision): the only outputs that
+# legitimately differ between two runs.  Matched by name, so a new table's timing columns are
+# covered too; every other column must be identical.
+TIMING_COLUMN = re.compile(r"wall_time|cpu_time|^cpu_s$|us_per_collision")
 TIMING_KEYS = {"wall_time", "cpu_time"}  # in the scenes' per-run JSON summaries
 
 
@@ -231,7 +225,7 @@ def check_slurm_equals_local(runs):
         elif k.endswith(".json") and k.startswith("scenes/"):
             assert _without_timing(json.loads(a[k].read_text())) == _without_timing(json.loads(b[k].read_text())), k
         elif k.endswith(".csv"):
-            drop = TIMING_COLUMNS.get(k, [])
+            drop = [c for c in pd.read_csv(a[k], nrows=0).columns if TIMING_COLUMN.search(c)]
             pd.testing.assert_frame_equal(pd.read_csv(a[k]).drop(columns=drop), pd.read_csv(b[k]).drop(columns=drop),
                                           check_exact=True, obj=k)
         else:
