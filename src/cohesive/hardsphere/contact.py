@@ -27,7 +27,8 @@ from cohesive.hardsphere.vectors import norm
 #: impulse the contact transmits (default); "paper": N as printed in the
 #: paper's Eqs. 4 and 10 (the cohesive impulses enter with a + sign);
 #: "repulsive": the mechanical (repulsive) impulse (1 + e_m) m* u alone.
-FRICTION_LOADS = {"net": 0, "paper": 1, "repulsive": 2}
+FRICTION_NET, FRICTION_PAPER, FRICTION_REPULSIVE = 0, 1, 2
+FRICTION_LOADS = {"net": FRICTION_NET, "paper": FRICTION_PAPER, "repulsive": FRICTION_REPULSIVE}
 
 #: regime codes returned by the kernels
 REBOUND_STICK = 0  #: rebound; the contact-point slip stopped during the contact
@@ -38,11 +39,31 @@ _TWO_SEVENTHS = 2.0 / 7.0
 
 
 def friction_load_code(name: str) -> int:
-    """Kernel code of a friction-load name ('net' or 'paper')."""
+    """Kernel code of a friction-load name ('net', 'paper' or 'repulsive')."""
     try:
         return FRICTION_LOADS[name]
     except KeyError:
         raise ValueError(f"friction_load = {name!r} is unknown; allowed: {sorted(FRICTION_LOADS)}") from None
+
+
+@njit(cache=True)
+def friction_normal_load(friction_load, net, printed, repulsive):
+    """The normal impulse that loads Coulomb friction [kg m/s].
+
+    Parameters
+    ----------
+    friction_load : int
+        ``FRICTION_LOADS`` code.
+    net, printed, repulsive : float
+        The contact's net normal impulse, the paper's printed load and the
+        repulsive (1 + e_m) m* u alone [kg m/s]; the pair and wall operators
+        differ only in how they form ``printed``.
+    """
+    if friction_load == FRICTION_PAPER:
+        return printed
+    if friction_load == FRICTION_REPULSIVE:
+        return repulsive
+    return net
 
 
 @njit(cache=True)

@@ -25,7 +25,9 @@ from numba import njit
 from cohesive.physics.validation import InputError, check_positive
 from cohesive.hardsphere import _checks
 from cohesive.hardsphere.agglomerate import agglomerate_kernel
-from cohesive.hardsphere.contact import AGGLOMERATED, REBOUND_SLIDE, REBOUND_STICK, friction_load_code, tangential_impulse
+from cohesive.hardsphere.contact import (
+    AGGLOMERATED, REBOUND_SLIDE, REBOUND_STICK, friction_load_code, friction_normal_load, tangential_impulse,
+)
 from cohesive.hardsphere.vectors import cross, dot, norm
 
 _FIVE_HALVES = 2.5
@@ -77,12 +79,7 @@ def collide_pair_kernel(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2, e_m, f, J_c, fri
 
     slip = G0 - u * n + r1 * cross(w1, n) + r2 * cross(w2, n)
     N = (1.0 + e_m) * m_eff * u - J_c
-    if friction_load == 1:
-        load = (1.0 + e_m) * m_eff * u + J_c
-    elif friction_load == 2:
-        load = (1.0 + e_m) * m_eff * u
-    else:
-        load = N
+    load = friction_normal_load(friction_load, N, (1.0 + e_m) * m_eff * u + J_c, (1.0 + e_m) * m_eff * u)
     J_t, sliding = tangential_impulse(slip, m_eff, f, load)
     J = J_t - N * n
     nxJ = cross(n, J)

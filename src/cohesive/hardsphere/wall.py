@@ -28,7 +28,9 @@ from numba import njit
 
 from cohesive.physics.validation import InputError, check_positive
 from cohesive.hardsphere import _checks
-from cohesive.hardsphere.contact import AGGLOMERATED, REBOUND_SLIDE, REBOUND_STICK, friction_load_code, tangential_impulse
+from cohesive.hardsphere.contact import (
+    AGGLOMERATED, REBOUND_SLIDE, REBOUND_STICK, friction_load_code, friction_normal_load, tangential_impulse,
+)
 from cohesive.hardsphere.vectors import cross, dot
 
 _FIVE_HALVES = 2.5
@@ -77,12 +79,7 @@ def collide_wall_kernel(v, w, r, m, n_wall, e_m, f, J_c_comp, J_c_rec, friction_
 
     slip = v - u * n_wall + r * cross(w, n_wall)
     N = (1.0 + e_m) * m * u - J_eff
-    if friction_load == 1:
-        load = (1.0 + e_m) * m * u + e_m * J_c_comp + J_c_rec
-    elif friction_load == 2:
-        load = (1.0 + e_m) * m * u
-    else:
-        load = N
+    load = friction_normal_load(friction_load, N, (1.0 + e_m) * m * u + e_m * J_c_comp + J_c_rec, (1.0 + e_m) * m * u)
     J_t, sliding = tangential_impulse(slip, m, f, load)
     J = J_t - N * n_wall
     v_new = v + J / m
