@@ -28,13 +28,13 @@ PAIR = identical_pair(5e-3, 1000.0, 7e9, 0.25)
 A = 1e-6
 #: reduced domain around the Section 8 collisions (g of 0.0074 ... 0.37 J/m^2 at 1e-5 ... 1 m/s: 4e-3 ... 29,
 #: beta 6e-3 ... 0.06)
-SPEC = MapSpec(g_min=1e-3, g_max=100.0, beta_min=1e-3, beta_max=1.0, degree=8, tol=1e-6, rtol=1e-13)
+MAP_SPEC = MapSpec(g_min=1e-3, g_max=100.0, beta_min=1e-3, beta_max=1.0, degree=8, tol=1e-6, rtol=1e-13)
 
 
 @pytest.fixture(scope="module")
 def map_file(tmp_path_factory):
     path = tmp_path_factory.mktemp("map") / "consistent_pull-off.npz"
-    make(SPEC, log=lambda *_: None).save(path)
+    make(MAP_SPEC, log=lambda *_: None).save(path)
     return str(path)
 
 
