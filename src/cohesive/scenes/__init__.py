@@ -6,8 +6,10 @@ engine     numba kernels (package): cell lists, per-step event queue, merges, wa
            the collision outcome comes from cohesive.providers
 fluid      1-D fixed-flow-rate channel flow and its analytic start-up series
 placement  seeded non-overlapping random sphere placement
-system     frozen Domain / CollisionModel / ChannelFluid, ParticleSystem, CollisionRecord
+system     frozen Domain / CollisionModel / ChannelFluid, ParticleSystem
+record     CollisionRecord (every collision of a run, in time order)
 common     Material (a Particle and its A), confidence intervals, seeds
 pair, clouds, channel   the three scenes
-workflow, figures       glue for workflow/rules/40_scenes.smk
+analysis   impact speeds, sticking speeds and energy budgets of the records
+workflow   glue for workflow/rules/40_scenes.smk (figures: cohesive.study.plotting.scenes)
 """
