@@ -5,11 +5,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from cohesive.integrator.outputs import INPUT_KEYS, INPUT_KINDS
 from cohesive.physics.validation import check_array
 from cohesive.providers.layout import N_PO
 
-INPUT_NAMES = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
-_INPUT_KINDS = ("positive", "positive", "positive", "nonnegative", "nonnegative", "positive")
+# the six inputs and their checks are the integrator's (one definition for every provider kind)
+INPUT_NAMES = INPUT_KEYS
 
 
 def validated_inputs(R_eff, m_eff, E_eff, gamma, A, v0):
@@ -22,7 +23,7 @@ def validated_inputs(R_eff, m_eff, E_eff, gamma, A, v0):
     """
     arrays = np.broadcast_arrays(*(np.asarray(q, dtype=float) for q in (R_eff, m_eff, E_eff, gamma, A, v0)))
     flat = [np.ascontiguousarray(a.ravel()) for a in arrays]
-    for name, arr, kind in zip(INPUT_NAMES, flat, _INPUT_KINDS):
+    for name, arr, kind in zip(INPUT_NAMES, flat, INPUT_KINDS):
         check_array(name, arr, kind)
     return arrays[0].shape, flat
 
