@@ -10,57 +10,56 @@ Mechanical restitution (Eq. 36)::
     e_m = f(X, Y),  X = R* E* A^2/m*,  Y = v0 A/R*
 
 Units: R* [m], m* [kg], E* [Pa], gamma [J/m^2], A [s], v0 [m/s].  All
-functions broadcast over numpy arrays; the single groups are numba ufuncs,
-callable from other kernels (the closures' numba evaluation uses them).
+functions broadcast over numpy arrays; the single groups are
+:func:`~cohesive.physics.formula.formula` functions, also callable from numba
+kernels (the closures' numba evaluation uses them).
 """
 from __future__ import annotations
 
 import numpy as np
-from numba import vectorize
 
-_F3 = ["float64(float64, float64, float64)"]
-_F4 = ["float64(float64, float64, float64, float64)"]
+from cohesive.physics.formula import formula
 
 
-@vectorize(_F3, cache=True)
+@formula
 def pi1(R_eff, A, v0):
-    """Pi1 = R*/(v0 A) [-] (numba ufunc)."""
+    """Pi1 = R*/(v0 A) [-] (formula)."""
     return R_eff / (v0 * A)
 
 
-@vectorize(_F3, cache=True)
+@formula
 def pi2(m_eff, gamma, A):
-    """Pi2 = m*/(gamma A^2) [-] (numba ufunc)."""
+    """Pi2 = m*/(gamma A^2) [-] (formula)."""
     return m_eff / (gamma * A * A)
 
 
-@vectorize(_F4, cache=True)
+@formula
 def pi3(E_eff, gamma, A, v0):
-    """Pi3 = E* v0 A/gamma [-] (numba ufunc)."""
+    """Pi3 = E* v0 A/gamma [-] (formula)."""
     return E_eff * v0 * A / gamma
 
 
-@vectorize(_F3, cache=True)
+@formula
 def pi1_pi3(R_eff, E_eff, gamma):
-    """Pi1 Pi3 = R* E*/gamma [-], the v0-free product (numba ufunc)."""
+    """Pi1 Pi3 = R* E*/gamma [-], the v0-free product (formula)."""
     return R_eff * E_eff / gamma
 
 
-@vectorize(_F4, cache=True)
+@formula
 def restitution_x(R_eff, m_eff, E_eff, A):
-    """X = R* E* A^2/m* [-] of Eq. 36 (numba ufunc)."""
+    """X = R* E* A^2/m* [-] of Eq. 36 (formula)."""
     return R_eff * E_eff * A * A / m_eff
 
 
-@vectorize(_F3, cache=True)
+@formula
 def restitution_y(R_eff, A, v0):
-    """Y = v0 A/R* [-] of Eq. 36 (numba ufunc)."""
+    """Y = v0 A/R* [-] of Eq. 36 (formula)."""
     return v0 * A / R_eff
 
 
-@vectorize(_F3, cache=True)
+@formula
 def impulse_scale(gamma, A, v0):
-    """v0 gamma A^2 [kg m/s], the unit of J_c in Eq. 33 (numba ufunc)."""
+    """v0 gamma A^2 [kg m/s], the unit of J_c in Eq. 33 (formula)."""
     return v0 * gamma * (A * A)
 
 #: the paper's printed range of its Eq. 34 study: (group, min, max) of Pi1, Pi2, Pi3 [-]

@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import math
 
-from numba import vectorize
+import numpy as np
+
+from cohesive.physics.formula import formula
 
 #: t_H / (delta_H / v0), exact: 2 (2/5) B(2/5, 1/2), B(a, b) = Gamma(a) Gamma(b)/Gamma(a + b)
 #: (math.gamma, not scipy.special: importing scipy.special costs every simulation job ~0.15 s)
@@ -27,13 +29,13 @@ HERTZ_TIME_PREFACTOR = HERTZ_TIME_FACTOR * (15.0 / 16.0) ** 0.4
 PAPER_TIME_ESTIMATE_PREFACTOR = 0.238
 
 
-@vectorize(["float64(float64, float64, float64, float64)"], cache=True)
+@formula
 def max_overlap(R_eff, m_eff, E_eff, v0):
     """delta_H = (15 m* v0^2/(16 E* sqrt(R*)))^(2/5) [m].
 
-    A numba ufunc: scalars, arrays, and callable from other kernels.
+    Scalars, arrays, and callable from numba kernels (:func:`~cohesive.physics.formula.formula`).
     """
-    return (15.0 * m_eff * v0 * v0 / (16.0 * E_eff * math.sqrt(R_eff))) ** 0.4
+    return (15.0 * m_eff * v0 * v0 / (16.0 * E_eff * np.sqrt(R_eff))) ** 0.4
 
 
 def contact_time(R_eff: float, m_eff: float, E_eff: float, v0: float) -> float:

@@ -23,9 +23,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from numba import vectorize
+import numpy as np
 
 from cohesive.physics import hertz
+from cohesive.physics.formula import formula
 
 @dataclass(frozen=True)
 class Scales:
@@ -64,20 +65,20 @@ def scales(R_eff: float, m_eff: float, E_eff: float, v0: float) -> Scales:
     )
 
 
-@vectorize(["float64(float64, float64, float64, float64, float64)"], cache=True)
+@formula
 def adhesion_parameter(R_eff, m_eff, E_eff, gamma, v0):
-    """g = sqrt(4 pi gamma/E*) R*^(1/4) delta_H^(-3/4) [-]; gamma [J/m^2] per surface (numba ufunc)."""
-    return math.sqrt(4.0 * math.pi * gamma / E_eff) * R_eff**0.25 * hertz.max_overlap(R_eff, m_eff, E_eff, v0) ** -0.75
+    """g = sqrt(4 pi gamma/E*) R*^(1/4) delta_H^(-3/4) [-]; gamma [J/m^2] per surface (numpy and numba kernels: formula)."""
+    return np.sqrt(4.0 * np.pi * gamma / E_eff) * R_eff**0.25 * hertz.max_overlap(R_eff, m_eff, E_eff, v0) ** -0.75
 
 
-@vectorize(["float64(float64, float64, float64, float64, float64)"], cache=True)
+@formula
 def damping_parameter(R_eff, m_eff, E_eff, A, v0):
-    """beta = A v0/delta_H [-]; A [s] (numba ufunc)."""
+    """beta = A v0/delta_H [-]; A [s] (numpy and numba kernels: formula)."""
     return A * v0 / hertz.max_overlap(R_eff, m_eff, E_eff, v0)
 
 
-@vectorize(["float64(float64, float64, float64, float64, float64)"], cache=True)
+@formula
 def viscoelastic_kappa(R_eff, m_eff, E_eff, A, v0):
     """kappa = (3/2) A ((4/3) E* sqrt(R*)/m*)^(2/5) v0^(1/5) [-], the small parameter of
     the viscoelastic restitution series (docs/model.md §5); kappa = (3/2)(5/4)^(2/5) beta."""
-    return 1.5 * A * (4.0 / 3.0 * E_eff * math.sqrt(R_eff) / m_eff) ** 0.4 * v0**0.2
+    return 1.5 * A * (4.0 / 3.0 * E_eff * np.sqrt(R_eff) / m_eff) ** 0.4 * v0**0.2
