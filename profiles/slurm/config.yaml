@@ -72,7 +72,9 @@ groups:
   collision_map: post
   collision_map_validation: post
   collision_map_closures: post
-  # the scenes (and their trade-off studies): one job for all of them
+  # the scenes (and their trade-off studies): one job for all of them, the engine's
+  # warm-up first
+  warm_scenes: scenes
   scene_pair: scenes
   scene_clouds_run: scenes
   scene_clouds_summary: scenes

@@ -40,11 +40,31 @@ if "scenes" in config:
         provider="|".join(sorted(SC["providers"])) or "NO_PROVIDER",
         gi=r"\d+",
 
+    rule warm_scenes:
+        """Compile the scene engine once into numba's cache before the scene jobs load it
+        (no params: the compiled code depends on argument types, not on the config)."""
+        input:
+            code=code("warm_scenes.py"),
+        output:
+            "results/.numba/warm_scenes.json",
+        log:
+            "results/logs/warm_scenes.log",
+        benchmark:
+            "results/benchmarks/warm_scenes.tsv"
+        threads: 1
+        script:
+            "../scripts/warm_scenes.py"
+
+    # an order-only input (ancient: its rerun reruns nothing downstream by itself; the scene
+    # jobs import the same modules, so a code edit reruns them through their own code inputs)
+    SCENE_WARM = ancient(rules.warm_scenes.output)
+
     if "pair" in SC:
 
         rule scene_pair:
             input:
                 _all_provider_inputs("pair"),
+                warm=SCENE_WARM,
                 code=code("scene_pair.py"),
             output:
                 table=report("results/scenes/pair/pair.csv", category="Scenes", subcategory="pair", caption="../report/scenes.rst"),
@@ -75,6 +95,7 @@ if "scenes" in config:
         rule scene_clouds_run:
             input:
                 _provider_inputs,
+                warm=SCENE_WARM,
                 code=code("scene_clouds_run.py"),
             output:
                 json="results/scenes/clouds/runs/{provider}_g{gi}.json",
@@ -124,6 +145,7 @@ if "scenes" in config:
 
         rule scene_channel_flow:
             input:
+                warm=SCENE_WARM,
                 code=code("scene_channel_flow.py"),
             output:
                 npz="results/scenes/channel/flow.npz",
@@ -143,6 +165,7 @@ if "scenes" in config:
             input:
                 _provider_inputs,
                 flow="results/scenes/channel/flow.npz",
+                warm=SCENE_WARM,
                 code=code("scene_channel_run.py"),
             output:
                 json="results/scenes/channel/runs/{provider}_g{gi}.json",
@@ -211,6 +234,7 @@ if "scenes" in config:
         rule scene_sensitivity_run:
             input:
                 unpack(_sens_inputs),
+                warm=SCENE_WARM,
                 code=code("scene_sensitivity_run.py"),
             output:
                 json="results/scenes/sensitivity/{scene}/{variant}.json",

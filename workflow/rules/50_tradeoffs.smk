@@ -96,6 +96,7 @@ if "scene_dt" in TRADEOFFS and "scenes" in config:
     rule tradeoff_scene_dt:
         input:
             _all_provider_inputs("clouds"),
+            warm=SCENE_WARM,
             code=code("tradeoff_scene_dt.py"),
         output:
             table=report(

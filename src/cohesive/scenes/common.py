@@ -5,7 +5,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
 
 from cohesive.physics.properties import Particle, pair_properties
 from cohesive.physics.validation import InputError, check_nonnegative
@@ -118,6 +117,8 @@ def mean_ci(values, level=0.95):
     m = float(x.mean())
     if n < 2:
         return m, float("nan"), float("nan")
+    from scipy import stats  # lazily: ~0.5 s of import for every scene job that never needs a CI
+
     half = float(stats.t.ppf(0.5 + 0.5 * level, n - 1) * x.std(ddof=1) / math.sqrt(n))
     return m, m - half, m + half
 

@@ -26,7 +26,6 @@ import math
 
 import numpy as np
 from numba import njit
-from scipy.optimize import brentq
 
 
 @njit(cache=True)
@@ -133,6 +132,8 @@ def poiseuille(y, H, U):
 
 def startup_eigenvalues(n_terms):
     """The first n_terms positive roots of tan(l) = l (l_n in (n pi, n pi + pi/2))."""
+    from scipy.optimize import brentq  # lazily: scipy.optimize costs every scene job ~0.3 s of import
+
     out = np.empty(n_terms)
     for n in range(1, n_terms + 1):
         a = n * math.pi + 1e-12

@@ -10,7 +10,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import brentq
 
 from cohesive.physics.validation import InputError
 from cohesive.providers import Provider, provider_outcome
@@ -180,4 +179,6 @@ def largest_sticking(margin, grid, xtol=1e-12):
     k = int(np.flatnonzero(stick)[-1])
     if k + 1 >= grid.size:
         return float(grid[-1])
+    from scipy.optimize import brentq  # lazily: scipy.optimize costs every scene job ~0.3 s of import
+
     return float(brentq(margin, grid[k], grid[k + 1], xtol=xtol, rtol=1e-10))

@@ -96,6 +96,41 @@ def save_npz(path, **arrays):
     P.atomic_write(path, w)
 
 
+# ------------------------------------------------------------------ warm-up
+#: providers that need no pipeline file, one per kernel path (the engine's kernels take every
+#: provider kind as the same (kind, int array, float array) triple, so these compile them all)
+WARM_PROVIDERS = {
+    "direct": {"kind": "direct", "impulse": "paper"},
+    "printed": {"kind": "closure", "e_m": "printed:eq37_printed", "impulse": "printed:eq34_reading_B"},
+}
+
+
+def warm_up() -> dict:
+    """Compile the scene kernels into numba's cache with tiny pair, clouds and channel runs.
+
+    One job does it before the scene ensembles start, so that no two of them compile the
+    engine at the same time (~45 s of CPU each, and a cache folder filled concurrently).
+    Compilation depends on argument types only, so the runs use the default scenes at toy
+    sizes and no config (editing the config must not rerun it); their results are discarded.
+    Returns the collision count of each tiny run.
+    """
+    from dataclasses import replace
+
+    from cohesive.scenes.pair import run_pair
+
+    counts = {}
+    for name, spec in WARM_PROVIDERS.items():
+        oc = make_provider(spec, name=name)
+        out = run_pair(PairScene(), oc, 0.37, 0.01, 0.0)
+        counts[f"pair_{name}"] = 1  # run_pair raises unless exactly one collision happened
+        sc = replace(CloudsScene(), n_per_cloud=24, size=(0.12, 0.12, 0.12), gap=0.01, t_end=1.0, t_efficiency=1.0,
+                     snapshots=(), dt=0.1)
+        counts[f"clouds_{name}"] = run_clouds(sc, oc, 0.37, 1)["summary"]["collisions"]
+        sc = replace(ChannelScene(), n_particles=24, n_cells=16, spin_up=2.0, spin_up_dt=0.5, t_end=4.0, dt=1.0)
+        counts[f"channel_{name}"] = run_channel(sc, oc, 0.0074, 1)["summary"]["collisions"]
+    return counts
+
+
 # -------------------------------------------------------------------- pair
 def pair_energy(df):
     """``energy.csv`` of the pair scene: per case the kinetic energy at the start, dissipated by the
