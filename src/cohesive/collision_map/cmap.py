@@ -20,6 +20,7 @@ from numba import njit, prange
 from cohesive.atomic import atomic_write
 from cohesive.collision_map.chebyshev import eval_tree
 from cohesive.collision_map.kernel import STATUS_OUTSIDE, in_domain_scaled, map_collide, map_scaled
+from cohesive.integrator.outputs import INPUT_KEYS, INPUT_KINDS
 from cohesive.physics import scaling
 from cohesive.physics.validation import InputError, check_array
 
@@ -32,8 +33,6 @@ EVAL_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_
              "fallback")
 SCALED_KEYS = ("status", "J", "J_comp", "e", "t_col", "x_max", "delta_max", "e_m")
 OUTSIDE_POLICIES = ("integrator", "warn", "refuse")
-INPUT_KINDS = (("R_eff", "positive"), ("m_eff", "positive"), ("E_eff", "positive"), ("gamma", "nonnegative"),
-               ("A", "nonnegative"), ("v0", "positive"))
 
 
 class MapFileError(ValueError):
@@ -91,7 +90,7 @@ def _domain_kernel(meta, g, beta, out):
 def _inputs(R_eff, m_eff, E_eff, gamma, A, v0):
     arrays = np.broadcast_arrays(*(np.atleast_1d(np.asarray(q, dtype=float)) for q in (R_eff, m_eff, E_eff, gamma, A, v0)))
     cols = [np.ascontiguousarray(a.ravel()) for a in arrays]
-    for (name, kind), arr in zip(INPUT_KINDS, cols):
+    for name, kind, arr in zip(INPUT_KEYS, INPUT_KINDS, cols):
         check_array(name, arr, kind)
     return cols
 
