@@ -6,6 +6,8 @@ as CSV and Parquet, then times, interleaved and best of ``--repeats``:
 * ``collide_batch`` on the arrays (the integrator with its gamma = 0 partner);
 * the CLI in this process, ``main(["collide", "--from", IN, "--out", OUT, "--threads", "1"])``,
   for CSV and Parquet input/output;
+* the CSV run again with pyarrow's CSV writer instead of the numba one
+  (``cohesive.cli.csvtext``; the writer before it), for a before/after in one run;
 * optionally a second CLI implementation from a file (``--other path/to/cli.py``, e.g. an
   older ``cohesive/cli.py``) on the same files, for a before/after in one run.
 
@@ -26,6 +28,7 @@ import time
 import numba
 import numpy as np
 
+import cohesive.cli.tables
 import cohesive.integrator
 from cohesive.cli import main as cli_main
 from cohesive.integrator import collide_batch
@@ -46,6 +49,16 @@ def _time(fn):
     t0, c0 = time.perf_counter(), time.process_time()
     fn()
     return np.array([time.perf_counter() - t0, time.process_time() - c0])
+
+
+def _pyarrow_writer(fn):
+    """Run ``fn`` with the CLI's CSV body written by pyarrow's writer (the numba writer switched off)."""
+    fast = cohesive.cli.tables._body_fast
+    cohesive.cli.tables._body_fast = lambda table: None
+    try:
+        return fn()
+    finally:
+        cohesive.cli.tables._body_fast = fast
 
 
 def main(argv=None):
@@ -69,6 +82,8 @@ def main(argv=None):
                                      "--threads", "1"]),
         "cli parquet": lambda: cli_main(["collide", "--from", pq_in, "--out", os.path.join(d, "o.parquet"),
                                          "--threads", "1"]),
+        "cli csv pyarrow": lambda: _pyarrow_writer(lambda: cli_main(["collide", "--from", csv_in, "--out",
+                                                                      os.path.join(d, "o3.csv"), "--threads", "1"])),
     }
     if a.other:
         other = _load(a.other)
@@ -90,12 +105,21 @@ def main(argv=None):
         finally:
             cohesive.integrator.collide_batch = collide_batch
     base = best["collide_batch"]
-    print(f"{a.n} rows, one thread, best of {a.repeats} (interleaved); us/row as wall / process CPU")
+    print(f"{a.n} rows, one thread, best of {a.repeats} (interleaved); us/row as wall / process CPU; "
+          f"load average {os.getloadavg()[0]:.2f} at the end")
     print(f"{'run':<16s} {'us/row':>14s} {'CLI alone us/row':>17s} {'difference us/row':>18s}")
+    _check_same_text(d)
     us = lambda t: f"{t[0] / a.n * 1e6:.2f} / {t[1] / a.n * 1e6:.2f}"  # noqa: E731
     for k, t in best.items():
         extra = "" if k == "collide_batch" else f"{us(bare[k]):>17s} {us(t - base):>18s}"
         print(f"{k:<16s} {us(t):>14s} {extra}")
+
+
+def _check_same_text(d):
+    """The two CSV writers made the same file (the numba writer's contract)."""
+    with open(os.path.join(d, "o.csv"), "rb") as f1, open(os.path.join(d, "o3.csv"), "rb") as f2:
+        if f1.read() != f2.read():
+            print("warning: the numba and pyarrow CSV writers wrote different bytes (ties of large integers?)")
 
 
 if __name__ == "__main__":

@@ -202,18 +202,86 @@ def write(table: pa.Table, path: str) -> None:
 
 
 def _write_csv(table: pa.Table, sink) -> None:
-    """CSV without quotes unless a text cell needs them; the header as Python's csv module writes it."""
+    """CSV without quotes unless a text cell needs them; the header as Python's csv module writes it.
+
+    The body comes from :func:`cohesive.cli.csvtext.write_rows` (the same text
+    as pyarrow's writer, faster); pyarrow's writer is the fallback for what
+    that kernel does not take (:func:`_body_fast`).
+    """
     head = io.StringIO()
     csv.writer(head, lineterminator="\n").writerow(table.column_names)
-    body = pa.BufferOutputStream()
-    try:
-        pacsv.write_csv(table, body, _PLAIN)
-    except pa.ArrowInvalid:  # a text cell needs quotes
-        body = pa.BufferOutputStream()
-        pacsv.write_csv(table, body, _QUOTED)
-    data = head.getvalue().encode() + body.getvalue().to_pybytes()
+    body = _body_fast(table)
+    if body is None:
+        out = pa.BufferOutputStream()
+        try:
+            pacsv.write_csv(table, out, _PLAIN)
+        except pa.ArrowInvalid:  # a text cell needs quotes
+            out = pa.BufferOutputStream()
+            pacsv.write_csv(table, out, _QUOTED)
+        body = out.getvalue()
     if isinstance(sink, str):
         with open(sink, "wb") as fh:
-            fh.write(data)
+            fh.write(head.getvalue().encode())
+            fh.write(body)
     else:
-        sink.write(data)
+        sink.write(head.getvalue().encode())
+        sink.write(body)
+
+
+def _text_buffers(column) -> tuple:
+    """(offsets int64, bytes uint8) of a string column without nulls; cell i is bytes[offsets[i]:offsets[i + 1]]."""
+    arr = column.combine_chunks() if isinstance(column, pa.ChunkedArray) else column
+    width = np.int64 if pa.types.is_large_string(arr.type) else np.int32
+    _, off_buf, data_buf = arr.buffers()
+    offsets = np.frombuffer(off_buf, dtype=width)[arr.offset:arr.offset + len(arr) + 1].astype(np.int64)
+    data = np.frombuffer(data_buf, dtype=np.uint8) if data_buf is not None else np.zeros(0, np.uint8)
+    return offsets, data[offsets[0]:offsets[-1]], offsets[0]
+
+
+def _body_fast(table: pa.Table):
+    """The CSV body of ``table`` by the numba writer, or None for the pyarrow writer.
+
+    Taken: float64, integer, boolean and string columns without nulls.  Left
+    to pyarrow: other types, nulls, text that needs quotes (comma, quote, line
+    break) and floats beyond 1e280 in magnitude.
+    """
+    from cohesive.cli import csvtext
+
+    n = table.num_rows
+    kinds = {csvtext.KIND_FLOAT: [], csvtext.KIND_INT: [], csvtext.KIND_BOOL: [], csvtext.KIND_TEXT: []}
+    plan = []
+    for col in table.columns:
+        t = col.type
+        if col.null_count:
+            return None
+        if pa.types.is_float64(t):
+            kind, values = csvtext.KIND_FLOAT, col.to_numpy()
+        elif pa.types.is_boolean(t):
+            kind, values = csvtext.KIND_BOOL, col.to_numpy(zero_copy_only=False)
+        elif pa.types.is_integer(t) and not pa.types.is_uint64(t):
+            kind, values = csvtext.KIND_INT, col.to_numpy().astype(np.int64)
+            if values.size and values.min() == np.iinfo(np.int64).min:
+                return None
+        elif pa.types.is_string(t) or pa.types.is_large_string(t):
+            kind, values = csvtext.KIND_TEXT, _text_buffers(col)
+            data = values[1]
+            if ((data == 44) | (data == 34) | (data == 10) | (data == 13)).any():  # , " \n \r: needs quotes
+                return None
+        else:
+            return None
+        plan.append((kind, len(kinds[kind])))
+        kinds[kind].append(values)
+    texts = kinds[csvtext.KIND_TEXT]
+    starts = np.cumsum([0] + [len(d) for _, d, _ in texts])
+    offsets = np.array([o - o0 + s for (o, _, o0), s in zip(texts, starts)], dtype=np.int64).reshape(len(texts), n + 1)
+    text = np.concatenate([d for _, d, _ in texts]) if texts else np.zeros(0, np.uint8)
+
+    def block(kind, dtype):
+        cols = kinds[kind]
+        return np.column_stack(cols).astype(dtype, copy=False) if cols else np.zeros((n, 0), dtype)
+
+    plan = np.array(plan, dtype=np.int64).reshape(-1, 2)
+    buf = np.empty(csvtext.body_bytes(n, plan, len(text)), np.uint8)
+    used = csvtext.write_rows(n, plan, block(csvtext.KIND_FLOAT, np.float64), block(csvtext.KIND_INT, np.int64),
+                              block(csvtext.KIND_BOOL, np.bool_), text, offsets, buf)
+    return None if used < 0 else memoryview(buf)[:used]
