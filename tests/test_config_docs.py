@@ -29,9 +29,29 @@ def test_every_schema_key_is_in_the_readme():
 def test_schema_defaults_are_the_codes_defaults():
     props = SCHEMA["properties"]["closures"]["additionalProperties"]["properties"]
     spec = ClosureSpec.from_config("x", {"target": "J_c", "form": "power", "inputs": ["Pi1"]})
+    direct = ClosureSpec("x", "J_c", "power", ("Pi1",), "paper", "log", "impulse")
     for key in ("order", "cv_folds", "bootstrap", "seed", "degrees"):
-        got = getattr(spec, key)
-        assert (list(got) if isinstance(got, tuple) else got) == props[key]["default"], key
+        for got in (getattr(spec, key), getattr(direct, key)):
+            assert (list(got) if isinstance(got, tuple) else got) == props[key]["default"], key
+
+
+def test_closure_defaults_are_read_from_the_packaged_schema(monkeypatch):
+    """ClosureSpec holds no copy of the defaults: a changed schema default changes the spec's."""
+    from cohesive.closures import spec as S
+
+    changed = dict(S._closure_defaults(), order=7, degrees=[2, 5])
+    monkeypatch.setattr(S, "_closure_defaults", lambda: changed)
+    got = ClosureSpec.from_config("x", {"target": "J_c", "form": "series", "inputs": ["kappa"]})
+    assert (got.order, got.degrees) == (7, (2, 5))
+
+
+def test_workflow_schemas_are_the_packaged_ones():
+    """workflow/schemas/ (Snakemake's validate) links to the schemas shipped in the package."""
+    from importlib.resources import files
+
+    for name in ("config.schema.yaml", "scenes.schema.yaml"):
+        shipped = Path(str(files("cohesive") / "schemas" / name))
+        assert (ROOT / "workflow" / "schemas" / name).resolve() == shipped.resolve(), name
     sig = inspect.signature(collide_batch).parameters
     for key, node in SCHEMA["properties"]["integrator"]["properties"].items():
         if "default" in node:

@@ -2,7 +2,8 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cache
 
 from cohesive.closures import forms, quantities
 
@@ -35,8 +36,12 @@ class ClosureSpec:
         Candidate total degrees of ``poly`` (chosen by cross-validation).
     cv_folds, bootstrap, seed : int
 
-    The field defaults are the defaults of ``from_config`` (and equal the
-    config schema's, tests/test_config_docs.py).
+    The defaults of order, degrees, cv_folds, bootstrap and seed are the
+    config schema's (``closures.<name>.*.default`` in
+    ``cohesive/schemas/config.schema.yaml``, :func:`schema_default`), read
+    when first needed; the conditional defaults of scale, fit_space and points
+    (by target and form) are :meth:`from_config`'s, stated in the schema's
+    descriptions.
     """
 
     name: str
@@ -49,11 +54,11 @@ class ClosureSpec:
     where: tuple = ()
     initial: tuple = ()
     bounds: tuple = ()
-    order: int = 2
-    degrees: tuple = (1, 2, 3, 4)
-    cv_folds: int = 5
-    bootstrap: int = 100
-    seed: int = 0
+    order: int = field(default_factory=lambda: schema_default("order"))
+    degrees: tuple = field(default_factory=lambda: schema_default("degrees"))
+    cv_folds: int = field(default_factory=lambda: schema_default("cv_folds"))
+    bootstrap: int = field(default_factory=lambda: schema_default("bootstrap"))
+    seed: int = field(default_factory=lambda: schema_default("seed"))
 
     @classmethod
     def from_config(cls, name: str, cfg: dict) -> "ClosureSpec":
@@ -89,10 +94,10 @@ class ClosureSpec:
         points = cfg.get("points", "restitution" if target == "e_m" else "impulse")
         if points not in POINT_SETS:
             raise ClosureConfigError(f"{key}.points = {points!r}; allowed: {POINT_SETS}")
-        order = int(cfg.get("order", _default("order")))
+        order = int(cfg.get("order", schema_default("order")))
         if order < 1:
             raise ClosureConfigError(f"{key}.order = {order}; allowed: >= 1")
-        degrees = tuple(cfg.get("degrees", _default("degrees")))
+        degrees = tuple(cfg.get("degrees", schema_default("degrees")))
         if not degrees or any((not isinstance(d, int)) or d < 0 for d in degrees):
             raise ClosureConfigError(f"{key}.degrees = {list(degrees)}; allowed: non-empty list of integers >= 0")
         where = []
@@ -124,20 +129,38 @@ class ClosureSpec:
         for p, v in initial:
             if p in bd and not bd[p][0] <= v <= bd[p][1]:
                 raise ClosureConfigError(f"{key}.initial.{p} = {v} lies outside bounds.{p} = {list(bd[p])}")
-        cv_folds = int(cfg.get("cv_folds", _default("cv_folds")))
+        cv_folds = int(cfg.get("cv_folds", schema_default("cv_folds")))
         if cv_folds < 2:
             raise ClosureConfigError(f"{key}.cv_folds = {cv_folds}; allowed: >= 2")
-        boot = int(cfg.get("bootstrap", _default("bootstrap")))
+        boot = int(cfg.get("bootstrap", schema_default("bootstrap")))
         if boot < 0:
             raise ClosureConfigError(f"{key}.bootstrap = {boot}; allowed: >= 0")
         return cls(name, target, form, inputs, scale, fit_space, points, tuple(where), tuple(initial),
-                   tuple(bounds), order, degrees, cv_folds, boot, int(cfg.get("seed", _default("seed"))))
+                   tuple(bounds), order, degrees, cv_folds, boot, int(cfg.get("seed", schema_default("seed"))))
 
 
-def _default(field: str):
-    """The dataclass default of a ClosureSpec field: the only copy in Python of the settings' defaults
-    (the config schema states the same values; tests/test_config_docs.py keeps them equal)."""
-    return ClosureSpec.__dataclass_fields__[field].default
+def schema_default(key: str):
+    """The config schema's default of ``closures.<name>.<key>`` (a list there is a tuple here).
+
+    The schema ships with the package (``cohesive/schemas/config.schema.yaml``;
+    ``workflow/schemas/`` links to it for Snakemake's ``validate``) and is the
+    only place the defaults are written.
+    """
+    value = _closure_defaults()[key]
+    return tuple(value) if isinstance(value, list) else value
+
+
+@cache
+def _closure_defaults() -> dict:
+    """{key: default} of a closure declaration, from the packaged config schema (parsed once)."""
+    from importlib.resources import files
+
+    import yaml
+
+    text = (files("cohesive") / "schemas" / "config.schema.yaml").read_text(encoding="utf-8")
+    schema = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    props = schema["properties"]["closures"]["additionalProperties"]["properties"]
+    return {k: v["default"] for k, v in props.items() if "default" in v}
 
 
 def _finite(v) -> bool:

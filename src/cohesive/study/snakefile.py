@@ -23,8 +23,8 @@ class ConfigError(ValueError):
 
 
 # --------------------------------------------------------------------- config
-#: the workflow's config schema (in a source checkout)
-SCHEMA = Path(__file__).resolve().parents[3] / "workflow" / "schemas" / "config.schema.yaml"
+#: the workflow's config schema (package data; workflow/schemas/config.schema.yaml links to it)
+SCHEMA = Path(__file__).resolve().parents[1] / "schemas" / "config.schema.yaml"
 
 
 def validate_config(config: dict, schema=SCHEMA) -> None:
