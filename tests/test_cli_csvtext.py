@@ -24,7 +24,7 @@ def _floats(n=100_000, seed=3):
 def _kernel_text(x: np.ndarray) -> list:
     plan = np.array([[csvtext.KIND_FLOAT, 0]], dtype=np.int64)
     buf = np.empty(csvtext.body_bytes(x.size, plan, 0), np.uint8)
-    used = csvtext.write_rows(x.size, plan, x.reshape(-1, 1), np.zeros((x.size, 0), np.int64),
+    used = csvtext.write_rows(0, x.size, plan, x.reshape(-1, 1), np.zeros((x.size, 0), np.int64),
                               np.zeros((x.size, 0), np.bool_), np.zeros(0, np.uint8),
                               np.zeros((0, x.size + 1), np.int64), buf)
     assert used > 0
@@ -100,3 +100,12 @@ def test_sliced_and_chunked_text_columns():
         sink = io.BytesIO()
         tables._write_csv(table, sink)
         assert sink.getvalue().split(b"\n", 1)[1] == _pyarrow_text(table)
+
+
+def test_blocks_written_in_order(monkeypatch):
+    """Many small blocks (formatted while the previous one is written) give the same bytes as one."""
+    table = _table()
+    monkeypatch.setattr(tables, "BLOCK_ROWS", 7)
+    sink = io.BytesIO()
+    tables._write_csv(table, sink)
+    assert sink.getvalue().split(b"\n", 1)[1] == _pyarrow_text(table)

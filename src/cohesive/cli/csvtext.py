@@ -1,9 +1,11 @@
 """CSV writing of the batch table in one numba pass: float64 cells as shortest round-trip text.
 
-pyarrow's CSV writer spends ~130 ns on each float64 cell (most of the CLI's
-per-row cost after the integrator).  :func:`write_rows` writes the whole
-table body (text, float64, int64 and boolean columns) into one byte buffer
-instead, ~4x faster per float cell, in the same text as pyarrow's writer:
+pyarrow's CSV writer took most of the batch CLI's own cost per row (~130 ns
+per float64 cell on the idle machine).  :func:`write_rows` writes the table
+body (text, float64, int64 and boolean columns) into a byte buffer in one
+pass, in the same text as pyarrow's writer (tests/test_cli_csvtext.py), and
+without the GIL, so that :mod:`cohesive.cli.tables` writes one block of rows
+to the file while the next is formatted:
 
 * a float64 ``x`` is written with the fewest significant digits that parse
   back to exactly ``x`` (the shortest round-trip text; in rare exact ties of
@@ -237,14 +239,15 @@ def put_float(buf, pos, x, digits, fbits, ibits):
     return _put_uint(buf, pos + 2, abs(k))
 
 
-@njit(cache=True)
-def write_rows(n_rows, plan, floats, ints, bools, text, offsets, buf):
-    """Write the table body (no header) as CSV lines into ``buf``; returns the bytes used, or -1.
+@njit(cache=True, nogil=True)
+def write_rows(start, stop, plan, floats, ints, bools, text, offsets, buf):
+    """Write rows ``start:stop`` of the table body (no header) as CSV lines into ``buf``; returns the bytes
+    used, or -1.  Runs without the GIL (a file write of the previous rows can proceed meanwhile).
 
     Parameters
     ----------
-    n_rows : int
-        Rows of the table.
+    start, stop : int
+        Rows to write.
     plan : int64 array (n_columns, 2)
         Per output column, its kind (``KIND_*``) and its index into the array of that kind.
     floats, ints, bools : arrays (n_rows, n_float), (n_rows, n_int), (n_rows, n_bool)
@@ -255,7 +258,7 @@ def write_rows(n_rows, plan, floats, ints, bools, text, offsets, buf):
         Start of each text cell in ``text`` (cell ``i`` of column ``j`` is
         ``text[offsets[j, i]:offsets[j, i + 1]]``).
     buf : uint8 array
-        Output, large enough (:func:`body_bytes`).
+        Output, large enough (:func:`body_bytes` of the rows' count and text bytes).
 
     Returns
     -------
@@ -267,7 +270,7 @@ def write_rows(n_rows, plan, floats, ints, bools, text, offsets, buf):
     digits = np.empty(24, np.uint8)
     fbits = np.empty(2, np.float64)
     ibits = fbits.view(np.int64)
-    for i in range(n_rows):
+    for i in range(start, stop):
         for c in range(plan.shape[0]):
             if c > 0:
                 buf[pos] = 44  # ','
@@ -297,6 +300,6 @@ def write_rows(n_rows, plan, floats, ints, bools, text, offsets, buf):
 
 
 def body_bytes(n_rows: int, plan: np.ndarray, text_bytes: int) -> int:
-    """Upper bound of :func:`write_rows`' output size [bytes]."""
+    """Upper bound of :func:`write_rows`' output size [bytes] for ``n_rows`` rows holding ``text_bytes`` of text."""
     per_row = len(plan) + 1 + sum(_MAX_BYTES.get(int(kind), 0) for kind in plan[:, 0])
     return n_rows * per_row + text_bytes

@@ -205,8 +205,8 @@ def _write_csv(table: pa.Table, sink) -> None:
     """CSV without quotes unless a text cell needs them; the header as Python's csv module writes it.
 
     The body comes from :func:`cohesive.cli.csvtext.write_rows` (the same text
-    as pyarrow's writer, faster); pyarrow's writer is the fallback for what
-    that kernel does not take (:func:`_body_fast`).
+    as pyarrow's writer, faster, overlapped with the file write); pyarrow's
+    writer is the fallback for what that kernel does not take (:func:`_body_fast`).
     """
     head = io.StringIO()
     csv.writer(head, lineterminator="\n").writerow(table.column_names)
@@ -218,18 +218,20 @@ def _write_csv(table: pa.Table, sink) -> None:
         except pa.ArrowInvalid:  # a text cell needs quotes
             out = pa.BufferOutputStream()
             pacsv.write_csv(table, out, _QUOTED)
-        body = out.getvalue()
+        data = out.getvalue()
+        body = lambda fh: fh.write(data)  # noqa: E731
     if isinstance(sink, str):
         with open(sink, "wb") as fh:
             fh.write(head.getvalue().encode())
-            fh.write(body)
+            body(fh)
     else:
         sink.write(head.getvalue().encode())
-        sink.write(body)
+        body(sink)
 
 
 def _text_buffers(column) -> tuple:
-    """(offsets int64, bytes uint8) of a string column without nulls; cell i is bytes[offsets[i]:offsets[i + 1]]."""
+    """(offsets int64, bytes uint8, first offset) of a string column without nulls; cell i is
+    bytes[offsets[i] - first:offsets[i + 1] - first]."""
     arr = column.combine_chunks() if isinstance(column, pa.ChunkedArray) else column
     width = np.int64 if pa.types.is_large_string(arr.type) else np.int32
     _, off_buf, data_buf = arr.buffers()
@@ -238,16 +240,10 @@ def _text_buffers(column) -> tuple:
     return offsets, data[offsets[0]:offsets[-1]], offsets[0]
 
 
-def _body_fast(table: pa.Table):
-    """The CSV body of ``table`` by the numba writer, or None for the pyarrow writer.
-
-    Taken: float64, integer, boolean and string columns without nulls.  Left
-    to pyarrow: other types, nulls, text that needs quotes (comma, quote, line
-    break) and floats beyond 1e280 in magnitude.
-    """
+def _column_arrays(table: pa.Table):
+    """(plan, {kind: [arrays]}) for :func:`cohesive.cli.csvtext.write_rows`, or None if a column is not taken."""
     from cohesive.cli import csvtext
 
-    n = table.num_rows
     kinds = {csvtext.KIND_FLOAT: [], csvtext.KIND_INT: [], csvtext.KIND_BOOL: [], csvtext.KIND_TEXT: []}
     plan = []
     for col in table.columns:
@@ -256,6 +252,10 @@ def _body_fast(table: pa.Table):
             return None
         if pa.types.is_float64(t):
             kind, values = csvtext.KIND_FLOAT, col.to_numpy()
+            a = np.abs(values)
+            with np.errstate(invalid="ignore"):
+                if (((a > csvtext.X_MAX) & np.isfinite(a)) | ((a < csvtext.X_MIN) & (a > 0.0))).any():
+                    return None
         elif pa.types.is_boolean(t):
             kind, values = csvtext.KIND_BOOL, col.to_numpy(zero_copy_only=False)
         elif pa.types.is_integer(t) and not pa.types.is_uint64(t):
@@ -271,6 +271,31 @@ def _body_fast(table: pa.Table):
             return None
         plan.append((kind, len(kinds[kind])))
         kinds[kind].append(values)
+    return np.array(plan, dtype=np.int64).reshape(-1, 2), kinds
+
+
+#: rows per block of the CSV body: one block is written to the file while the next is formatted
+BLOCK_ROWS = 16384
+
+
+def _body_fast(table: pa.Table):
+    """A writer ``body(fh)`` of the CSV body of ``table`` by the numba kernel, or None for pyarrow's writer.
+
+    Taken: float64, integer, boolean and string columns without nulls.  Left
+    to pyarrow: other types, nulls, text that needs quotes (comma, quote, line
+    break) and floats beyond [1e-280, 1e280] in magnitude.  Blocks of
+    :data:`BLOCK_ROWS` rows alternate between two buffers: a thread writes one
+    to ``fh`` while the kernel (which releases the GIL) fills the other.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    from cohesive.cli import csvtext
+
+    columns = _column_arrays(table)
+    if columns is None:
+        return None
+    plan, kinds = columns
+    n = table.num_rows
     texts = kinds[csvtext.KIND_TEXT]
     starts = np.cumsum([0] + [len(d) for _, d, _ in texts])
     offsets = np.array([o - o0 + s for (o, _, o0), s in zip(texts, starts)], dtype=np.int64).reshape(len(texts), n + 1)
@@ -280,8 +305,24 @@ def _body_fast(table: pa.Table):
         cols = kinds[kind]
         return np.column_stack(cols).astype(dtype, copy=False) if cols else np.zeros((n, 0), dtype)
 
-    plan = np.array(plan, dtype=np.int64).reshape(-1, 2)
-    buf = np.empty(csvtext.body_bytes(n, plan, len(text)), np.uint8)
-    used = csvtext.write_rows(n, plan, block(csvtext.KIND_FLOAT, np.float64), block(csvtext.KIND_INT, np.int64),
-                              block(csvtext.KIND_BOOL, np.bool_), text, offsets, buf)
-    return None if used < 0 else memoryview(buf)[:used]
+    arrays = (block(csvtext.KIND_FLOAT, np.float64), block(csvtext.KIND_INT, np.int64),
+              block(csvtext.KIND_BOOL, np.bool_), text, offsets)
+    bounds = np.append(np.arange(0, n, BLOCK_ROWS), n)
+    block_text = np.diff(offsets[:, bounds].sum(axis=0)) if texts else np.zeros(len(bounds) - 1, np.int64)
+    size = csvtext.body_bytes(min(n, BLOCK_ROWS), plan, int(block_text.max(initial=0)))
+
+    def body(fh):
+        bufs, pending = [np.empty(size, np.uint8), np.empty(size, np.uint8)], [None, None]
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            for k in range(len(bounds) - 1):
+                if pending[k % 2] is not None:
+                    pending[k % 2].result()  # that buffer's write is done
+                used = csvtext.write_rows(bounds[k], bounds[k + 1], plan, *arrays, bufs[k % 2])
+                if used < 0:  # pragma: no cover - the float range is checked in _column_arrays
+                    raise RuntimeError("csvtext.write_rows refused a float the range check let through")
+                pending[k % 2] = pool.submit(fh.write, memoryview(bufs[k % 2])[:used])
+            for p in pending:
+                if p is not None:
+                    p.result()
+
+    return body
