@@ -85,17 +85,22 @@ def _scaled(x, k, pow10):
 
 
 @njit(cache=True, inline="always")
-def _candidate(fi, t, unit, half_up, half_down):
-    """``y = fi + t`` rounded to a multiple of ``unit`` (ties to even) if that is within half a float gap, else -1."""
-    q = fi // unit
-    rem = float(fi - q * unit) + t  # y - q*unit, exact to ~1e-15 absolute
-    d = np.floor(rem / unit + 0.5)
+def _candidate(fi, t, unit, inv_unit, half_up, half_down):
+    """``y = fi + t`` rounded to a multiple of ``unit`` (ties to even) if that is within half a float gap, else -1.
+
+    ``inv_unit`` = 1/unit (rounded): only the choice of the multiple uses it, its distance to ``y`` is exact.
+    """
+    # unsigned integer division: numba's signed // and % carry Python's rounding rules (3x slower)
+    q = fi // np.uint64(unit)
+    rem = float(fi - q * np.uint64(unit)) + t  # y - q*unit, exact to ~1e-15 absolute
+    d = np.floor(rem * inv_unit + 0.5)
     err = d * unit - rem  # candidate - y
-    if 2.0 * err == unit and (q + np.int64(d)) % 2 == 1:  # an exact tie: to even
-        d -= 1.0
+    m = np.int64(q) + np.int64(d)
+    if 2.0 * err == unit and (m & 1) == 1:  # an exact tie: to even
+        m -= 1
         err -= unit
     if abs(err) < (half_up if err > 0 else half_down) * (1.0 - _MARGIN) - 1e-6:
-        return (q + np.int64(d)) * unit
+        return m * np.int64(unit)
     return np.int64(-1)
 
 
@@ -123,16 +128,16 @@ def _digits(x, fbits, ibits):
         f, t = _scaled(x, k, _POW10)
     half_up = 0.5 * ulp / x * (f + t)  # half the gap to the next float, in units of y
     half_down = 0.5 * half_up if power_of_two else half_up
-    fi = np.int64(f)
+    fi = np.uint64(f)
     # 15 digits: if a text of at most 15 digits round-trips, the nearest 15-digit one (padded) does
-    n = _candidate(fi, t, np.int64(100), half_up, half_down)
-    if n < 0:
-        n = _candidate(fi, t, np.int64(10), half_up, half_down)  # 16 digits
-    if n < 0:  # 17 digits always round-trip
-        r = np.floor(t + 0.5)
-        n = fi + np.int64(r)
-        if r - t == 0.5 and n % 2 == 1:  # an exact tie: to even, as other writers do
-            n -= 1
+    # the three candidates are independent: computed side by side (no branch between them), then chosen
+    n15 = _candidate(fi, t, np.int64(100), 0.01, half_up, half_down)
+    n16 = _candidate(fi, t, np.int64(10), 0.1, half_up, half_down)  # 16 digits
+    r = np.floor(t + 0.5)
+    n = np.int64(fi) + np.int64(r)  # 17 digits always round-trip
+    if r - t == 0.5 and (n & 1) == 1:  # an exact tie: to even, as other writers do
+        n -= 1
+    n = n15 if n15 >= 0 else (n16 if n16 >= 0 else n)
     if n >= _E17:  # rounded up to the next power of ten
         n //= 10
         k += 1
@@ -141,18 +146,20 @@ def _digits(x, fbits, ibits):
 
 @njit(cache=True, inline="always")
 def _put8(buf, pos, v):
-    """The 8 decimal digits of 0 <= v < 1e8, with leading zeros."""
-    a = v // 10000
-    b = v - a * 10000
-    _put2(buf, pos, a // 100)
-    _put2(buf, pos + 2, a % 100)
-    _put2(buf, pos + 4, b // 100)
-    _put2(buf, pos + 6, b % 100)
+    """The 8 decimal digits of the uint64 v < 1e8, with leading zeros."""
+    a = v // np.uint64(10000)
+    b = v - a * np.uint64(10000)
+    a1 = a // np.uint64(100)
+    b1 = b // np.uint64(100)
+    _put2(buf, pos, a1)
+    _put2(buf, pos + 2, a - a1 * np.uint64(100))
+    _put2(buf, pos + 4, b1)
+    _put2(buf, pos + 6, b - b1 * np.uint64(100))
 
 
 @njit(cache=True, inline="always")
 def _put2(buf, pos, w):
-    """The 2 decimal digits of 0 <= w < 100."""
+    """The 2 decimal digits of the uint64 w < 100."""
     buf[pos] = _PAIRS[2 * w]
     buf[pos + 1] = _PAIRS[2 * w + 1]
 
@@ -166,15 +173,18 @@ def _put(buf, pos, text):
 
 @njit(cache=True, inline="always")
 def _put_uint(buf, pos, n):
-    """Decimal digits of the non-negative int64 ``n``."""
+    """Decimal digits of the non-negative integer ``n``."""
+    u = np.uint64(n)
+    ten = np.uint64(10)
     j = 1
-    m = n // 10
+    m = u // ten
     while m > 0:
-        m //= 10
+        m //= ten
         j += 1
     for i in range(j - 1, -1, -1):
-        buf[pos + i] = 48 + n % 10
-        n //= 10
+        q = u // ten
+        buf[pos + i] = 48 + (u - q * ten)
+        u = q
     return pos + j
 
 
@@ -200,10 +210,13 @@ def put_float(buf, pos, x, digits, fbits, ibits):
     if x < X_MIN or x > X_MAX:
         return -1
     n, k = _digits(x, fbits, ibits)
-    hi = n // 100000000
-    digits[0] = 48 + hi // 100000000
-    _put8(digits, 1, hi % 100000000)
-    _put8(digits, 9, n - hi * 100000000)
+    un = np.uint64(n)
+    e8 = np.uint64(100000000)
+    hi = un // e8
+    d0 = hi // e8
+    digits[0] = 48 + d0
+    _put8(digits, 1, hi - d0 * e8)
+    _put8(digits, 9, un - hi * e8)
     nd = 17
     while digits[nd - 1] == 48:
         nd -= 1
