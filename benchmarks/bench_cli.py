@@ -6,8 +6,9 @@ as CSV and Parquet, then times, interleaved and best of ``--repeats``:
 * ``collide_batch`` on the arrays (the integrator with its gamma = 0 partner);
 * the CLI in this process, ``main(["collide", "--from", IN, "--out", OUT, "--threads", "1"])``,
   for CSV and Parquet input/output;
-* the CSV run again with pyarrow's CSV writer instead of the numba one
-  (``cohesive.cli.csvtext``; the writer before it), for a before/after in one run;
+* the CSV run again as one block (``cohesive.cli.collide.BLOCK_ROWS`` beyond the row
+  count: integrate everything, then write; the CLI before the block-wise overlap of
+  writing with integrating), for a before/after in one run;
 * optionally a second CLI implementation from a file (``--other path/to/cli.py``, e.g. an
   older ``cohesive/cli.py``) on the same files, for a before/after in one run.
 
@@ -28,7 +29,7 @@ import time
 import numba
 import numpy as np
 
-import cohesive.cli.tables
+import cohesive.cli.collide
 import cohesive.integrator
 from cohesive.cli import main as cli_main
 from cohesive.integrator import collide_batch
@@ -51,14 +52,27 @@ def _time(fn):
     return np.array([time.perf_counter() - t0, time.process_time() - c0])
 
 
-def _pyarrow_writer(fn):
-    """Run ``fn`` with the CLI's CSV body written by pyarrow's writer (the numba writer switched off)."""
-    fast = cohesive.cli.tables._body_fast
-    cohesive.cli.tables._body_fast = lambda table: None
+def _one_block(fn):
+    """Run ``fn`` with the CSV batch integrated as one block (no overlap of writing and integrating)."""
+    rows = cohesive.cli.collide.BLOCK_ROWS
+    cohesive.cli.collide.BLOCK_ROWS = 1 << 62
     try:
         return fn()
     finally:
-        cohesive.cli.tables._body_fast = fast
+        cohesive.cli.collide.BLOCK_ROWS = rows
+
+
+class _Replay:
+    """collide_batch replaced by its precomputed result, handed out block by block in call order."""
+
+    def __init__(self, result):
+        self.result, self.pos = result, 0
+        self.n = len(result["status"])
+
+    def __call__(self, R, *args, **kw):
+        s, m = self.pos, len(R)
+        self.pos = (s + m) % self.n
+        return {k: v[s:s + m] for k, v in self.result.items()}
 
 
 def main(argv=None):
@@ -82,8 +96,8 @@ def main(argv=None):
                                      "--threads", "1"]),
         "cli parquet": lambda: cli_main(["collide", "--from", pq_in, "--out", os.path.join(d, "o.parquet"),
                                          "--threads", "1"]),
-        "cli csv pyarrow": lambda: _pyarrow_writer(lambda: cli_main(["collide", "--from", csv_in, "--out",
-                                                                      os.path.join(d, "o3.csv"), "--threads", "1"])),
+        "cli csv 1 block": lambda: _one_block(lambda: cli_main(["collide", "--from", csv_in, "--out",
+                                                                 os.path.join(d, "o3.csv"), "--threads", "1"])),
     }
     if a.other:
         other = _load(a.other)
@@ -92,7 +106,7 @@ def main(argv=None):
     for fn in runs.values():  # compile / warm caches
         fn()
     result = collide_batch(*arrays, threads=1)
-    stub = lambda *args, **kw: result  # noqa: E731  (the integrator replaced by its result)
+    stub = _Replay(result)  # the integrator replaced by its result
     best = {k: np.full(2, np.inf) for k in runs}
     bare = {k: np.full(2, np.inf) for k in runs if k != "collide_batch"}
     for _ in range(a.repeats):
@@ -108,18 +122,10 @@ def main(argv=None):
     print(f"{a.n} rows, one thread, best of {a.repeats} (interleaved); us/row as wall / process CPU; "
           f"load average {os.getloadavg()[0]:.2f} at the end")
     print(f"{'run':<16s} {'us/row':>14s} {'CLI alone us/row':>17s} {'difference us/row':>18s}")
-    _check_same_text(d)
     us = lambda t: f"{t[0] / a.n * 1e6:.2f} / {t[1] / a.n * 1e6:.2f}"  # noqa: E731
     for k, t in best.items():
         extra = "" if k == "collide_batch" else f"{us(bare[k]):>17s} {us(t - base):>18s}"
         print(f"{k:<16s} {us(t):>14s} {extra}")
-
-
-def _check_same_text(d):
-    """The two CSV writers made the same file (the numba writer's contract)."""
-    with open(os.path.join(d, "o.csv"), "rb") as f1, open(os.path.join(d, "o3.csv"), "rb") as f2:
-        if f1.read() != f2.read():
-            print("warning: the numba and pyarrow CSV writers wrote different bytes (ties of large integers?)")
 
 
 if __name__ == "__main__":

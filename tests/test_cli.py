@@ -4,6 +4,7 @@ import math
 import subprocess
 import sys
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -209,3 +210,34 @@ def test_console_script_installed():
                         "--E-eff", "3.7e9", "--gamma", "0", "--A", "0", "--v0", "0.1", "--json"],
                        capture_output=True, text=True, check=True)
     assert math.isclose(json.loads(r.stdout)["e"], 1.0, abs_tol=1e-9)
+
+
+def test_batch_csv_blocks_round_trip_exactly(tmp_path, capsys, monkeypatch):
+    """Written block by block (each block's writing overlaps the next's integration), the CSV is the same
+    bytes as in one block, and every output parses back to collide_batch's float64 exactly."""
+    from cohesive.cli import collide as C
+    from cohesive.integrator import collide_batch
+
+    rng = np.random.default_rng(4)
+    n = 23
+    rows = [f"{'q,' if i == 5 else ''}p{i},0.0025,{m:.6g},3.7e9,{g:.3g},1e-6,{v:.4g}"
+            for i, (m, g, v) in enumerate(zip(10 ** rng.uniform(-5, -3, n), rng.uniform(0, 0.5, n),
+                                              10 ** rng.uniform(-3, -1, n)))]
+    for quoted in (False, True):
+        body = [r.replace("q,", "") if not quoted else r.replace("q,p5", '"q,p5"') for r in rows]
+        inp = _write(tmp_path, "label,R_eff,m_eff,E_eff,gamma,A,v0\n" + "\n".join(body) + "\n")
+        one, many = tmp_path / f"one{quoted}.csv", tmp_path / f"many{quoted}.csv"
+        assert run(capsys, "collide", "--from", str(inp), "--out", str(one))[0] == 0
+        monkeypatch.setattr(C, "BLOCK_ROWS", 4)
+        assert run(capsys, "collide", "--from", str(inp), "--out", str(many))[0] == 0
+        rc, out, err = run(capsys, "collide", "--from", str(inp), "--out", "-")
+        monkeypatch.undo()
+        assert rc == 0 and f"{n} collisions" in err
+        assert many.read_bytes() == one.read_bytes() == out.encode()
+        df = pd.read_csv(many, keep_default_na=False, dtype=str)  # the text as written; Python's float() parses it
+        assert df["label"][5] == ("q,p5" if quoted else "p5")
+        exact = {k: np.array([float(x) for x in df[k]]) for k in df.columns if k not in ("label", "stuck")}
+        ref = collide_batch(*(exact[c] for c in ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")))
+        for k in ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max", "status"):
+            assert np.array_equal(exact[k], ref[k]), k
+        assert list(df["stuck"]) == ["true" if x else "false" for x in ref["stuck"]]

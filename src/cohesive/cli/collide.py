@@ -12,6 +12,8 @@ import json
 import math
 import sys
 
+import numpy as np
+
 from cohesive.cli import EXIT_FAILED, EXIT_OK, exit_codes_text
 from cohesive.physics.validation import InputError, check_finite, check_nonnegative, check_poisson, check_positive
 
@@ -203,15 +205,57 @@ def batch(a) -> int:
         res = cm.evaluate(*(v[c] for c in tables.REQUIRED), threads=a.threads)
         print(f"collision map {a.cmap}: {cm.n_fallback} of {table.num_rows} rows outside its domain (integrator)",
               file=sys.stderr)
+    elif not tables.is_parquet(a.out):
+        return _batch_csv(a, table, v)
     else:
         res = collide_batch(*(v[c] for c in tables.REQUIRED), **_options(a), threads=a.threads,
                             progress=sys.stderr.isatty())
     if tables.is_parquet(a.out):  # typed numbers in Parquet (a CSV input carries its cells as text)
         table = tables.with_columns(table, v)
     tables.write(tables.with_columns(table, {k: res[k] for k in OUT_KEYS}), a.out)
+    return _summary(a, table.num_rows, res)
+
+
+#: rows integrated per block of a CSV batch: block k is written while block k + 1 is integrated
+BLOCK_ROWS = 16384
+
+
+def _batch_csv(a, table, v) -> int:
+    """Integrate and write a CSV batch block by block, the writing of one block overlapping the next's integration."""
+    from cohesive.cli import tables
+    from cohesive.integrator import collide_batch
+
+    n = table.num_rows
+    parts = []
+    bar = None
+    if sys.stderr.isatty():
+        from tqdm import tqdm
+
+        bar = tqdm(total=n, unit="collision", disable=None)
+
+    def blocks():
+        for s in range(0, n, BLOCK_ROWS):
+            res = collide_batch(*(v[c][s:s + BLOCK_ROWS] for c in tables.REQUIRED), **_options(a), threads=a.threads)
+            parts.append(res)
+            if bar is not None:
+                bar.update(len(res["status"]))
+            yield tables.with_columns(table.slice(s, BLOCK_ROWS), {k: res[k] for k in OUT_KEYS})
+
+    names = table.column_names + [k for k in OUT_KEYS if k not in table.column_names]
+    try:
+        tables.write_csv_blocks(a.out, names, blocks(), tables.needs_quotes(table))
+    finally:
+        if bar is not None:
+            bar.close()
+    res = {k: np.concatenate([p[k] for p in parts]) if parts else np.zeros(0) for k in ("status", "stuck")}
+    return _summary(a, n, res)
+
+
+def _summary(a, n: int, res) -> int:
+    """The closing line on stderr; the exit code from the statuses."""
     n_bad = int((res["status"] < 0).sum())
     where = "stdout" if a.out == "-" else a.out
-    print(f"{table.num_rows} collisions -> {where} ({int(res['stuck'].sum())} stuck, {n_bad} failed)", file=sys.stderr)
+    print(f"{n} collisions -> {where} ({int(res['stuck'].sum())} stuck, {n_bad} failed)", file=sys.stderr)
     return EXIT_OK if n_bad == 0 else EXIT_FAILED
 
 

@@ -30,7 +30,7 @@ REQUIRED = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 #: column -> allowed range (all finite)
 RANGE = {"R_eff": "> 0", "m_eff": "> 0", "E_eff": "> 0", "gamma": ">= 0", "A": ">= 0", "v0": "> 0"}
 PARQUET_EXT = (".parquet", ".pq")
-#: no quotes; a table with a comma, quote or newline in a text cell is written quoted (_QUOTED)
+#: no quotes; a table with a comma, quote or newline in a text cell is written quoted (_QUOTED, needs_quotes)
 #: (batches of 64k rows: ~7 % less CPU than pyarrow's default 1024)
 _PLAIN = pacsv.WriteOptions(quoting_style="none", include_header=False, batch_size=65536)
 _QUOTED = pacsv.WriteOptions(quoting_style="needed", include_header=False, batch_size=65536)
@@ -188,141 +188,65 @@ def check_out(path: str) -> None:
 
 def write(table: pa.Table, path: str) -> None:
     """Write ``table`` to ``path`` by extension (atomically), or as CSV to stdout for ``-``."""
+    if is_parquet(path):
+        from cohesive.atomic import atomic_write
+
+        atomic_write(path, lambda tmp: pq.write_table(table, tmp))
+    else:
+        write_csv_blocks(path, table.column_names, iter([table]), needs_quotes(table))
+
+
+def needs_quotes(table: pa.Table) -> bool:
+    """Whether a text cell of ``table`` holds a comma, quote or line break (then every text cell is quoted)."""
+    for col in table.columns:
+        if pa.types.is_string(col.type) or pa.types.is_large_string(col.type):
+            if pc.any(pc.match_substring_regex(col, '[,"\r\n]')).as_py():
+                return True
+    return False
+
+
+def write_csv_blocks(path: str, names, blocks, quoted: bool) -> None:
+    """Write the CSV header ``names`` and then the tables ``blocks`` (same columns), in order, to ``path``.
+
+    ``blocks`` may be a generator that computes each block: while block k is
+    formatted (pyarrow's writer, which releases the GIL) and written by a
+    background thread, the caller's generator computes block k + 1.  No
+    quotes, unless ``quoted`` (every text cell quoted, as pyarrow's "needed"
+    style does).  The header is written as Python's csv module writes it.
+    ``path`` is written atomically; ``-`` is stdout.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    head = io.StringIO()
+    csv.writer(head, lineterminator="\n").writerow(list(names))
+    options = _QUOTED if quoted else _PLAIN
+
+    def fill(fh) -> None:
+        fh.write(head.getvalue().encode())
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            pending = None
+            for block in blocks:
+                if pending is not None:
+                    pending.result()  # one block in flight; its errors surface here
+                pending = pool.submit(_write_block, block, fh, options)
+            if pending is not None:
+                pending.result()
+
     if path == "-":
         sys.stdout.flush()
-        _write_csv(table, sys.stdout.buffer)
+        fill(sys.stdout.buffer)
         sys.stdout.buffer.flush()
         return
     from cohesive.atomic import atomic_write
 
-    if is_parquet(path):
-        atomic_write(path, lambda tmp: pq.write_table(table, tmp))
-    else:
-        atomic_write(path, lambda tmp: _write_csv(table, tmp))
+    def to_file(tmp: str) -> None:
+        with open(tmp, "wb") as fh:
+            fill(fh)
+
+    atomic_write(path, to_file)
 
 
-def _write_csv(table: pa.Table, sink) -> None:
-    """CSV without quotes unless a text cell needs them; the header as Python's csv module writes it.
-
-    The body comes from :func:`cohesive.cli.csvtext.write_rows` (the same text
-    as pyarrow's writer, faster, overlapped with the file write); pyarrow's
-    writer is the fallback for what that kernel does not take (:func:`_body_fast`).
-    """
-    head = io.StringIO()
-    csv.writer(head, lineterminator="\n").writerow(table.column_names)
-    body = _body_fast(table)
-    if body is None:
-        out = pa.BufferOutputStream()
-        try:
-            pacsv.write_csv(table, out, _PLAIN)
-        except pa.ArrowInvalid:  # a text cell needs quotes
-            out = pa.BufferOutputStream()
-            pacsv.write_csv(table, out, _QUOTED)
-        data = out.getvalue()
-        body = lambda fh: fh.write(data)  # noqa: E731
-    if isinstance(sink, str):
-        with open(sink, "wb") as fh:
-            fh.write(head.getvalue().encode())
-            body(fh)
-    else:
-        sink.write(head.getvalue().encode())
-        body(sink)
-
-
-def _text_buffers(column) -> tuple:
-    """(offsets int64, bytes uint8, first offset) of a string column without nulls; cell i is
-    bytes[offsets[i] - first:offsets[i + 1] - first]."""
-    arr = column.combine_chunks() if isinstance(column, pa.ChunkedArray) else column
-    width = np.int64 if pa.types.is_large_string(arr.type) else np.int32
-    _, off_buf, data_buf = arr.buffers()
-    offsets = np.frombuffer(off_buf, dtype=width)[arr.offset:arr.offset + len(arr) + 1].astype(np.int64)
-    data = np.frombuffer(data_buf, dtype=np.uint8) if data_buf is not None else np.zeros(0, np.uint8)
-    return offsets, data[offsets[0]:offsets[-1]], offsets[0]
-
-
-def _column_arrays(table: pa.Table):
-    """(plan, {kind: [arrays]}) for :func:`cohesive.cli.csvtext.write_rows`, or None if a column is not taken."""
-    from cohesive.cli import csvtext
-
-    kinds = {csvtext.KIND_FLOAT: [], csvtext.KIND_INT: [], csvtext.KIND_BOOL: [], csvtext.KIND_TEXT: []}
-    plan = []
-    for col in table.columns:
-        t = col.type
-        if col.null_count:
-            return None
-        if pa.types.is_float64(t):
-            kind, values = csvtext.KIND_FLOAT, col.to_numpy()
-            a = np.abs(values)
-            with np.errstate(invalid="ignore"):
-                if (((a > csvtext.X_MAX) & np.isfinite(a)) | ((a < csvtext.X_MIN) & (a > 0.0))).any():
-                    return None
-        elif pa.types.is_boolean(t):
-            kind, values = csvtext.KIND_BOOL, col.to_numpy(zero_copy_only=False)
-        elif pa.types.is_integer(t) and not pa.types.is_uint64(t):
-            kind, values = csvtext.KIND_INT, col.to_numpy().astype(np.int64)
-            if values.size and values.min() == np.iinfo(np.int64).min:
-                return None
-        elif pa.types.is_string(t) or pa.types.is_large_string(t):
-            kind, values = csvtext.KIND_TEXT, _text_buffers(col)
-            data = values[1]
-            if ((data == 44) | (data == 34) | (data == 10) | (data == 13)).any():  # , " \n \r: needs quotes
-                return None
-        else:
-            return None
-        plan.append((kind, len(kinds[kind])))
-        kinds[kind].append(values)
-    return np.array(plan, dtype=np.int64).reshape(-1, 2), kinds
-
-
-#: rows per block of the CSV body: one block is written to the file while the next is formatted
-BLOCK_ROWS = 16384
-
-
-def _body_fast(table: pa.Table):
-    """A writer ``body(fh)`` of the CSV body of ``table`` by the numba kernel, or None for pyarrow's writer.
-
-    Taken: float64, integer, boolean and string columns without nulls.  Left
-    to pyarrow: other types, nulls, text that needs quotes (comma, quote, line
-    break) and floats beyond [1e-280, 1e280] in magnitude.  Blocks of
-    :data:`BLOCK_ROWS` rows alternate between two buffers: a thread writes one
-    to ``fh`` while the kernel (which releases the GIL) fills the other.
-    """
-    from concurrent.futures import ThreadPoolExecutor
-
-    from cohesive.cli import csvtext
-
-    columns = _column_arrays(table)
-    if columns is None:
-        return None
-    plan, kinds = columns
-    n = table.num_rows
-    texts = kinds[csvtext.KIND_TEXT]
-    starts = np.cumsum([0] + [len(d) for _, d, _ in texts])
-    offsets = np.array([o - o0 + s for (o, _, o0), s in zip(texts, starts)], dtype=np.int64).reshape(len(texts), n + 1)
-    text = np.concatenate([d for _, d, _ in texts]) if texts else np.zeros(0, np.uint8)
-
-    def block(kind, dtype):
-        cols = kinds[kind]
-        return np.column_stack(cols).astype(dtype, copy=False) if cols else np.zeros((n, 0), dtype)
-
-    arrays = (block(csvtext.KIND_FLOAT, np.float64), block(csvtext.KIND_INT, np.int64),
-              block(csvtext.KIND_BOOL, np.bool_), text, offsets)
-    bounds = np.append(np.arange(0, n, BLOCK_ROWS), n)
-    block_text = np.diff(offsets[:, bounds].sum(axis=0)) if texts else np.zeros(len(bounds) - 1, np.int64)
-    size = csvtext.body_bytes(min(n, BLOCK_ROWS), plan, int(block_text.max(initial=0)))
-
-    def body(fh):
-        bufs, pending = [np.empty(size, np.uint8), np.empty(size, np.uint8)], [None, None]
-        with ThreadPoolExecutor(max_workers=1) as pool:
-            for k in range(len(bounds) - 1):
-                if pending[k % 2] is not None:
-                    pending[k % 2].result()  # that buffer's write is done
-                used = csvtext.write_rows(bounds[k], bounds[k + 1], plan, *arrays, bufs[k % 2])
-                if used < 0:  # pragma: no cover - the float range is checked in _column_arrays
-                    raise RuntimeError("csvtext.write_rows refused a float the range check let through")
-                pending[k % 2] = pool.submit(fh.write, memoryview(bufs[k % 2])[:used])
-            for p in pending:
-                if p is not None:
-                    p.result()
-
-    return body
+def _write_block(table: pa.Table, fh, options) -> None:
+    out = pa.BufferOutputStream()
+    pacsv.write_csv(table, out, options)
+    fh.write(out.getvalue())
