@@ -221,7 +221,12 @@ BLOCK_ROWS = 16384
 
 
 def _batch_csv(a, table, v) -> int:
-    """Integrate and write a CSV batch block by block, the writing of one block overlapping the next's integration."""
+    """Integrate and write a CSV batch block by block, the writing of one block overlapping the next's integration.
+
+    Both run without the GIL (numba's parallel batch kernel and pyarrow's CSV
+    writer), so on a machine with a free core the writing costs no wall time
+    but that of the last block.
+    """
     from cohesive.cli import tables
     from cohesive.integrator import collide_batch
 

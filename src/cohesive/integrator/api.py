@@ -203,7 +203,7 @@ def collide(
     return CollisionResult(e_m=e_m, message=STATUS_MESSAGES[fields["status"]], **fields)
 
 
-@njit(parallel=True, cache=True, nogil=True)  # nogil: the CLI writes one block while integrating the next
+@njit(parallel=True, cache=True)
 def _batch_kernel(R, m, E, gamma, A, v0, method, law, brk, rtol, nsteps, cap, partner, out):
     """Rows of collide_batch: columns outputs.BATCH_COLUMNS (the kernel's fields, then e_m)."""
     for i in prange(R.shape[0]):
@@ -230,7 +230,7 @@ def _batch_kernel(R, m, E, gamma, A, v0, method, law, brk, rtol, nsteps, cap, pa
             out[i, o.COL_E_M] = r0[o.OUT_E]
 
 
-@njit(parallel=True, cache=True, nogil=True)
+@njit(parallel=True, cache=True)
 def _fill_e_m(R, m, E, gamma, A, v0, method, law, brk, rtol, nsteps, cap, e_m, out):
     """e_m column from given values (a collision map's e_m(beta)); the partner is integrated where they are NaN."""
     for i in prange(R.shape[0]):
