@@ -30,7 +30,7 @@ REQUIRED = ("R_eff", "m_eff", "E_eff", "gamma", "A", "v0")
 #: column -> allowed range (all finite)
 RANGE = {"R_eff": "> 0", "m_eff": "> 0", "E_eff": "> 0", "gamma": ">= 0", "A": ">= 0", "v0": "> 0"}
 PARQUET_EXT = (".parquet", ".pq")
-#: no quotes; a table with a comma, quote or newline in a text cell is written quoted (_QUOTED)
+#: no quotes; a table with a comma, quote or newline in a text cell is written quoted (_QUOTED, needs_quotes)
 #: (batches of 64k rows: ~7 % less CPU than pyarrow's default 1024)
 _PLAIN = pacsv.WriteOptions(quoting_style="none", include_header=False, batch_size=65536)
 _QUOTED = pacsv.WriteOptions(quoting_style="needed", include_header=False, batch_size=65536)
@@ -188,32 +188,81 @@ def check_out(path: str) -> None:
 
 def write(table: pa.Table, path: str) -> None:
     """Write ``table`` to ``path`` by extension (atomically), or as CSV to stdout for ``-``."""
+    if is_parquet(path):
+        from cohesive.atomic import atomic_write
+
+        atomic_write(path, lambda tmp: pq.write_table(table, tmp))
+    else:
+        write_csv_blocks(path, table.column_names, iter([table]), needs_quotes(table))
+
+
+#: bytes that make pyarrow's unquoted CSV style refuse a text cell: comma, quote, CR, LF
+_SPECIAL = np.zeros(256, dtype=bool)
+_SPECIAL[[ord(","), ord('"'), ord("\r"), ord("\n")]] = True
+
+
+def needs_quotes(table: pa.Table) -> bool:
+    """Whether a text cell of ``table`` holds a comma, quote or line break (then every text cell is quoted).
+
+    Looks at the bytes of each text column at once (a table lookup per byte, ~40x faster than a
+    regular expression per cell).
+    """
+    for col in table.columns:
+        if not (pa.types.is_string(col.type) or pa.types.is_large_string(col.type)):
+            continue
+        width = np.int64 if pa.types.is_large_string(col.type) else np.int32
+        for chunk in col.chunks:
+            _, offsets, data = chunk.buffers()
+            if data is None or len(chunk) == 0:
+                continue
+            off = np.frombuffer(offsets, dtype=width)[chunk.offset:chunk.offset + len(chunk) + 1]
+            if _SPECIAL[np.frombuffer(data, dtype=np.uint8)[off[0]:off[-1]]].any():
+                return True
+    return False
+
+
+def write_csv_blocks(path: str, names, blocks, quoted: bool) -> None:
+    """Write the CSV header ``names`` and then the tables ``blocks`` (same columns), in order, to ``path``.
+
+    ``blocks`` may be a generator that computes each block: while block k is
+    formatted (pyarrow's writer, which releases the GIL) and written by a
+    background thread, the caller's generator computes block k + 1.  No
+    quotes, unless ``quoted`` (every text cell quoted, as pyarrow's "needed"
+    style does).  The header is written as Python's csv module writes it.
+    ``path`` is written atomically; ``-`` is stdout.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    head = io.StringIO()
+    csv.writer(head, lineterminator="\n").writerow(list(names))
+    options = _QUOTED if quoted else _PLAIN
+
+    def fill(fh) -> None:
+        fh.write(head.getvalue().encode())
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            pending = None
+            for block in blocks:
+                if pending is not None:
+                    pending.result()  # one block in flight; its errors surface here
+                pending = pool.submit(_write_block, block, fh, options)
+            if pending is not None:
+                pending.result()
+
     if path == "-":
         sys.stdout.flush()
-        _write_csv(table, sys.stdout.buffer)
+        fill(sys.stdout.buffer)
         sys.stdout.buffer.flush()
         return
     from cohesive.atomic import atomic_write
 
-    if is_parquet(path):
-        atomic_write(path, lambda tmp: pq.write_table(table, tmp))
-    else:
-        atomic_write(path, lambda tmp: _write_csv(table, tmp))
+    def to_file(tmp: str) -> None:
+        with open(tmp, "wb") as fh:
+            fill(fh)
+
+    atomic_write(path, to_file)
 
 
-def _write_csv(table: pa.Table, sink) -> None:
-    """CSV without quotes unless a text cell needs them; the header as Python's csv module writes it."""
-    head = io.StringIO()
-    csv.writer(head, lineterminator="\n").writerow(table.column_names)
-    body = pa.BufferOutputStream()
-    try:
-        pacsv.write_csv(table, body, _PLAIN)
-    except pa.ArrowInvalid:  # a text cell needs quotes
-        body = pa.BufferOutputStream()
-        pacsv.write_csv(table, body, _QUOTED)
-    data = head.getvalue().encode() + body.getvalue().to_pybytes()
-    if isinstance(sink, str):
-        with open(sink, "wb") as fh:
-            fh.write(data)
-    else:
-        sink.write(data)
+def _write_block(table: pa.Table, fh, options) -> None:
+    out = pa.BufferOutputStream()
+    pacsv.write_csv(table, out, options)
+    fh.write(out.getvalue())
