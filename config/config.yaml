@@ -156,7 +156,8 @@ tradeoffs:
     paper: true
     repeats: 3
   # Pi over 10 decades beyond the printed Eq. 34 box on every side
-  extremes: {size: 20000, decades: 10, seed: 22}
+  # 5000 points by default (the 10-minute budget); config/full.yaml: 20 000
+  extremes: {size: 5000, decades: 10, seed: 22}
   # closure error vs number of design points
   learning_curve:
     study: paper_cases
@@ -213,11 +214,11 @@ scenes:
     snapshots: [10.0, 28.0]
     dt: 0.1
     n_first: 200
-    seeds: 5
+    seeds: 3
     seed_base: 1000
   channel:
     # reduced default (the 10-minute budget of `snakemake -j2`): 2 seeds, four gammas
-    # and t_end = 1000 s; the full study is seeds: 5, t_end: 3000.0 and
+    # and t_end = 500 s; the full study (config/full.yaml) is seeds: 5, t_end: 3000.0 and
     # gammas: [0.0, 0.0074, 0.0148, 0.0222, 0.0296, 0.037] (docs/scenes.md, section 9)
     providers: [paper, refit, consistent, direct, direct_consistent, map, map_consistent]
     size: [0.256, 0.64, 0.64]
@@ -229,7 +230,7 @@ scenes:
     wall_restitution: 1.0
     wall_friction: 0.05
     gammas: [0.0, 0.0074, 0.0222, 0.037]
-    t_end: 1000.0
+    t_end: 500.0
     # collisions are found exactly within a step; dt only sets how often the
     # drag sees a new fluid velocity (particle response time ~ 550 s):
     # dt = 0.1 ... 1 s give the same collision count and efficiency (results/tradeoffs/scene_dt.csv)
@@ -239,8 +240,8 @@ scenes:
     seed_base: 2000
   # one factor at a time from each scene's baseline (direct provider), paired seeds
   # (results/scenes/sensitivity.csv; docs/scenes.md, section 11).  Reduced by default:
-  # clouds 3 seeds, channel 2 seeds over the channel's t_end; the full study is
-  # clouds.seeds: 5, channel.seeds: 5 (and channel.t_end: 3000.0 above)
+  # clouds 3 seeds, channel 2 seeds over the channel's t_end; the full study
+  # (config/full.yaml) is clouds.seeds: 5, channel.seeds: 5 (and channel.t_end: 3000.0 above)
   sensitivity:
     provider: direct
     pair: {gamma: 0.37}

@@ -17,6 +17,26 @@ def test_shipped_configs_are_valid():
         validate_config(yaml.safe_load(open(ROOT / "config" / name)))
 
 
+def test_full_study_overlay_is_valid_and_only_enlarges():
+    """config/full.yaml, deep-merged over config.yaml as Snakemake does with two --configfile
+    files, is a valid config that runs at least as many seeds, points and seconds."""
+    from snakemake.utils import update_config
+
+    base = yaml.safe_load(open(ROOT / "config" / "config.yaml"))
+    full = copy.deepcopy(base)
+    update_config(full, yaml.safe_load(open(ROOT / "config" / "full.yaml")))
+    validate_config(full)
+    b, f = base["scenes"], full["scenes"]
+    assert full["tradeoffs"]["extremes"]["size"] > base["tradeoffs"]["extremes"]["size"]
+    for scene in ("clouds", "channel"):
+        assert f[scene]["seeds"] > b[scene]["seeds"]
+        assert f["sensitivity"][scene]["seeds"] >= b["sensitivity"][scene]["seeds"]
+        assert set(b[scene]["gammas"]) <= set(f[scene]["gammas"])
+    assert f["channel"]["t_end"] > b["channel"]["t_end"]
+    # the overlay changes sizes only: every other key is the default's
+    assert f["providers"] == b["providers"] and f["clouds"]["n_per_cloud"] == b["clouds"]["n_per_cloud"]
+
+
 def edit(path, value):
     cfg = copy.deepcopy(GOOD)
     *parents, last = path

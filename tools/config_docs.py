@@ -29,8 +29,10 @@ against the schema before anything runs; a bad key or value stops the run with
 a message naming the key.
 
 Files: `config.yaml` (full reproduction, `make results`), `test.yaml` (tiny, the
-test suite), `scale_1e6.yaml` (a 10^6-point design for the scale-out study).
-`snakemake --configfile FILE` replaces `config.yaml` (no deep merge).
+test suite), `scale_1e6.yaml` (a 10^6-point design for the scale-out study),
+`full.yaml` (an overlay: the full study's ensembles and extremes sample, beyond the
+default's 10-minute budget).  `snakemake --configfile FILE` replaces `config.yaml`;
+several files are deep-merged in order: `snakemake -j2 --configfile config/config.yaml config/full.yaml`.
 
 `<name>` stands for a key you choose (a study, a closure, a provider).  Units
 are SI unless stated: R_eff [m], v0 [m/s], gamma [J/m^2] (per surface),
