@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from numba import njit
 
-from cohesive.collision_map import CollisionMap, MapFileError, MapSpec, make, map_collide
+from cohesive.collision_map import CollisionMap, MapFileError, MapSpec, make, map_collide, map_impulse
 from cohesive.collision_map import validate as V
-from cohesive.collision_map.chebyshev import eval_output
+from cohesive.collision_map.chebyshev import eval_output, find_leaf, find_patch
 from cohesive.integrator import collide_batch
 from cohesive.physics.validation import InputError
 
@@ -40,6 +40,12 @@ def test_error_bound_on_fresh_points(cmap):
     for k in ("J_c", "J_c_comp", "J_c_rec", "t_col", "a_max", "delta_max", "e_m", "e", "J_eff"):
         assert t.loc[k, "n"] > 500, k
         assert t.loc[k, "max"] <= 1e-6, (k, t.loc[k, "max"])
+    for k in ("a_max (stuck side)", "delta_max (stuck side)"):  # the stuck side's compression outputs
+        assert t.loc[k, "n"] > 300, k
+        assert t.loc[k, "max_unflagged"] <= 1e-6, (k, t.loc[k, "max_unflagged"])
+    # a point over its bound is either flagged (the reference's own noise) or counted against the map
+    assert (t["n_flagged"].fillna(0) <= t["n_over"].fillna(0)).all()
+    assert ((t["max_unflagged"] <= t["bound"]) == t["pass_unflagged"]).loc[["J_c", "e", "t_col"]].all()
     assert t.loc["stuck", "max"] == 0  # disagreements outside the 1e-6 band
     assert t.loc["reference_failed", "max"] == 0
 
@@ -62,8 +68,38 @@ def test_boundary_against_bisection(cmap):
     assert (hi == 1).all() and (lo == 0).all()
 
 
+def test_index_grid_finds_the_descent_patch(cmap):
+    rng = np.random.default_rng(11)
+    for tree, root in zip(cmap.data[1:], ("strip", "boundary", "zero", "comp")):
+        nodes, split, box, coef, grid, gbox = tree
+        if not box.shape[0]:
+            continue
+        lo, hi = box[:, [0, 2]].min(axis=0), box[:, [1, 3]].max(axis=0)
+        pts = rng.uniform(lo, hi, (400, 2))
+        for x, y in pts:
+            assert find_leaf(nodes, split, grid, gbox, x, y) == find_patch(nodes, split, x, y), (root, x, y)
+
+
+def test_impulse_kernel_matches_collide(cmap):
+    args = _ice(np.geomspace(1e-4, 1.0, 40), np.where(np.arange(40) % 4 == 0, 0.0, 0.3))
+
+    @njit
+    def both(data, R, m, E, gam, A, v0, out):
+        for i in range(v0.shape[0]):
+            a = map_collide(data, R[i], m[i], E[i], gam[i], A[i], v0[i])
+            b = map_impulse(data, R[i], m[i], E[i], gam[i], A[i], v0[i])
+            out[i, 0], out[i, 1], out[i, 2], out[i, 3] = a[4], a[0], a[3], a[8]
+            out[i, 4], out[i, 5], out[i, 6], out[i, 7] = b[0], b[1], b[3], b[4]
+            out[i, 8], out[i, 9] = (a[1] if a[8] == 0.0 else 0.0), (b[2] if b[4] == 0.0 else 0.0)
+
+    out = np.empty((40, 10))
+    both(cmap.data, *args, out)
+    assert np.array_equal(out[:, :4], out[:, 4:8]) and np.array_equal(out[:, 8], out[:, 9])
+    assert out[:, 3].any() and not out[:, 3].all()  # stuck and separated pairs
+
+
 def test_continuity_across_patch_edges(cmap):
-    nodes, split, box, coef = cmap.data[1]
+    nodes, split, box, coef = cmap.data[1][:4]
     inner = np.flatnonzero(nodes[:, 0] >= 0)[:60]
     rng = np.random.default_rng(3)
     checked = 0
@@ -120,10 +156,14 @@ def test_fallback_outside_domain(cmap):
 
 
 def test_stuck_and_gamma_zero_outputs(cmap):
-    out = cmap.evaluate(*_ice(np.array([1e-4, 0.1]), np.array([0.37, 0.0])))
+    args = _ice(np.array([1e-4, 0.1]), np.array([0.37, 0.0]))
+    out = cmap.evaluate(*args)
     assert out["stuck"][0] and out["status"][0] == 1
     assert math.isinf(out["J_c"][0]) and math.isinf(out["t_col"][0]) and out["e"][0] == 0.0
-    assert math.isnan(out["a_max"][0]) and math.isnan(out["J_eff"][0])
+    assert math.isnan(out["J_c_comp"][0]) and math.isnan(out["J_eff"][0])
+    ref = collide_batch(*args, rtol=1e-12)  # the stuck side's compression maxima are tabulated
+    for k in ("a_max", "delta_max"):
+        assert out[k][0] == pytest.approx(ref[k][0], rel=1e-6), k
     assert out["J_c"][1] == 0.0 and out["e"][1] == out["e_m"][1] and out["J_eff"][1] == 0.0
 
 

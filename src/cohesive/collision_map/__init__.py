@@ -11,8 +11,8 @@ integrator's accuracy, with the sticking boundary as its own curve
     cm = CollisionMap.load("results/collision_map/consistent_pull-off.npz")
     out = cm.evaluate(R_eff, m_eff, E_eff, gamma, A, v0)   # dict of arrays
 
-Inside numba kernels use :func:`map_collide` (SI) or :func:`map_scaled`
-with ``cm.data``.
+Inside numba kernels use :func:`map_collide` (SI), :func:`map_impulse`
+(SI, only what an impulse model needs) or :func:`map_scaled` with ``cm.data``.
 """
 from __future__ import annotations
 
@@ -20,13 +20,13 @@ import math
 
 from cohesive.collision_map.build import BuildError, MapSpec, build
 from cohesive.collision_map.cmap import EVAL_KEYS, FORMAT, FORMAT_VERSION, CollisionMap, MapFileError
-from cohesive.collision_map.kernel import STATUS_OUTSIDE, in_domain_scaled, map_collide, map_scaled
+from cohesive.collision_map.kernel import STATUS_OUTSIDE, in_domain_scaled, map_collide, map_impulse, map_scaled
 
 
 def make_header(spec: MapSpec, built: dict) -> dict:
     """The self-description stored in a map file (docs/collision_map.md)."""
     from cohesive import __version__
-    from cohesive.collision_map.build import BOUNDARY_OUTPUTS, STRIP_OUTPUTS, ZERO_OUTPUTS
+    from cohesive.collision_map.build import BOUNDARY_OUTPUTS, COMP_OUTPUTS, STRIP_OUTPUTS, ZERO_OUTPUTS
 
     meta = built["meta"]
     return {
@@ -54,8 +54,13 @@ def make_header(spec: MapSpec, built: dict) -> dict:
             "boundary": {"coordinates": ["X"], "outputs": list(BOUNDARY_OUTPUTS), "range": [meta[2], meta[4]]},
             "strip": {"coordinates": ["X", "u"], "outputs": list(STRIP_OUTPUTS), "range": [meta[2], meta[4], 0.0, meta[5]]},
             "zero": {"coordinates": ["X"], "outputs": list(ZERO_OUTPUTS), "range": [meta[2], meta[3]]},
+            "comp": {"coordinates": ["X", "L"], "outputs": list(COMP_OUTPUTS), "range": [meta[2], meta[3], meta[0], meta[1]],
+                     "note": "stuck side only (patches wholly on the separated side are empty); L = ln g"},
         },
-        "stuck_outputs": "J_c = J_c_rec = t_col = inf, e = 0; J_c_comp, a_max, delta_max not represented (NaN)",
+        "index_grid": "{tree}_grid[cx, cy] = node to descend from, cx = floor((x - gbox[0]) gbox[1]) clamped to the grid, "
+                      "cy likewise with gbox[2], gbox[3] (0 for 1-D trees); descending from node 0 gives the same patch",
+        "stuck_outputs": "J_c = J_c_rec = t_col = inf, e = 0; a_max, delta_max from the comp tree; J_c_comp not "
+                         "represented (NaN)",
         "fallback_rtol": 1e-10,
         "build": built["stats"],
     }
@@ -80,5 +85,6 @@ __all__ = [
     "make",
     "make_header",
     "map_collide",
+    "map_impulse",
     "map_scaled",
 ]

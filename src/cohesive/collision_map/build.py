@@ -8,7 +8,15 @@ Three adaptive Chebyshev trees (:mod:`cohesive.collision_map.chebyshev`):
    near the boundary e, t_col and J_c vary like sqrt(ln g_s - ln g) (the pair
    reaches the break point with vanishing speed), so they are smooth in u;
    the stuck side needs no patches (J_c = t_col = inf, e = 0);
-3. the line g = 0 over ln beta (e_m and the gamma = 0 outputs).
+3. the line g = 0 over ln beta (e_m and the gamma = 0 outputs);
+4. the compression phase on the stuck side in (ln beta, ln g): x_max and
+   delta_max, smooth across the boundary (the compression does not know the
+   outcome), from the integrator, which integrates a trapped pair on to its
+   maximum compression.
+
+The stored layout (:func:`cohesive.collision_map.index.evaluation_layout`)
+re-expands the 1-D trees on uniform patches and the 2-D trees on
+lower-degree patches, and adds the index grids.
 """
 from __future__ import annotations
 
@@ -19,6 +27,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from cohesive.collision_map.chebyshev import build_tree
+from cohesive.collision_map.index import evaluation_layout
 from cohesive.collision_map.sampling import scaled_outputs, sticking_boundary
 from cohesive.physics import jkr
 
@@ -26,6 +35,13 @@ from cohesive.physics import jkr
 STRIP_OUTPUTS = ("ln_J_over_g", "ln_J_comp_over_g", "e", "ln_t_col", "ln_x_max", "ln_delta_max")
 ZERO_OUTPUTS = ("ln_e_m", "ln_t_col", "ln_x_max", "ln_delta_max")
 BOUNDARY_OUTPUTS = ("ln_g_s",)
+#: the stuck side's compression outputs (J_comp is not among them: for a trapped,
+#: overdamped pair creeping into the well it is the adhesive impulse up to the
+#: integrator's stop criterion, not a smooth property of the collision)
+COMP_OUTPUTS = ("ln_x_max", "ln_delta_max")
+#: Chebyshev terms per direction of the stored 2-D patches and of the uniform 1-D patches
+STORE_DEGREE_2D = 7
+STORE_DEGREE_1D = 10
 #: noise allowances (:func:`build_tree`): the integrator's stuck/separated
 #: decision is reproducible only to ~1e-7 in ln g for beta > 3 (overdamped
 #: exits with e ~ 1e-10), its outputs to ~1e-10 relative
@@ -64,6 +80,9 @@ class MapSpec:
         Tolerance on ln g_s.
     rtol : float
         Integrator tolerance of the samples.
+    tol_comp : float
+        Tolerance of the stuck side's compression outputs (0: not built,
+        NaN on the stuck side).
     """
 
     dissipation: str = "consistent"
@@ -76,6 +95,7 @@ class MapSpec:
     tol: float = 1e-8
     tol_boundary: float = 1e-9
     rtol: float = 1e-13
+    tol_comp: float = 1e-8
 
     def __post_init__(self):
         jkr.dissipation_code(self.dissipation)
@@ -91,6 +111,8 @@ class MapSpec:
             v = getattr(self, name)
             if not (0 < v < 1e-3):
                 raise ValueError(f"{name} = {v}; allowed: 0 < {name} < 1e-3")
+        if not (0 <= self.tol_comp < 1e-3):
+            raise ValueError(f"tol_comp = {self.tol_comp}; allowed: 0 <= tol_comp < 1e-3 (0: no stuck-side tree)")
 
     @property
     def codes(self) -> tuple:
@@ -187,16 +209,54 @@ def build(spec: MapSpec, log=print) -> dict:
                       noise=NOISE)
     t3 = time.perf_counter()
     log(f"g = 0 line: {zero['box'].shape[0]} patches, {t3 - t2:.1f} s")
+    comp = _comp_tree(spec, bnd, X0, X1, X_end, L0, L1) if spec.tol_comp > 0 else None
+    t4 = time.perf_counter()
+    if comp is not None:
+        log(f"stuck side: {comp['box'].shape[0]} patches, {comp['n_samples']} collisions, "
+            f"{comp['unresolved']} unresolved, {comp['noise_limited']} noise-limited, {t4 - t3:.1f} s")
     meta = np.array([L0, L1, X0, X1, X_end, u_max, BAND])
+    built = {"strip": strip, "boundary": bnd, "zero": zero, "comp": comp}
+    stored = evaluation_layout(built, meta, STORE_DEGREE_1D, STORE_DEGREE_2D)
+    t5 = time.perf_counter()
+    sizes = ", ".join(f"{k} {v['coef'].shape[0]} patches" for k, v in stored.items())
+    log(f"stored layout: {sizes}, {t5 - t4:.1f} s")
+    names = [k for k, v in built.items() if v is not None]
     stats = {
-        "build_seconds": round(t3 - t0, 2),
-        "patches": {"strip": int(strip["box"].shape[0]), "boundary": int(bnd["box"].shape[0]),
-                    "zero": int(zero["box"].shape[0])},
-        "unresolved_patches": {"strip": strip["unresolved"], "boundary": bnd["unresolved"], "zero": zero["unresolved"]},
-        "noise_limited_patches": {"strip": strip["noise_limited"], "boundary": bnd["noise_limited"],
-                                  "zero": zero["noise_limited"]},
-        "integrator_samples": strip["n_samples"] + zero["n_samples"],
+        "build_seconds": round(t5 - t0, 2),
+        "patches": {k: int(built[k]["box"].shape[0]) for k in names},
+        "stored_patches": {k: int(v["coef"].shape[0]) for k, v in stored.items()},
+        "stored_max_change": {k: v.get("max_change") for k, v in stored.items()},
+        "unresolved_patches": {k: built[k]["unresolved"] for k in names},
+        "noise_limited_patches": {k: built[k]["noise_limited"] for k in names},
+        "integrator_samples": strip["n_samples"] + zero["n_samples"] + (comp["n_samples"] if comp else 0),
         "bisections": bnd["n_samples"],
         "spec": asdict(spec),
     }
-    return {"meta": meta, "strip": strip, "boundary": bnd, "zero": zero, "stats": stats}
+    return {"meta": meta, **stored, "stats": stats}
+
+
+def _comp_tree(spec: MapSpec, bnd: dict, X0, X1, X_end, L0, L1) -> dict:
+    """The stuck side's compression outputs (:data:`COMP_OUTPUTS`) over (ln beta, ln g).
+
+    Patches that lie wholly on the separated side are never built; the
+    others may straddle the boundary (the compression outputs are smooth
+    across it).
+    """
+    law, brk = spec.codes
+
+    def comp_f(X, L):
+        out = scaled_outputs(np.exp(L), np.exp(X), law, brk, spec.rtol)
+        bad = ~np.isin(out[:, 6], (0, 1))
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise BuildError(f"stuck side: the integrator failed (status {int(out[i, 6])}) at g = {math.exp(L[i])!r}, "
+                             f"beta = {math.exp(X[i])!r}")
+        return np.column_stack([np.log(out[:, 4]), np.log(out[:, 5])])
+
+    def keep(boxes):
+        # a patch reaches the stuck side where ln g = y1 meets the boundary at its largest X (B decreases)
+        x1 = np.minimum(boxes[:, 1], X_end)
+        return (boxes[:, 1] >= X_end) | (boxes[:, 3] >= _tree_eval_1d(bnd, x1) - BAND - 0.05)
+
+    return build_tree(comp_f, (X0, X1, L0, L1), spec.degree, spec.degree, [spec.tol_comp] * len(COMP_OUTPUTS),
+                      keep=keep, max_depth=(12, 12), min_width=(1e-3, 1e-3), noise=NOISE)

@@ -25,7 +25,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.core import cgutils
+from numba.core.imputils import impl_ret_untracked
+from numba.extending import intrinsic
+from numba.np.arrayobj import make_array, populate_array
 
 
 def cheb_points(n: int) -> np.ndarray:
@@ -208,19 +212,189 @@ def build_tree(func, box, nx, ny, tol, *, keep=None, max_depth=(24, 24), min_wid
 # --------------------------------------------------------------------------
 # evaluation kernels (callable from other numba kernels)
 # --------------------------------------------------------------------------
+#: floating-point licence of the summation kernels: reassociation (so that the
+#: compiler vectorises the sums) and fused multiply-adds; no assumption about
+#: NaN or infinity (the callers test for them)
+FASTMATH = {"reassoc", "contract"}
+#: largest number of Chebyshev terms per direction the stack buffers hold
+MAX_TERMS = 32
+
+
+@intrinsic
+def scratch(typingctx, n):
+    """A float64 array of ``n`` (a literal int) elements on the caller's stack.
+
+    No heap allocation and no reference counting: valid only inside the
+    function that called it (never return it).  numba cannot allocate a
+    fixed-size local array otherwise; ``np.empty`` per evaluation cost
+    ~50 ns, a fifth of the whole map evaluation.
+    """
+    if not isinstance(n, types.IntegerLiteral):
+        return None
+    size = n.literal_value
+    ret = types.Array(types.float64, 1, "C")
+
+    def codegen(context, builder, sig, args):
+        ptr = cgutils.alloca_once(builder, context.get_value_type(types.float64), size=size)
+        ary = make_array(ret)(context, builder)
+        intp = context.get_value_type(types.intp)
+        populate_array(ary, data=ptr, shape=[intp(size)], strides=[intp(8)], itemsize=intp(8), meminfo=None)
+        return impl_ret_untracked(context, builder, ret, ary._getvalue())
+
+    return ret(n), codegen
+
+
+def _unowned(context, builder, ty, val):
+    """``val`` (an array or a nested tuple of arrays) with every array's meminfo and parent cleared."""
+    if isinstance(ty, types.Array):
+        a = make_array(ty)(context, builder, val)
+        a.meminfo = cgutils.get_null_value(a.meminfo.type)
+        a.parent = cgutils.get_null_value(a.parent.type)
+        return a._getvalue()
+    if isinstance(ty, types.BaseTuple):
+        out = cgutils.get_null_value(val.type)
+        for i, t in enumerate(ty.types):
+            out = builder.insert_value(out, _unowned(context, builder, t, builder.extract_value(val, i)), i)
+        return out
+    return val
+
+
+@intrinsic
+def borrowed(typingctx, data):
+    """``data`` (a nested tuple of arrays) as borrowed views without reference counts.
+
+    Unpacking a tuple of arrays makes numba take and drop a reference to
+    every array (an atomic operation each); the map's ``data`` holds 25
+    arrays, and those reference counts cost ~0.1 us per evaluation.  The
+    views are valid while ``data`` is, i.e. inside the calling kernel only:
+    never return or store them.
+    """
+    if not isinstance(data, (types.BaseTuple, types.Array)):
+        return None
+
+    def codegen(context, builder, sig, args):
+        return impl_ret_untracked(context, builder, sig.return_type, _unowned(context, builder, sig.args[0], args[0]))
+
+    return data(data), codegen
+
+
+@intrinsic
+def sub_view(typingctx, arr, i, n):
+    """1-D view of elements [i n, (i + 1) n) of a C-contiguous array in flat (C) order, borrowed.
+
+    E.g. ``sub_view(coef, p * n_out + k, nx * ny)`` is the coefficient block
+    of output k of patch p.  No reshape at run time, no reference counting and
+    no bounds check: valid only while ``arr`` is alive, inside the caller.
+    """
+    if not (isinstance(arr, types.Array) and arr.layout == "C" and isinstance(i, types.Integer)
+            and isinstance(n, types.Integer)):
+        return None
+    ret = types.Array(arr.dtype, 1, "C")
+
+    def codegen(context, builder, sig, args):
+        a, ii, nn = args
+        src = make_array(sig.args[0])(context, builder, a)
+        dst = make_array(ret)(context, builder)
+        intp = types.intp
+        ii = context.cast(builder, ii, sig.args[1], intp)
+        nn = context.cast(builder, nn, sig.args[2], intp)
+        data = builder.gep(src.data, [builder.mul(ii, nn)])
+        populate_array(dst, data=data, shape=[nn], strides=[src.itemsize], itemsize=src.itemsize, meminfo=None)
+        return impl_ret_untracked(context, builder, ret, dst._getvalue())
+
+    return ret(arr, i, n), codegen
+
+
 @njit(cache=True)
 def find_patch(nodes, split, x, y):
-    """Patch index of (x, y) (-1: an empty patch outside the domain)."""
-    i = 0
+    """Patch index of (x, y) by descent from the root (-1: an empty patch outside the domain)."""
+    return descend(nodes, split, 0, x, y)
+
+
+@njit(cache=True, inline="always")
+def descend(nodes, split, i, x, y):
+    """Patch index of (x, y) by descent from node ``i``."""
     while nodes[i, 0] >= 0:
         v = x if nodes[i, 0] == 0 else y
         i = nodes[i, 1] if v < split[i] else nodes[i, 2]
     return nodes[i, 1]
 
 
+@njit(cache=True, inline="always")
+def find_leaf(nodes, split, grid, gbox, x, y):
+    """Patch index of (x, y) through the index grid (:func:`index_grid`), then descent.
+
+    ``gbox`` = (x0, cells per unit x, y0, cells per unit y); a point outside
+    the grid is clamped to its edge cells (the descent decides).
+    """
+    cx = int((x - gbox[0]) * gbox[1])
+    cy = int((y - gbox[2]) * gbox[3])
+    cx = min(max(cx, 0), grid.shape[0] - 1)
+    cy = min(max(cy, 0), grid.shape[1] - 1)
+    return descend(nodes, split, grid[cx, cy], x, y)
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def patch_values(coef, box, p, x, y, k0, k1, out):
+    """Outputs k0..k1-1 of 2-D patch p at (x, y) into out[0:k1-k0].
+
+    The products T_i(xi) T_j(eta) are formed once per point, in the order of
+    the coefficients, and every output is one contiguous dot product with
+    them (vectorised by the compiler).
+    """
+    nx = coef.shape[2]
+    ny = coef.shape[3]
+    n_out = coef.shape[1]
+    w = scratch(1024)  # MAX_TERMS**2 products
+    tx = scratch(32)  # MAX_TERMS
+    ty = scratch(32)
+    xi = (2.0 * x - box[p, 0] - box[p, 1]) / (box[p, 1] - box[p, 0])
+    eta = (2.0 * y - box[p, 2] - box[p, 3]) / (box[p, 3] - box[p, 2])
+    tx[0] = 1.0
+    tx[1] = xi
+    ty[0] = 1.0
+    ty[1] = eta
+    for i in range(2, nx):
+        tx[i] = 2.0 * xi * tx[i - 1] - tx[i - 2]
+    for j in range(2, ny):
+        ty[j] = 2.0 * eta * ty[j - 1] - ty[j - 2]
+    t = 0
+    for i in range(nx):
+        for j in range(ny):
+            w[t] = tx[i] * ty[j]
+            t += 1
+    nn = nx * ny
+    for k in range(k0, k1):
+        c = sub_view(coef, p * n_out + k, nn)
+        acc = 0.0
+        for t in range(nn):
+            acc += c[t] * w[t]
+        out[k - k0] = acc
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def line_values(coef, box, p, x, k0, k1, out):
+    """Outputs k0..k1-1 of 1-D patch p at x into out[0:k1-k0] (Clenshaw; the outputs' recurrences are independent)."""
+    n = coef.shape[2]
+    n_out = coef.shape[1]
+    t = (2.0 * x - box[p, 0] - box[p, 1]) / (box[p, 1] - box[p, 0])
+    for k in range(k0, k1):
+        c = sub_view(coef, p * n_out + k, n)
+        b1 = 0.0
+        b2 = 0.0
+        for i in range(n - 1, 0, -1):
+            b0 = c[i] + 2.0 * t * b1 - b2
+            b2 = b1
+            b1 = b0
+        out[k - k0] = c[0] + t * b1 - b2
+
+
 @njit(cache=True)
 def eval_output(coef, box, p, k, x, y):
-    """Value of output k of patch p at (x, y) (Clenshaw in y inside a sum over T_i(x))."""
+    """Value of output k of patch p at (x, y) (Clenshaw in y inside a sum over T_i(x)).
+
+    The reference form (one output, no scratch); :func:`patch_values` is the fast path.
+    """
     nx = coef.shape[2]
     ny = coef.shape[3]
     xi = (2.0 * x - box[p, 0] - box[p, 1]) / (box[p, 1] - box[p, 0])
@@ -248,40 +422,8 @@ def eval_output(coef, box, p, k, x, y):
 
 @njit(cache=True)
 def eval_tree(nodes, split, box, coef, k, x, y):
-    """Output k of a tree at (x, y); NaN in an empty patch."""
+    """Output k of a tree at (x, y) (descent from the root); NaN in an empty patch."""
     p = find_patch(nodes, split, x, y)
     if p < 0:
         return math.nan
     return eval_output(coef, box, p, k, x, y)
-
-
-@njit(cache=True)
-def eval_patch(coef, box, p, x, y, k0, k1, out):
-    """Outputs k0..k1-1 of patch p at (x, y) into out[0:k1-k0] (2-D patches).
-
-    The Chebyshev polynomials are formed once per direction and every output
-    is an independent sum of products (no dependency chain per term), which
-    the compiler vectorises: several times faster than :func:`eval_output`
-    per output.
-    """
-    nx = coef.shape[2]
-    ny = coef.shape[3]
-    xi = (2.0 * x - box[p, 0] - box[p, 1]) / (box[p, 1] - box[p, 0])
-    eta = (2.0 * y - box[p, 2] - box[p, 3]) / (box[p, 3] - box[p, 2])
-    T = np.empty(nx + ny)
-    T[0] = 1.0
-    T[1] = xi
-    for i in range(2, nx):
-        T[i] = 2.0 * xi * T[i - 1] - T[i - 2]
-    T[nx] = 1.0
-    T[nx + 1] = eta
-    for j in range(2, ny):
-        T[nx + j] = 2.0 * eta * T[nx + j - 1] - T[nx + j - 2]
-    for k in range(k0, k1):
-        acc = 0.0
-        for i in range(nx):
-            s = 0.0
-            for j in range(ny):
-                s += coef[p, k, i, j] * T[nx + j]
-            acc += T[i] * s
-        out[k - k0] = acc

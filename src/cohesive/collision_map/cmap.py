@@ -4,7 +4,7 @@ check and fall-back to the integrator.
 File format (docs/collision_map.md): an uncompressed ``.npz`` (a zip of
 ``.npy`` arrays, readable with numpy alone or from C/Fortran with any unzip
 and the 10-line ``.npy`` header) holding ``header`` (a JSON string) and the
-arrays ``meta``, ``{strip,boundary,zero}_{nodes,split,box,coef}``.
+arrays ``meta``, ``{strip,boundary,zero,comp}_{nodes,split,box,coef,grid,gbox}``.
 """
 from __future__ import annotations
 
@@ -25,9 +25,9 @@ from cohesive.physics import scaling
 from cohesive.physics.validation import InputError, check_array
 
 FORMAT = "cohesive-collision-map"
-FORMAT_VERSION = 1
-TREES = ("strip", "boundary", "zero")
-TREE_ARRAYS = ("nodes", "split", "box", "coef")
+FORMAT_VERSION = 2
+TREES = ("strip", "boundary", "zero", "comp")
+TREE_ARRAYS = ("nodes", "split", "box", "coef", "grid", "gbox")
 #: keys of :meth:`CollisionMap.evaluate` (those of ``collide_batch`` plus J_eff and fallback)
 EVAL_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max", "stuck", "status", "J_eff",
              "fallback")
@@ -40,32 +40,28 @@ class MapFileError(ValueError):
 
 
 @njit(cache=True)
-def pack(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3):
-    """The ``data`` tuple from its 13 arrays (numba's parallel loops cannot take
+def pack(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4, c5):
+    """The ``data`` tuple from its 25 arrays (numba's parallel loops cannot take
     tuples as arguments: pass :meth:`CollisionMap.flat` and pack inside the loop)."""
-    return (meta, (s0, s1, s2, s3), (b0, b1, b2, b3), (z0, z1, z2, z3))
+    return (meta, (s0, s1, s2, s3, s4, s5), (b0, b1, b2, b3, b4, b5), (z0, z1, z2, z3, z4, z5),
+            (c0, c1, c2, c3, c4, c5))
 
 
 @njit(parallel=True, cache=True)
-def _eval_kernel(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3, R, m, E, gamma, A, v0, out):
+def _eval_kernel(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4,
+                 c5, R, m, E, gamma, A, v0, out):
     for i in prange(R.shape[0]):
-        data = pack(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3)
+        data = pack(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4, c5)
         r = map_collide(data, R[i], m[i], E[i], gamma[i], A[i], v0[i])
         for j in range(10):
             out[i, j] = r[j]
 
 
 @njit(parallel=True, cache=True)
-def _e_m_kernel(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3, beta, out):
-    for i in prange(beta.shape[0]):
-        data = pack(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3)
-        out[i] = map_scaled(data, 0.0, beta[i])[7]
-
-
-@njit(parallel=True, cache=True)
-def _scaled_kernel(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3, g, beta, out):
+def _scaled_kernel(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4,
+                   c5, g, beta, out):
     for i in prange(g.shape[0]):
-        data = pack(meta, s0, s1, s2, s3, b0, b1, b2, b3, z0, z1, z2, z3)
+        data = pack(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4, c5)
         r = map_scaled(data, g[i], beta[i])
         for j in range(8):
             out[i, j] = r[j]
@@ -124,7 +120,8 @@ class CollisionMap:
             raise InputError(f"outside = {self.outside!r} is unknown; allowed: {OUTSIDE_POLICIES}")
         a = self.arrays
         self._data = (np.ascontiguousarray(a["meta"], dtype=float),) + tuple(
-            tuple(np.ascontiguousarray(a[f"{t}_{k}"]) for k in TREE_ARRAYS) for t in TREES
+            tuple(np.ascontiguousarray(a[f"{t}_{k}"], dtype=np.int64 if k in ("nodes", "grid") else float)
+                  for k in TREE_ARRAYS) for t in TREES
         )
 
     # ---------------------------------------------------------------- I/O
@@ -161,7 +158,7 @@ class CollisionMap:
             raise MapFileError(f"{str(path)!r} is not a collision map file: {err}") from None
         if header.get("format") != FORMAT or header.get("format_version") != FORMAT_VERSION:
             raise MapFileError(f"{str(path)!r}: format {header.get('format')!r} v{header.get('format_version')!r}; "
-                               f"expected {FORMAT!r} v{FORMAT_VERSION}")
+                               f"expected {FORMAT!r} v{FORMAT_VERSION} (rebuild the map: snakemake results/collision_map/...)")
         missing = [k for k in ["meta"] + [f"{t}_{a}" for t in TREES for a in TREE_ARRAYS] if k not in arrays]
         if missing:
             raise MapFileError(f"{str(path)!r} lacks arrays {missing}")
@@ -175,8 +172,8 @@ class CollisionMap:
 
     @property
     def flat(self) -> tuple:
-        """The 13 arrays of :attr:`data` in order (for numba parallel loops: rebuild with :func:`pack`)."""
-        return (self._data[0],) + self._data[1] + self._data[2] + self._data[3]
+        """The 25 arrays of :attr:`data` in order (for numba parallel loops: rebuild with :func:`pack`)."""
+        return (self._data[0],) + self._data[1] + self._data[2] + self._data[3] + self._data[4]
 
     @property
     def dissipation(self) -> str:
@@ -206,9 +203,10 @@ class CollisionMap:
         -------
         dict of numpy.ndarray
             :data:`EVAL_KEYS`: the keys of ``collide_batch`` (a stuck pair has
-            J_c = J_c_rec = t_col = inf, e = 0 and J_c_comp = a_max =
-            delta_max = NaN), ``J_eff`` = m*(e_m - e) v0 [kg m/s] (NaN when
-            stuck) and ``fallback`` (the row came from the integrator).
+            J_c = J_c_rec = t_col = inf, e = 0, J_c_comp = NaN and a_max,
+            delta_max from the stuck side's tree), ``J_eff`` = m*(e_m - e) v0
+            [kg m/s] (NaN when stuck) and ``fallback`` (the row came from the
+            integrator).
             Outside the domain: see :attr:`outside`.
         """
         R, m, E, gam, Ad, v = _inputs(R_eff, m_eff, E_eff, gamma, A, v0)
@@ -253,9 +251,7 @@ class CollisionMap:
     def e_m_scaled(self, beta) -> np.ndarray:
         """e_m(beta) from the map's 1-D e_m(beta) (the g = 0 line); NaN outside the beta range."""
         beta = np.ascontiguousarray(np.atleast_1d(np.asarray(beta, dtype=float)).ravel())
-        out = np.empty(beta.size)
-        _e_m_kernel(*self.flat, beta, out)
-        return out
+        return self.scaled_batch(np.zeros(beta.size), beta)["e_m"]
 
     def scaled_batch(self, g, beta) -> dict:
         """Scaled outputs at (g, beta) arrays: status, J, J_comp, e, t_col, x_max, delta_max, e_m
@@ -271,7 +267,7 @@ class CollisionMap:
         """ln g_s(beta), the sticking boundary (NaN outside its beta range; beyond it every pair sticks)."""
         beta = np.ascontiguousarray(np.atleast_1d(np.asarray(beta, dtype=float)).ravel())
         out = np.empty(beta.size)
-        _boundary_kernel(self._data[0], *self._data[2], beta, out)
+        _boundary_kernel(self._data[0], *self._data[2][:4], beta, out)
         return out
 
     def summary(self) -> str:

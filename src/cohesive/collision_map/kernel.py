@@ -1,10 +1,11 @@
 """Evaluation kernels of a collision map (numba; callable from other kernels).
 
 ``data`` is the tuple :attr:`cohesive.collision_map.CollisionMap.data`:
-``(meta, strip, boundary, zero)`` with ``meta`` = float64
+``(meta, strip, boundary, zero, comp)`` with ``meta`` = float64
 [ln g_min, ln g_max, ln beta_min, ln beta_max, ln beta_end, u_max, band] and each
-of ``strip``, ``boundary``, ``zero`` a tree ``(nodes, split, box, coef)``
-(:mod:`cohesive.collision_map.chebyshev`):
+of ``strip``, ``boundary``, ``zero``, ``comp`` a tree ``(nodes, split, box, coef,
+grid, gbox)`` (:mod:`cohesive.collision_map.chebyshev`, the index grid of
+:mod:`cohesive.collision_map.index`):
 
 * ``boundary``: ln g_s(ln beta), the sticking boundary, on
   [ln beta_min, ln beta_end]; beyond ln beta_end every pair in the domain sticks;
@@ -12,7 +13,10 @@ of ``strip``, ``boundary``, ``zero`` a tree ``(nodes, split, box, coef)``
   (a pair with ln g >= ln g_s - band counts as stuck),
   outputs ln(J/g), ln(J_comp/g), e, ln t_col, ln x_max, ln delta_max;
 * ``zero``: the line g = 0 over ln beta, outputs ln e_m, ln t_col, ln x_max,
-  ln delta_max (e_m(beta) is the e of this line).
+  ln delta_max (e_m(beta) is the e of this line);
+* ``comp``: the compression phase over the stuck side in (ln beta, ln g),
+  outputs ln x_max, ln delta_max (smooth across the boundary: the
+  compression does not know the outcome).
 
 Units as in :func:`cohesive.integrator.collide_scaled`: impulses in m* v0,
 time in delta_H/v0, x_max = sqrt(a_max/a_H), delta_max in delta_H.
@@ -24,13 +28,15 @@ import math
 import numpy as np
 from numba import njit
 
-from cohesive.collision_map.chebyshev import eval_output, eval_patch, eval_tree, find_patch
-from cohesive.physics import hertz, scaling
+from cohesive.collision_map.chebyshev import borrowed, find_leaf, line_values, patch_values, scratch
 
 #: status of a point outside the map's domain
 STATUS_OUTSIDE = -10.0
 STATUS_SEPARATED = 0.0
 STATUS_STUCK = 1.0
+#: 4 pi and 15/16 of g and delta_H (:mod:`cohesive.physics.scaling`, :mod:`cohesive.physics.hertz`)
+_FOUR_PI = 4.0 * math.pi
+_HERTZ = 15.0 / 16.0
 
 
 @njit(cache=True)
@@ -38,16 +44,90 @@ def in_domain_scaled(meta, g, beta):
     """True when (g, beta) lies in the map's domain (g = 0 is inside for beta in range)."""
     if not (beta > 0.0 and math.isfinite(beta) and g >= 0.0 and math.isfinite(g)):
         return False
-    X = math.log(beta)
-    if X < meta[2] or X > meta[3]:
+    return _in_domain_log(meta, math.log(beta), g == 0.0, math.log(g) if g > 0.0 else 0.0)
+
+
+@njit(cache=True, inline="always")
+def _in_domain_log(meta, X, g_zero, L):
+    """The domain test on X = ln beta and L = ln g (``g_zero``: g = 0, L unused)."""
+    if not (meta[2] <= X <= meta[3]):
         return False
-    if g == 0.0:
-        return True
-    L = math.log(g)
-    return meta[0] <= L <= meta[1]
+    return g_zero or meta[0] <= L <= meta[1]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _tree_values(tree, x, y, k0, k1, out):
+    """Outputs k0..k1-1 of a tree at (x, y) into ``out``; False in an empty patch."""
+    nodes, split, box, coef, grid, gbox = tree
+    p = find_leaf(nodes, split, grid, gbox, x, y)
+    if p < 0:
+        return False
+    if coef.shape[3] == 1:
+        line_values(coef, box, p, x, k0, k1, out)
+    else:
+        patch_values(coef, box, p, x, y, k0, k1, out)
+    return True
+
+
+@njit(cache=True, inline="always")
+def map_log(data, X, g_zero, L, v, n_strip=6):
+    """The map at X = ln beta and L = ln g in stored (logarithmic) form.
+
+    Parameters
+    ----------
+    data : tuple
+        :attr:`CollisionMap.data`.
+    X, L : float
+        ln beta and ln g (L unused when ``g_zero``).
+    g_zero : bool
+        g = 0 (the gamma = 0 line).
+    n_strip : int
+        Separated-side outputs evaluated: 6 (all) or 3 (ln(J/g), ln(J_comp/g),
+        e: what an impulse needs; then v[4:7] and the stuck side's
+        compression outputs are left undefined).
+    v : ndarray
+        float64 buffer of >= 7 elements, filled with v[0] = ln e_m and
+        v[1:7] = ln(J/g), ln(J_comp/g), e, ln t_col, ln x_max, ln delta_max
+        (separated; g = 0: J = J_comp = 0 as ln = -inf, e = e_m); stuck:
+        ln x_max, ln delta_max in v[5], v[6] from the compression tree (NaN
+        outside it), v[1] = v[4] = inf, v[3] = 0, v[2] = NaN (J_comp is not
+        represented on the stuck side).
+
+    Returns
+    -------
+    float
+        The status: 0 separated, 1 stuck, -10 outside (v undefined).
+    """
+    meta, strip, bnd, zero, comp = borrowed(data)
+    if not _in_domain_log(meta, X, g_zero, L):
+        return STATUS_OUTSIDE
+    if g_zero:
+        _tree_values(zero, X, 0.0, 0, 4, v[3:])
+        v[0] = v[3]
+        v[1] = -math.inf
+        v[2] = -math.inf
+        v[3] = math.exp(v[0])
+        return STATUS_SEPARATED
+    _tree_values(zero, X, 0.0, 0, 1, v)
+    B = -math.inf  # beyond the boundary's end every pair of the domain sticks
+    if X < meta[4]:
+        _tree_values(bnd, X, 0.0, 0, 1, v[1:])
+        B = v[1] - meta[6]
+    if L >= B:
+        v[1] = math.inf
+        v[2] = math.nan  # J_comp: not represented on the stuck side
+        v[3] = 0.0
+        v[4] = math.inf
+        if n_strip < 6 or not _tree_values(comp, X, L, 0, 2, v[5:]):
+            v[5] = math.nan
+            v[6] = math.nan
+        return STATUS_STUCK
+    if not _tree_values(strip, X, math.sqrt(B - L), 0, n_strip, v[1:]):
+        return STATUS_OUTSIDE
+    return STATUS_SEPARATED
+
+
+@njit(cache=True, inline="always")
 def map_scaled(data, g, beta):
     """One collision from the map in scaled variables.
 
@@ -56,57 +136,98 @@ def map_scaled(data, g, beta):
     tuple
         (status, J, J_comp, e, t_col, x_max, delta_max, e_m), all float: status
         0 separated, 1 stuck, -10 outside the domain (then every other value is
-        NaN).  A stuck pair has J = t_col = inf, e = 0 and J_comp = x_max =
-        delta_max = NaN (not represented: docs/collision_map.md).
+        NaN).  A stuck pair has J = t_col = inf, e = 0, J_comp = NaN and
+        x_max, delta_max from the compression tree (NaN where the map has
+        none: docs/collision_map.md).
     """
-    meta, strip, bnd, zero = data
     nan = math.nan
-    if not in_domain_scaled(meta, g, beta):
+    if not (beta > 0.0 and math.isfinite(beta) and g >= 0.0 and math.isfinite(g)):
         return (STATUS_OUTSIDE, nan, nan, nan, nan, nan, nan, nan)
-    X = math.log(beta)
-    pz = find_patch(zero[0], zero[1], X, 0.0)
-    e_m = math.exp(eval_output(zero[3], zero[2], pz, 0, X, 0.0))
-    if g == 0.0:
-        t = math.exp(eval_output(zero[3], zero[2], pz, 1, X, 0.0))
-        xm = math.exp(eval_output(zero[3], zero[2], pz, 2, X, 0.0))
-        dm = math.exp(eval_output(zero[3], zero[2], pz, 3, X, 0.0))
-        return (STATUS_SEPARATED, 0.0, 0.0, e_m, t, xm, dm, e_m)
-    L = math.log(g)
-    if X >= meta[4]:
-        return (STATUS_STUCK, math.inf, nan, 0.0, math.inf, nan, nan, e_m)
-    B = eval_tree(bnd[0], bnd[1], bnd[2], bnd[3], 0, X, 0.0) - meta[6]
-    if L >= B:
-        return (STATUS_STUCK, math.inf, nan, 0.0, math.inf, nan, nan, e_m)
-    u = math.sqrt(B - L)
-    p = find_patch(strip[0], strip[1], X, u)
-    if p < 0:
+    v = scratch(8)
+    st = map_log(data, math.log(beta), g == 0.0, math.log(g) if g > 0.0 else 0.0, v)
+    if st == STATUS_OUTSIDE:
         return (STATUS_OUTSIDE, nan, nan, nan, nan, nan, nan, nan)
-    v = np.empty(6)
-    eval_patch(strip[3], strip[2], p, X, u, 0, 6, v)
-    return (STATUS_SEPARATED, g * math.exp(v[0]), g * math.exp(v[1]), v[2], math.exp(v[3]), math.exp(v[4]),
-            math.exp(v[5]), e_m)
+    return (st, g * math.exp(v[1]), g * math.exp(v[2]), v[3], math.exp(v[4]), math.exp(v[5]), math.exp(v[6]),
+            math.exp(v[0]))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _log_inputs(R, m, E, gamma, v0):
+    """(sqrt R*, ln delta_H, g = 0, ln g) of SI inputs: two logarithms, no powers."""
+    sR = math.sqrt(R)
+    ln_d = 0.4 * math.log(_HERTZ * m * v0 * v0 / (E * sR))  # ln delta_H
+    g_zero = gamma == 0.0
+    L = 0.0 if g_zero else 0.5 * math.log(_FOUR_PI * gamma * sR / E) - 0.75 * ln_d
+    return sR, ln_d, g_zero, L
+
+
+@njit(cache=True, inline="always")
+def map_impulse(data, R, m, E, gamma, A, v0):
+    """The impulse outputs of one collision from the map, SI units (what a scene needs).
+
+    As :func:`map_collide` but only the outputs an impulse model needs, at
+    about half the cost (three of the six separated-side series, no
+    compression outputs on the stuck side, four exponentials fewer).
+
+    Returns
+    -------
+    tuple
+        (e_m, J_c, J_c_comp [kg m/s], e [-], stuck (0/1), status); a stuck pair
+        has J_c = inf, J_c_comp = NaN, e = 0; status -10 outside the domain
+        (every other value NaN); a stuck pair has J_c_comp = NaN and a_max,
+        delta_max from the stuck side's compression tree.
+    """
+    nan = math.nan
+    sR, ln_d, g_zero, L = _log_inputs(R, m, E, gamma, v0)
+    st = STATUS_OUTSIDE
+    v = scratch(8)
+    if A > 0.0 and v0 > 0.0:
+        st = map_log(data, math.log(A * v0) - ln_d, g_zero, L, v, 3)
+    if st == STATUS_OUTSIDE:
+        return (nan, nan, nan, nan, nan, STATUS_OUTSIDE)
+    e_m = math.exp(v[0])
+    if g_zero:
+        return (e_m, 0.0, 0.0, e_m, 0.0, STATUS_SEPARATED)
+    if st == STATUS_STUCK:
+        return (e_m, math.inf, nan, 0.0, 1.0, STATUS_STUCK)
+    p = m * v0
+    return (e_m, math.exp(L + v[1]) * p, math.exp(L + v[2]) * p, v[3], 0.0, STATUS_SEPARATED)
+
+
+@njit(cache=True, inline="always")
 def map_collide(data, R, m, E, gamma, A, v0):
     """One collision from the map in SI units (the map's analogue of
     :func:`cohesive.integrator.collide_kernel`; inputs assumed valid).
 
     ``data`` is :attr:`CollisionMap.data`; R*, m*, E*, gamma, A, v0 in SI units as for
-    :func:`cohesive.integrator.collide_kernel`.
+    :func:`cohesive.integrator.collide_kernel`.  g and beta are formed as
+    logarithms (ln delta_H, ln beta, ln g: three logarithms, no powers).
 
     Returns
     -------
     tuple
         (J_c, J_c_comp, J_c_rec [kg m/s], e, e_m [-], t_col [s], a_max,
-        delta_max [m], stuck (0/1), status); status -10 outside the domain.
+        delta_max [m], stuck (0/1), status); status -10 outside the domain
+        (every other value NaN); a stuck pair has J_c_comp = NaN and a_max,
+        delta_max from the stuck side's compression tree.
     """
-    d_H = hertz.max_overlap(R, m, E, v0)
-    g = scaling.adhesion_parameter(R, m, E, gamma, v0)
-    beta = scaling.damping_parameter(R, m, E, A, v0)
-    st, J, Jc, e, t, xm, dm, e_m = map_scaled(data, g, beta)
+    nan = math.nan
+    sR, ln_d, g_zero, L = _log_inputs(R, m, E, gamma, v0)
+    st = STATUS_OUTSIDE
+    v = scratch(8)
+    if A > 0.0 and v0 > 0.0:
+        st = map_log(data, math.log(A * v0) - ln_d, g_zero, L, v)
+    if st == STATUS_OUTSIDE:
+        return (nan, nan, nan, nan, nan, nan, nan, nan, nan, STATUS_OUTSIDE)
     p = m * v0
-    a_H = math.sqrt(R * d_H)
-    stuck = 1.0 if st == STATUS_STUCK else 0.0
-    return (J * p, Jc * p, (J - Jc) * p if st == STATUS_SEPARATED else J, e, e_m, t * d_H / v0,
-            xm * xm * a_H, dm * d_H, stuck, st)
+    e_m = math.exp(v[0])
+    t = math.exp(v[4] + ln_d) / v0
+    a = math.exp(2.0 * v[5] + 0.5 * ln_d) * sR
+    d = math.exp(v[6] + ln_d)
+    if g_zero:
+        return (0.0, 0.0, 0.0, e_m, e_m, t, a, d, 0.0, STATUS_SEPARATED)
+    if st == STATUS_STUCK:
+        return (math.inf, nan, math.inf, 0.0, e_m, math.inf, a, d, 1.0, STATUS_STUCK)
+    J_comp = math.exp(L + v[2]) * p
+    J = math.exp(L + v[1]) * p
+    return (J, J_comp, J - J_comp, v[3], e_m, t, a, d, 0.0, STATUS_SEPARATED)

@@ -23,6 +23,9 @@ BOUNDS = {"J_c": 1e-6, "J_c_comp": 1e-6, "J_c_rec": 1e-6, "t_col": 1e-6, "a_max"
 RELIABLE_BETA = 30.0
 #: points within this relative distance of the boundary may disagree on the stuck flag
 BOUNDARY_BAND = 1e-6
+#: per-point error columns (``err_<key>``); ``_stuck``: the stuck side's compression outputs
+ERROR_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "t_col", "a_max", "delta_max", "e_m", "J_eff", "a_max_stuck",
+              "delta_max_stuck")
 
 
 def sample(cm, n: int, seed: int) -> pd.DataFrame:
@@ -69,10 +72,16 @@ def compare(cm, points: pd.DataFrame, rtol: float = 1e-12, rtol_noise: float = 1
         df["err_a_max"] = rel(mp["x_max"] ** 2, ref[:, 4] ** 2)
         df["err_delta_max"] = rel(mp["delta_max"], ref[:, 5])
         df["err_e_m"] = np.abs(mp["e_m"] / ref0[:, 2] - 1.0)
+        stuck = (df["status_ref"] == 1) & (df["status_map"] == 1)
+        df["err_a_max_stuck"] = np.where(stuck, np.abs(mp["x_max"] ** 2 / ref[:, 4] ** 2 - 1.0), np.nan)
+        df["err_delta_max_stuck"] = np.where(stuck, np.abs(mp["delta_max"] / ref[:, 5] - 1.0), np.nan)
         df["err_J_eff"] = np.where(both, np.abs((mp["e_m"] - mp["e"]) - (ref0[:, 2] - ref[:, 2])), np.nan)
     df["e_ref"] = ref[:, 2]
+    over = np.zeros(len(df), bool)
+    for k in ERROR_KEYS:
+        over |= (df[f"err_{k}"].to_numpy(float) > BOUNDS[k.replace("_stuck", "")])
     sub = np.flatnonzero(g > 0)[:n_noise]
-    sub = np.concatenate([sub, np.flatnonzero(g == 0)])
+    sub = np.unique(np.concatenate([sub, np.flatnonzero(g == 0), np.flatnonzero(over)]))
     fine = scaled_outputs(g[sub], beta[sub], law, brk, rtol_noise)
     fine0 = scaled_outputs(np.zeros(sub.size), beta[sub], law, brk, rtol_noise)
     sep = (ref[sub, 6] == 0) & (fine[:, 6] == 0)
@@ -85,10 +94,20 @@ def compare(cm, points: pd.DataFrame, rtol: float = 1e-12, rtol_noise: float = 1
             "e_m": np.abs(ref0[sub, 2] / fine0[:, 2] - 1),
             "J_eff": np.abs((ref0[sub, 2] - ref[sub, 2]) - (fine0[:, 2] - fine[:, 2])),
         }
+    stuck = (ref[sub, 6] == 1) & (fine[:, 6] == 1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        noise["a_max_stuck"] = np.where(stuck, np.abs((ref[sub, 4] / fine[:, 4]) ** 2 - 1), np.nan)
+        noise["delta_max_stuck"] = np.where(stuck, np.abs(ref[sub, 5] / fine[:, 5] - 1), np.nan)
     for k, v in noise.items():
         col = np.full(len(df), np.nan)
-        col[sub] = np.where(sep | (k == "e_m"), v, np.nan)
+        col[sub] = np.where(sep | (k in ("e_m", "a_max_stuck", "delta_max_stuck")), v, np.nan)
         df[f"noise_{k}"] = col
+    for k in ERROR_KEYS:
+        # flagged: the error exceeds the bound and the reference itself moves by at least
+        # half that error between rtol 1e-12 and 1e-14 (the integrator is not reproducible there)
+        err, nz = df[f"err_{k}"].to_numpy(float), df[f"noise_{k}"].to_numpy(float)
+        with np.errstate(invalid="ignore"):
+            df[f"flag_{k}"] = (err > BOUNDS[k.replace("_stuck", "")]) & (nz >= 0.5 * err)
     return df
 
 
@@ -109,9 +128,35 @@ def boundary_check(cm, n: int, seed: int, rtol: float = 1e-12, rtol_noise: float
     return np.abs(cm.boundary_ln_g(np.exp(lb)) - fine), np.abs(exact - fine), np.exp(lb)
 
 
+def _row(df, label, k, sel):
+    """One output's row: error statistics, the bound, the reference's noise and the flagged points."""
+    err = df[f"err_{k}"].to_numpy(float)[sel]
+    flag = df[f"flag_{k}"].to_numpy(bool)[sel]
+    ok = np.isfinite(err)
+    err, flag = err[ok], flag[ok]
+    noise = df[f"noise_{k}"].to_numpy(float)[sel]
+    bound = BOUNDS[k.replace("_stuck", "")]
+    kind = "absolute" if k in ("e", "J_eff") else "relative"
+    clean = err[~flag]
+    return {"output": label, "error": kind, "n": err.size, "max": float(err.max()) if err.size else math.nan,
+            "p99": float(np.quantile(err, 0.99)) if err.size else math.nan,
+            "rms": float(np.sqrt(np.mean(err**2))) if err.size else math.nan, "bound": bound,
+            "ref_noise": float(np.nanmax(noise)) if np.isfinite(noise).any() else math.nan,
+            "n_over": int((err > bound).sum()), "n_flagged": int(flag.sum()),
+            "max_unflagged": float(clean.max()) if clean.size else math.nan}
+
+
 def table(df: pd.DataFrame, boundary: tuple) -> pd.DataFrame:
-    """The validation table: one row per output (``validation.csv``); ``ref_noise`` is the
-    largest difference of the reference itself between rtol 1e-12 and 1e-14."""
+    """The validation table: one row per output (``validation.csv``).
+
+    ``ref_noise`` is the largest difference of the reference itself between
+    rtol 1e-12 and 1e-14 (on the noise subset and on every point over its
+    bound); ``n_over`` counts points over the bound, ``n_flagged`` those of
+    them where the reference moves by at least half the error (the
+    integrator is not reproducible there), ``max_unflagged`` the largest
+    error elsewhere.  ``pass`` is max <= bound; ``pass_unflagged`` the same
+    without the flagged points.
+    """
     boundary_err, boundary_noise, boundary_beta = boundary
     rows = []
     g0 = (df["g"] == 0).to_numpy()
@@ -119,16 +164,10 @@ def table(df: pd.DataFrame, boundary: tuple) -> pd.DataFrame:
     parts = [(k, k, ~g0) for k in ("J_c", "J_c_comp", "J_c_rec", "e", "t_col", "a_max", "delta_max")]
     parts += [(f"{k} (g = 0)", k, g0) for k in ("t_col", "a_max", "delta_max")]
     parts += [("e_m", "e_m", np.ones(len(df), bool)), (f"e_m (beta <= {RELIABLE_BETA:g})", "e_m", beta_ok),
-              ("J_eff", "J_eff", ~g0)]
+              ("J_eff", "J_eff", ~g0), ("a_max (stuck side)", "a_max_stuck", ~g0),
+              ("delta_max (stuck side)", "delta_max_stuck", ~g0)]
     for label, k, sel in parts:
-        err = df[f"err_{k}"].to_numpy(float)[sel]
-        err = err[np.isfinite(err)]
-        noise = df[f"noise_{k}"].to_numpy(float)[sel]
-        kind = "absolute" if k in ("e", "J_eff") else "relative"
-        rows.append({"output": label, "error": kind, "n": err.size, "max": float(err.max()) if err.size else math.nan,
-                     "p99": float(np.quantile(err, 0.99)) if err.size else math.nan,
-                     "rms": float(np.sqrt(np.mean(err**2))) if err.size else math.nan, "bound": BOUNDS[k],
-                     "ref_noise": float(np.nanmax(noise)) if np.isfinite(noise).any() else math.nan})
+        rows.append(_row(df, label, k, sel))
     for label, sel in (("boundary", boundary_beta > 0), ("boundary (beta <= 1)", boundary_beta <= 1.0)):
         err, noise = boundary_err[sel], boundary_noise[sel]
         rows.append({"output": label, "error": "absolute in ln g, vs bisection at rtol 1e-14", "n": err.size,
@@ -145,4 +184,6 @@ def table(df: pd.DataFrame, boundary: tuple) -> pd.DataFrame:
                  "max": float((~ok).sum()), "p99": math.nan, "rms": math.nan, "bound": 0.0})
     t = pd.DataFrame(rows)
     t["pass"] = t["max"] <= t["bound"]
+    # a row that misses its bound only at flagged points (the reference's own noise) passes here, and says so
+    t["pass_unflagged"] = t["max_unflagged"].fillna(t["max"]) <= t["bound"]
     return t

@@ -40,7 +40,7 @@ from numba.extending import intrinsic
 from numba.np.arrayobj import make_array, populate_array
 
 from cohesive.closures import ClosureRangeError, ClosureRangeWarning
-from cohesive.collision_map import STATUS_OUTSIDE, CollisionMap, MapFileError, in_domain_scaled, map_collide
+from cohesive.collision_map import STATUS_OUTSIDE, CollisionMap, MapFileError, in_domain_scaled, map_impulse
 from cohesive.physics import scaling
 from cohesive.physics.validation import InputError
 from cohesive.providers.base import Provider
@@ -69,11 +69,12 @@ def map_arrays(cm: CollisionMap, fallback_ip, fallback_fp):
     head = np.zeros(MAP_HEADER - N_IP_INTEGRATOR, dtype=np.int64)
     head[IP_MAP_NMETA - N_IP_INTEGRATOR] = meta.shape[0]
     iparts, fparts = [np.asarray(fallback_ip, dtype=np.int64), head], [np.asarray(fallback_fp, dtype=float), meta]
-    for t, (nodes, split, box, coef) in enumerate(trees):
+    for t, (nodes, split, box, coef, grid, gbox) in enumerate(trees):
         h = IP_MAP_TREES - N_IP_INTEGRATOR + N_MAP_SHAPE * t
-        head[h:h + N_MAP_SHAPE] = (nodes.shape[0], box.shape[0], *coef.shape[1:])
-        iparts.append(nodes.astype(np.int64).ravel())
-        fparts += [split.astype(float).ravel(), box.astype(float).ravel(), coef.astype(float).ravel()]
+        head[h:h + N_MAP_SHAPE] = (nodes.shape[0], box.shape[0], *coef.shape[1:], *grid.shape)
+        iparts += [nodes.astype(np.int64).ravel(), grid.astype(np.int64).ravel()]
+        fparts += [split.astype(float).ravel(), box.astype(float).ravel(), coef.astype(float).ravel(),
+                   gbox.astype(float).ravel()]
     return np.concatenate(iparts), np.concatenate(fparts)
 
 
@@ -113,16 +114,20 @@ def _view(typingctx, arr, start, shape):
 
 @njit(cache=True)
 def _tree(iparams, fparams, t, io, fo):
-    """Tree t (nodes, split, box, coef) viewed in the flat arrays from offsets io, fo; the next offsets."""
+    """Tree t (nodes, split, box, coef, grid, gbox) viewed in the flat arrays from offsets io, fo; the next offsets."""
     h = IP_MAP_TREES + N_MAP_SHAPE * t
     nn, npat, nout, nx, ny = iparams[h], iparams[h + 1], iparams[h + 2], iparams[h + 3], iparams[h + 4]
+    gx, gy = iparams[h + 5], iparams[h + 6]
     nodes = _view(iparams, io, (nn, 3))
-    split = fparams[fo:fo + nn]
+    grid = _view(iparams, io + 3 * nn, (gx, gy))
+    split = _view(fparams, fo, (nn,))
     fo += nn
     box = _view(fparams, fo, (npat, 4))
     fo += 4 * npat
     coef = _view(fparams, fo, (npat, nout, nx, ny))
-    return (nodes, split, box, coef), io + 3 * nn, fo + npat * nout * nx * ny
+    fo += npat * nout * nx * ny
+    gbox = _view(fparams, fo, (4,))
+    return (nodes, split, box, coef, grid, gbox), io + 3 * nn + gx * gy, fo + 4
 
 
 @njit(cache=True)
@@ -134,19 +139,20 @@ def _map_data(iparams, fparams):
     strip, io, fo = _tree(iparams, fparams, 0, MAP_HEADER, FP_MAP_META + nmeta)
     bnd, io, fo = _tree(iparams, fparams, 1, io, fo)
     zero, io, fo = _tree(iparams, fparams, 2, io, fo)
-    return (meta, strip, bnd, zero)
+    comp, io, fo = _tree(iparams, fparams, 3, io, fo)
+    return (meta, strip, bnd, zero, comp)
 
 
 @njit(cache=True)
 def map_outcome(iparams, fparams, R, m, E, gamma, A, v0):
     """(e_m, J_c, J_c_comp, J_c_rec) from the map; the ``direct`` kind outside its domain."""
-    J_c, J_cc, J_cr, e, e_m, t, a, d, stuck, st = map_collide(_map_data(iparams, fparams), R, m, E, gamma, A, v0)
+    e_m, J_c, J_cc, e, stuck, st = map_impulse(_map_data(iparams, fparams), R, m, E, gamma, A, v0)
     if st == STATUS_OUTSIDE:
         return direct_outcome(iparams, fparams, R, m, E, gamma, A, v0)
     if stuck != 0.0:
         return e_m, math.inf, 0.0, math.inf
     if iparams[IP_IMPULSE] == IMPULSE_PAPER:
-        return e_m, J_c, J_cc, J_cr
+        return e_m, J_c, J_cc, J_c - J_cc
     J_eff = m * (e_m - e) * v0
     return e_m, J_eff, 0.0, J_eff
 
