@@ -5,8 +5,10 @@ Workload: random collisions log-uniform over the map's domain in (g, beta)
 (dimensional inputs of the paper's ice pair, gamma and v0 solved for each
 (g, beta)).  Times, best of ``--repeats``, interleaved:
 
-* ``map``: :meth:`CollisionMap.evaluate` (vectorised, one thread) and the
-  numba kernel ``map_collide`` in a plain loop called from another kernel;
+* ``map``: :meth:`CollisionMap.evaluate` (vectorised, one thread), the
+  numba kernel ``map_collide`` in a plain loop called from another kernel
+  (every output used, so that the compiler cannot drop any), and
+  ``map_impulse`` (the impulse outputs only, what the scene providers call);
 * ``integrator``: ``collide_batch`` per batch row (with its gamma = 0 partner
   for e_m, as a design row needs) at the default rtol = 1e-10.
 
@@ -20,7 +22,7 @@ import numba
 import numpy as np
 from numba import njit
 
-from cohesive.collision_map import CollisionMap, map_collide
+from cohesive.collision_map import CollisionMap, map_collide, map_impulse
 from cohesive.integrator import collide_batch
 
 
@@ -28,7 +30,17 @@ from cohesive.integrator import collide_batch
 def _loop(data, R, m, E, gamma, A, v0):
     s = 0.0
     for i in range(R.shape[0]):
-        s += map_collide(data, R[i], m[i], E[i], gamma[i], A[i], v0[i])[3]
+        r = map_collide(data, R[i], m[i], E[i], gamma[i], A[i], v0[i])
+        s += r[0] + r[1] + r[2] + r[3] + r[4] + r[5] + r[6] + r[7] + r[8] + r[9]
+    return s
+
+
+@njit(cache=True)
+def _loop_impulse(data, R, m, E, gamma, A, v0):
+    s = 0.0
+    for i in range(R.shape[0]):
+        r = map_impulse(data, R[i], m[i], E[i], gamma[i], A[i], v0[i])
+        s += r[0] + r[1] + r[2] + r[3] + r[4] + r[5]
     return s
 
 
@@ -72,17 +84,20 @@ def main(argv=None):
     sub = tuple(x[: a.n_integrator] for x in args)
     cm.evaluate(*sub, threads=1)
     _loop(cm.data, *sub)
+    _loop_impulse(cm.data, *sub)
     collide_batch(*(x[:10] for x in sub), threads=1)
-    t_map = t_kernel = t_int = math.inf
-    for _ in range(a.repeats):  # interleaved: the machine's load hits all three alike
+    t_map = t_kernel = t_imp = t_int = math.inf
+    for _ in range(a.repeats):  # interleaved: the machine's load hits all four alike
         t_map = min(t_map, best(lambda: cm.evaluate(*args, threads=1), 1) / a.n)
         t_kernel = min(t_kernel, best(lambda: _loop(cm.data, *args), 1) / a.n)
+        t_imp = min(t_imp, best(lambda: _loop_impulse(cm.data, *args), 1) / a.n)
         t_int = min(t_int, best(lambda: collide_batch(*sub, threads=1), 1) / a.n_integrator)
     stuck = cm.evaluate(*args, threads=1)["stuck"].mean()
     print(f"collision map {a.map}: {a.n} random collisions over the domain ({100 * stuck:.0f} % stuck)")
     print("| path | µs / collision | speed-up vs integrator row |")
     print("|---|---:|---:|")
-    print(f"| map, numba kernel in a loop | {1e6 * t_kernel:.3f} | {t_int / t_kernel:.0f} |")
+    print(f"| map, numba kernel map_collide in a loop | {1e6 * t_kernel:.3f} | {t_int / t_kernel:.0f} |")
+    print(f"| map, numba kernel map_impulse in a loop | {1e6 * t_imp:.3f} | {t_int / t_imp:.0f} |")
     print(f"| map, CollisionMap.evaluate | {1e6 * t_map:.3f} | {t_int / t_map:.0f} |")
     print(f"| integrator, collide_batch row (rtol 1e-10, with e_m partner) | {1e6 * t_int:.2f} | 1 |")
 

@@ -16,7 +16,7 @@ from cohesive.integrator import collide_batch
 from cohesive.physics.validation import InputError
 
 #: a reduced domain (test time); the default pipeline validates the full one
-MAP_SPEC = MapSpec(g_min=1e-3, g_max=1e2, beta_min=1e-4, beta_max=3.0, degree=10, tol=1e-8, rtol=1e-13)
+MAP_SPEC = MapSpec(g_min=1e-3, g_max=1e2, beta_min=1e-4, beta_max=3.0, degree=10, tol=1e-8, rtol=1e-13, tol_comp=1e-7)
 
 
 @pytest.fixture(scope="module")
@@ -100,8 +100,8 @@ def test_impulse_kernel_matches_collide(cmap):
 
 def test_continuity_across_patch_edges(cmap):
     nodes, split, box, coef = cmap.data[1][:4]
-    inner = np.flatnonzero(nodes[:, 0] >= 0)[:60]
     rng = np.random.default_rng(3)
+    inner = rng.choice(np.flatnonzero(nodes[:, 0] >= 0), 400, replace=False)
     checked = 0
     for i in inner:
         d, s = nodes[i, 0], split[i]

@@ -37,7 +37,7 @@ def make_header(spec: MapSpec, built: dict) -> dict:
         "dissipation": spec.dissipation,
         "break_point": spec.break_point,
         "domain": {"g_min": spec.g_min, "g_max": spec.g_max, "beta_min": spec.beta_min, "beta_max": spec.beta_max,
-                   "beta_end": float(math.exp(meta[4])), "g_zero": True},
+                   "beta_end": float(math.exp(meta[4])), "beta_comp": float(math.exp(meta[7])), "g_zero": True},
         "variables": {
             "delta_H": "(15 m* v0^2/(16 E* sqrt(R*)))^(2/5) [m], Hertz maximum overlap",
             "a_H": "sqrt(R* delta_H) [m]",
@@ -49,18 +49,19 @@ def make_header(spec: MapSpec, built: dict) -> dict:
             "x_max": "sqrt(a_max/a_H)",
             "impulse unit": "m* v0 [kg m/s]",
         },
-        "meta": ["ln_g_min", "ln_g_max", "ln_beta_min", "ln_beta_max", "ln_beta_end", "u_max", "band"],
+        "meta": ["ln_g_min", "ln_g_max", "ln_beta_min", "ln_beta_max", "ln_beta_end", "u_max", "band", "ln_beta_comp"],
         "trees": {
             "boundary": {"coordinates": ["X"], "outputs": list(BOUNDARY_OUTPUTS), "range": [meta[2], meta[4]]},
             "strip": {"coordinates": ["X", "u"], "outputs": list(STRIP_OUTPUTS), "range": [meta[2], meta[4], 0.0, meta[5]]},
             "zero": {"coordinates": ["X"], "outputs": list(ZERO_OUTPUTS), "range": [meta[2], meta[3]]},
-            "comp": {"coordinates": ["X", "L"], "outputs": list(COMP_OUTPUTS), "range": [meta[2], meta[3], meta[0], meta[1]],
-                     "note": "stuck side only (patches wholly on the separated side are empty); L = ln g"},
+            "comp": {"coordinates": ["X", "L"], "outputs": list(COMP_OUTPUTS), "range": [meta[2], meta[7], meta[0], meta[1]],
+                     "note": "stuck side for X <= ln beta_comp only (patches wholly on the separated side are empty; "
+                             "NaN beyond ln beta_comp); L = ln g"},
         },
         "index_grid": "{tree}_grid[cx, cy] = node to descend from, cx = floor((x - gbox[0]) gbox[1]) clamped to the grid, "
                       "cy likewise with gbox[2], gbox[3] (0 for 1-D trees); descending from node 0 gives the same patch",
-        "stuck_outputs": "J_c = J_c_rec = t_col = inf, e = 0; a_max, delta_max from the comp tree; J_c_comp not "
-                         "represented (NaN)",
+        "stuck_outputs": "J_c = J_c_rec = t_col = inf, e = 0; a_max, delta_max from the comp tree for "
+                         "beta <= beta_comp (NaN beyond); J_c_comp not represented (NaN)",
         "fallback_rtol": 1e-10,
         "build": built["stats"],
     }

@@ -42,6 +42,8 @@ COMP_OUTPUTS = ("ln_x_max", "ln_delta_max")
 #: Chebyshev terms per direction of the stored 2-D patches and of the uniform 1-D patches
 STORE_DEGREE_2D = 7
 STORE_DEGREE_1D = 10
+#: largest number of halvings per direction of the stuck side's tree (its cost cap)
+COMP_DEPTH = 8
 #: noise allowances (:func:`build_tree`): the integrator's stuck/separated
 #: decision is reproducible only to ~1e-7 in ln g for beta > 3 (overdamped
 #: exits with e ~ 1e-10), its outputs to ~1e-10 relative
@@ -83,6 +85,10 @@ class MapSpec:
     tol_comp : float
         Tolerance of the stuck side's compression outputs (0: not built,
         NaN on the stuck side).
+    beta_max_comp : float
+        Largest beta of the stuck side's tree (NaN beyond): above beta ~ 1 a
+        trapped, overdamped pair creeps into the well for many steps (8-20 ms
+        per sample at g >= 3) and the tree refines there.
     """
 
     dissipation: str = "consistent"
@@ -96,6 +102,7 @@ class MapSpec:
     tol_boundary: float = 1e-9
     rtol: float = 1e-13
     tol_comp: float = 1e-8
+    beta_max_comp: float = 0.1
 
     def __post_init__(self):
         jkr.dissipation_code(self.dissipation)
@@ -111,6 +118,8 @@ class MapSpec:
             v = getattr(self, name)
             if not (0 < v < 1e-3):
                 raise ValueError(f"{name} = {v}; allowed: 0 < {name} < 1e-3")
+        if not (self.beta_min < self.beta_max_comp <= self.beta_max):
+            raise ValueError(f"beta_max_comp = {self.beta_max_comp}; allowed: beta_min < beta_max_comp <= beta_max")
         if not (0 <= self.tol_comp < 1e-3):
             raise ValueError(f"tol_comp = {self.tol_comp}; allowed: 0 <= tol_comp < 1e-3 (0: no stuck-side tree)")
 
@@ -209,12 +218,13 @@ def build(spec: MapSpec, log=print) -> dict:
                       noise=NOISE)
     t3 = time.perf_counter()
     log(f"g = 0 line: {zero['box'].shape[0]} patches, {t3 - t2:.1f} s")
-    comp = _comp_tree(spec, bnd, X0, X1, X_end, L0, L1) if spec.tol_comp > 0 else None
+    X_comp = math.log(spec.beta_max_comp)
+    comp = _comp_tree(spec, bnd, X0, X_comp, X_end, L0, L1) if spec.tol_comp > 0 else None
     t4 = time.perf_counter()
     if comp is not None:
         log(f"stuck side: {comp['box'].shape[0]} patches, {comp['n_samples']} collisions, "
             f"{comp['unresolved']} unresolved, {comp['noise_limited']} noise-limited, {t4 - t3:.1f} s")
-    meta = np.array([L0, L1, X0, X1, X_end, u_max, BAND])
+    meta = np.array([L0, L1, X0, X1, X_end, u_max, BAND, X_comp if comp is not None else X0])
     built = {"strip": strip, "boundary": bnd, "zero": zero, "comp": comp}
     stored = evaluation_layout(built, meta, STORE_DEGREE_1D, STORE_DEGREE_2D)
     t5 = time.perf_counter()
@@ -236,7 +246,7 @@ def build(spec: MapSpec, log=print) -> dict:
 
 
 def _comp_tree(spec: MapSpec, bnd: dict, X0, X1, X_end, L0, L1) -> dict:
-    """The stuck side's compression outputs (:data:`COMP_OUTPUTS`) over (ln beta, ln g).
+    """The stuck side's compression outputs (:data:`COMP_OUTPUTS`) over (ln beta, ln g) in [X0, X1] x [L0, L1].
 
     Patches that lie wholly on the separated side are never built; the
     others may straddle the boundary (the compression outputs are smooth
@@ -259,4 +269,4 @@ def _comp_tree(spec: MapSpec, bnd: dict, X0, X1, X_end, L0, L1) -> dict:
         return (boxes[:, 1] >= X_end) | (boxes[:, 3] >= _tree_eval_1d(bnd, x1) - BAND - 0.05)
 
     return build_tree(comp_f, (X0, X1, L0, L1), spec.degree, spec.degree, [spec.tol_comp] * len(COMP_OUTPUTS),
-                      keep=keep, max_depth=(12, 12), min_width=(1e-3, 1e-3), noise=NOISE)
+                      keep=keep, max_depth=(COMP_DEPTH, COMP_DEPTH), min_width=(1e-3, 1e-3), noise=NOISE)

@@ -140,8 +140,11 @@ LINE_TOL = 1e-11
 
 
 #: largest |change| of a 2-D output on re-expansion (:func:`reexpand_2d`): a
-#: hundredth of the build tolerance 1e-8 (relative in the logarithmic outputs, absolute in e)
+#: tenth of the build tolerance 1e-8 (relative in the logarithmic outputs, absolute
+#: in e) and below a hundredth of the validated errors
 PATCH_TOL = 1e-9
+#: largest growth of a 2-D tree's patch count by re-expansion (beyond: the built tree is kept)
+MAX_GROWTH = 8
 
 
 def evaluation_layout(trees: dict, meta, n_line: int, n_patch: int = 0) -> dict:
@@ -156,10 +159,10 @@ def evaluation_layout(trees: dict, meta, n_line: int, n_patch: int = 0) -> dict:
     n_line : int
         Chebyshev terms per uniform 1-D patch.
     n_patch : int
-        Chebyshev terms per direction of the re-expanded strip patches
-        (:func:`reexpand_2d`; 0: keep the built patches).  The stuck side's
-        tree keeps its build degree: it is evaluated for stuck pairs only, and
-        its noise-limited patches would need many small patches.
+        Chebyshev terms per direction of the re-expanded 2-D patches
+        (:func:`reexpand_2d`; 0: keep the built patches).  A tree whose
+        re-expansion fails or needs more than :data:`MAX_GROWTH` times its
+        patches keeps its build degree.
 
     Returns
     -------
@@ -168,20 +171,24 @@ def evaluation_layout(trees: dict, meta, n_line: int, n_patch: int = 0) -> dict:
         (and ``k``, ``max_change`` for the 1-D trees).
     """
     L0, L1, X0, X1, X_end, u_max = (float(v) for v in meta[:6])
+    X_comp = float(meta[7])
     out = {}
     for name, (a, b) in (("boundary", (X0, X_end)), ("zero", (X0, X1))):
         line = uniform_line(trees[name], a, b, n_line, LINE_TOL)
         line["grid"], line["gbox"] = index_grid(line, (a, b, 0.0, 0.0), (2 ** line["k"], 1))
         out[name] = line
-    roots = {"strip": (X0, X_end, 0.0, u_max), "comp": (X0, X1, L0, L1)}
+    roots = {"strip": (X0, X_end, 0.0, u_max), "comp": (X0, X_comp if X_comp > X0 else X0 + 1.0, L0, L1)}
     for name, root in roots.items():
         t = trees.get(name)
         if t is None:  # no tree: an empty one (every point outside it)
             t = {"nodes": np.array([[-1, -1, -1]], dtype=np.int64), "split": np.zeros(1), "box": np.zeros((0, 4)),
                  "coef": np.zeros((0, 2, 1, 1))}
         t = dict(t)
-        if name == "strip" and n_patch and t["coef"].shape[0] and n_patch < t["coef"].shape[2]:
-            t = reexpand_2d(t, n_patch, PATCH_TOL)
+        if n_patch and t["coef"].shape[0] and n_patch < t["coef"].shape[2]:
+            low = reexpand_2d(t, n_patch, PATCH_TOL)
+            # noise-limited patches need many small ones: keep the built tree if the layout grows > 8x
+            if not low["kept"] and low["coef"].shape[0] <= MAX_GROWTH * t["coef"].shape[0]:
+                t = low
         t["grid"], t["gbox"] = index_grid(t, root, GRID_2D)
         out[name] = t
     return out
@@ -225,15 +232,14 @@ def reexpand_2d(tree: dict, m: int, tol) -> dict:
 
     Each patch gets the fewest sub-patches (at most 8 x 8) whose series
     reproduce the old one to ``tol`` (per output) at points between the new
-    Chebyshev points; a patch that no division meets keeps its old series
-    (zero-padded or not re-expanded: then the tree keeps its old degree).
+    Chebyshev points.
 
     Returns
     -------
     dict
-        A tree with the same root; ``max_change`` per output and ``kept``
-        (patches no division met: then nothing is re-expanded and the old
-        tree is returned unchanged, ``kept`` > 0).
+        A tree with the same root, with ``max_change`` per output and
+        ``kept``: the number of patches no division met (then nothing is
+        re-expanded and the old tree is returned unchanged).
     """
     tol = np.asarray(tol, dtype=float)
     C = tree["coef"]

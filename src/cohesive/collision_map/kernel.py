@@ -2,7 +2,8 @@
 
 ``data`` is the tuple :attr:`cohesive.collision_map.CollisionMap.data`:
 ``(meta, strip, boundary, zero, comp)`` with ``meta`` = float64
-[ln g_min, ln g_max, ln beta_min, ln beta_max, ln beta_end, u_max, band] and each
+[ln g_min, ln g_max, ln beta_min, ln beta_max, ln beta_end, u_max, band,
+ln beta_comp] and each
 of ``strip``, ``boundary``, ``zero``, ``comp`` a tree ``(nodes, split, box, coef,
 grid, gbox)`` (:mod:`cohesive.collision_map.chebyshev`, the index grid of
 :mod:`cohesive.collision_map.index`):
@@ -14,8 +15,8 @@ grid, gbox)`` (:mod:`cohesive.collision_map.chebyshev`, the index grid of
   outputs ln(J/g), ln(J_comp/g), e, ln t_col, ln x_max, ln delta_max;
 * ``zero``: the line g = 0 over ln beta, outputs ln e_m, ln t_col, ln x_max,
   ln delta_max (e_m(beta) is the e of this line);
-* ``comp``: the compression phase over the stuck side in (ln beta, ln g),
-  outputs ln x_max, ln delta_max (smooth across the boundary: the
+* ``comp``: the compression phase over the stuck side in (ln beta, ln g)
+  for ln beta <= ln beta_comp, outputs ln x_max, ln delta_max (smooth across the boundary: the
   compression does not know the outcome).
 
 Units as in :func:`cohesive.integrator.collide_scaled`: impulses in m* v0,
@@ -118,7 +119,7 @@ def map_log(data, X, g_zero, L, v, n_strip=6):
         v[2] = math.nan  # J_comp: not represented on the stuck side
         v[3] = 0.0
         v[4] = math.inf
-        if n_strip < 6 or not _tree_values(comp, X, L, 0, 2, v[5:]):
+        if n_strip < 6 or X > meta[7] or not _tree_values(comp, X, L, 0, 2, v[5:]):
             v[5] = math.nan
             v[6] = math.nan
         return STATUS_STUCK

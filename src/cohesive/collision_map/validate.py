@@ -102,13 +102,39 @@ def compare(cm, points: pd.DataFrame, rtol: float = 1e-12, rtol_noise: float = 1
         col = np.full(len(df), np.nan)
         col[sub] = np.where(sep | (k in ("e_m", "a_max_stuck", "delta_max_stuck")), v, np.nan)
         df[f"noise_{k}"] = col
+    fine_err = _fine_errors(mp, sub, fine, fine0, g)
     for k in ERROR_KEYS:
-        # flagged: the error exceeds the bound and the reference itself moves by at least
-        # half that error between rtol 1e-12 and 1e-14 (the integrator is not reproducible there)
+        # flagged: over the bound against the rtol-1e-12 reference, but within it against the
+        # rtol-1e-14 one, or the reference itself moves by at least half the error between the two
         err, nz = df[f"err_{k}"].to_numpy(float), df[f"noise_{k}"].to_numpy(float)
+        bound = BOUNDS[k.replace("_stuck", "")]
+        ef = np.full(len(df), np.nan)
+        ef[sub] = fine_err[k]
         with np.errstate(invalid="ignore"):
-            df[f"flag_{k}"] = (err > BOUNDS[k.replace("_stuck", "")]) & (nz >= 0.5 * err)
+            df[f"flag_{k}"] = (err > bound) & ((ef <= bound) | (nz >= 0.5 * err))
     return df
+
+
+def _fine_errors(mp, sub, fine, fine0, g):
+    """The map's errors against the finer reference (rtol_noise) at the points ``sub``."""
+    m = {k: np.asarray(v)[sub] for k, v in mp.items()}
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sep = (m["status"] == 0) & (fine[:, 6] == 0)
+        stk = (m["status"] == 1) & (fine[:, 6] == 1)
+        gp = g[sub] > 0
+
+        def rel(a, b, sel):
+            return np.where(sel, np.abs(a / b - 1.0), np.nan)
+
+        return {
+            "J_c": rel(m["J"], fine[:, 0], sep & gp), "J_c_comp": rel(m["J_comp"], fine[:, 1], sep & gp),
+            "J_c_rec": rel(m["J"] - m["J_comp"], fine[:, 0] - fine[:, 1], sep & gp),
+            "e": np.where(sep, np.abs(m["e"] - fine[:, 2]), np.nan), "t_col": rel(m["t_col"], fine[:, 3], sep),
+            "a_max": rel(m["x_max"] ** 2, fine[:, 4] ** 2, sep), "delta_max": rel(m["delta_max"], fine[:, 5], sep),
+            "e_m": np.abs(m["e_m"] / fine0[:, 2] - 1.0),
+            "J_eff": np.where(sep, np.abs((m["e_m"] - m["e"]) - (fine0[:, 2] - fine[:, 2])), np.nan),
+            "a_max_stuck": rel(m["x_max"] ** 2, fine[:, 4] ** 2, stk), "delta_max_stuck": rel(m["delta_max"], fine[:, 5], stk),
+        }
 
 
 def boundary_check(cm, n: int, seed: int, rtol: float = 1e-12, rtol_noise: float = 1e-14) -> tuple:
