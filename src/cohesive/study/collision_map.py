@@ -29,6 +29,8 @@ def spec_from_config(block: dict, dissipation: str, break_point: str) -> MapSpec
     for k in ("degree", "tol", "rtol"):
         if k in block:
             kw[k] = block[k]
+    if "tol" in kw:  # the stuck side's tree at the map's tolerance
+        kw["tol_comp"] = kw["tol"]
     return MapSpec(dissipation=dissipation, break_point=break_point, **kw)
 
 
