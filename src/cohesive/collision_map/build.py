@@ -161,13 +161,14 @@ def _check(out, where, g, beta):
 
 
 def build(spec: MapSpec, log=print) -> dict:
-    """Build the three trees of a collision map.
+    """Build the four trees of a collision map.
 
     Returns
     -------
     dict
         ``meta`` (float64 array, see :mod:`cohesive.collision_map.kernel`),
-        ``strip``, ``boundary``, ``zero`` (tree dicts) and ``stats``.
+        ``strip``, ``boundary``, ``zero``, ``comp`` (tree dicts in the stored layout, with
+        their index grids; ``comp`` empty when ``tol_comp`` is 0) and ``stats``.
     """
     law, brk = spec.codes
     n = spec.degree
@@ -230,19 +231,24 @@ def build(spec: MapSpec, log=print) -> dict:
     t5 = time.perf_counter()
     sizes = ", ".join(f"{k} {v['coef'].shape[0]} patches" for k, v in stored.items())
     log(f"stored layout: {sizes}, {t5 - t4:.1f} s")
+    stats = _stats(spec, built, stored, round(t5 - t0, 2))
+    return {"meta": meta, **stored, "stats": stats}
+
+
+def _stats(spec: MapSpec, built: dict, stored: dict, seconds: float) -> dict:
+    """The build summary of the map's header: patches built and stored, unresolved and noise-limited ones, samples."""
     names = [k for k, v in built.items() if v is not None]
-    stats = {
-        "build_seconds": round(t5 - t0, 2),
+    return {
+        "build_seconds": seconds,
         "patches": {k: int(built[k]["box"].shape[0]) for k in names},
         "stored_patches": {k: int(v["coef"].shape[0]) for k, v in stored.items()},
         "stored_max_change": {k: v.get("max_change") for k, v in stored.items()},
         "unresolved_patches": {k: built[k]["unresolved"] for k in names},
         "noise_limited_patches": {k: built[k]["noise_limited"] for k in names},
-        "integrator_samples": strip["n_samples"] + zero["n_samples"] + (comp["n_samples"] if comp else 0),
-        "bisections": bnd["n_samples"],
+        "integrator_samples": sum(built[k]["n_samples"] for k in names if k != "boundary"),
+        "bisections": built["boundary"]["n_samples"],
         "spec": asdict(spec),
     }
-    return {"meta": meta, **stored, "stats": stats}
 
 
 def _comp_tree(spec: MapSpec, bnd: dict, X0, X1, X_end, L0, L1) -> dict:
