@@ -18,8 +18,8 @@ from cohesive.physics import groups, scaling
 from cohesive.study.designs import Study
 
 log = logging.getLogger(__name__)
-#: outputs drawn in the error map (relative, except e absolute)
-ERROR_OUTPUTS = ("J_c", "e", "t_col", "a_max", "delta_max")
+#: outputs drawn in the error map (relative, except e absolute; ``_stuck``: the stuck side's a_max, delta_max)
+ERROR_OUTPUTS = ("J_c", "e", "t_col", "a_max", "delta_max", "a_max_stuck", "delta_max_stuck")
 
 
 def spec_from_config(block: dict, dissipation: str, break_point: str) -> MapSpec:

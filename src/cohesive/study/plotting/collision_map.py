@@ -15,7 +15,8 @@ from cohesive.study.plotting.style import plt, save_figure, spans_decades
 
 def error_figure(cm, grid: pd.DataFrame, boxes: pd.DataFrame, png) -> None:
     """errors.png/.pdf: the largest error of J_c, t_col, a_max, delta_max (relative) and e
-    (absolute) per bin, the sticking boundary and each study's (g, beta) box."""
+    (absolute) per bin (on the stuck side a_max and delta_max), the sticking boundary and
+    each study's (g, beta) box."""
     err = grid[list(ERROR_OUTPUTS)].max(axis=1).clip(lower=1e-13)
     fig, ax = plt.subplots(figsize=(6.4, 4.8), constrained_layout=True)
     x0, x1 = grid["log10_beta_low"].to_numpy(), grid["log10_beta_high"].to_numpy()
@@ -36,8 +37,10 @@ def error_figure(cm, grid: pd.DataFrame, boxes: pd.DataFrame, png) -> None:
     ax.set_ylabel(r"$\log_{10} g$")
     sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(sm, ax=ax, label="largest error per bin (J_c, t_col, a_max, delta_max rel.; e abs.)")
+    b_comp = cm.header["domain"].get("beta_comp")
+    stuck = f"a_max, delta_max for beta <= {b_comp:.3g}" if b_comp else "flag only"
     ax.set_title(f"collision map {cm.dissipation}/{cm.break_point}: error vs the integrator (rtol 1e-12)\n"
-                 "stuck side (above the boundary): flag only", fontsize=8)
+                 f"stuck side (above the boundary): {stuck}", fontsize=8)
     ax.legend(fontsize=7, loc="lower left")
     save_figure(fig, png)
 
