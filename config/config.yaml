@@ -217,7 +217,7 @@ scenes:
     seeds: 3
     seed_base: 1000
   channel:
-    # reduced default (the 10-minute budget of `snakemake -j2`): 2 seeds, four gammas
+    # reduced default (the 10-minute budget of `snakemake -j2`): 2 seeds, three gammas
     # and t_end = 500 s; the full study (config/full.yaml) is seeds: 5, t_end: 3000.0 and
     # gammas: [0.0, 0.0074, 0.0148, 0.0222, 0.0296, 0.037] (docs/scenes.md, section 9)
     providers: [paper, refit, consistent, direct, direct_consistent, map, map_consistent]
@@ -229,7 +229,7 @@ scenes:
     friction: 0.05
     wall_restitution: 1.0
     wall_friction: 0.05
-    gammas: [0.0, 0.0074, 0.0222, 0.037]
+    gammas: [0.0, 0.0074, 0.037]
     t_end: 500.0
     # collisions are found exactly within a step; dt only sets how often the
     # drag sees a new fluid velocity (particle response time ~ 550 s):

@@ -13,3 +13,8 @@ cores: 2
 rerun-incomplete: true
 # print a failed job's log: every rule logs to results/logs/...
 show-failed-logs: true
+# the greedy job selector: Snakemake's default ILP selector runs the CBC solver as a
+# subprocess every time it picks jobs among more ready jobs than cores; for this workflow's
+# many small, similar jobs that cost ~1/3 of the main process's CPU and bought no better
+# packing (measured: py-spy on the scene jobs, docs/pipeline.md "Cost of the pipeline")
+scheduler: greedy
