@@ -15,6 +15,7 @@ rerun-incomplete: true
 show-failed-logs: true
 # the greedy job selector: Snakemake's default ILP selector runs the CBC solver as a
 # subprocess every time it picks jobs among more ready jobs than cores; for this workflow's
-# many small, similar jobs that cost ~1/3 of the main process's CPU and bought no better
-# packing (measured: py-spy on the scene jobs, docs/pipeline.md "Cost of the pipeline")
+# many small, similar jobs that was ~1/3 of the main process's sampled CPU (py-spy during
+# the clouds jobs); greedy packed the default pipeline's jobs as tightly (98 % of 2 cores
+# busy; docs/pipeline.md, Performance)
 scheduler: greedy
