@@ -163,6 +163,17 @@ def _log_inputs(R, m, E, gamma, v0):
 
 
 @njit(cache=True, inline="always")
+def _si_lookup(data, R, m, E, gamma, A, v0, v, n_strip):
+    """The map's stored values of SI inputs into ``v``: (status, sqrt R*, ln delta_H, g = 0, ln g);
+    status STATUS_OUTSIDE for A = 0 or v0 = 0 (beta = 0 is outside the domain)."""
+    sR, ln_d, g_zero, L = _log_inputs(R, m, E, gamma, v0)
+    st = STATUS_OUTSIDE
+    if A > 0.0 and v0 > 0.0:
+        st = map_log(data, math.log(A * v0) - ln_d, g_zero, L, v, n_strip)
+    return st, sR, ln_d, g_zero, L
+
+
+@njit(cache=True, inline="always")
 def map_impulse(data, R, m, E, gamma, A, v0):
     """The impulse outputs of one collision from the map, SI units (what a scene needs).
 
@@ -179,11 +190,8 @@ def map_impulse(data, R, m, E, gamma, A, v0):
         delta_max from the stuck side's compression tree.
     """
     nan = math.nan
-    sR, ln_d, g_zero, L = _log_inputs(R, m, E, gamma, v0)
-    st = STATUS_OUTSIDE
-    v = scratch(8)
-    if A > 0.0 and v0 > 0.0:
-        st = map_log(data, math.log(A * v0) - ln_d, g_zero, L, v, 3)
+    v = scratch(8)  # in this frame: a stack buffer lives only as long as its caller
+    st, sR, ln_d, g_zero, L = _si_lookup(data, R, m, E, gamma, A, v0, v, 3)
     if st == STATUS_OUTSIDE:
         return (nan, nan, nan, nan, nan, STATUS_OUTSIDE)
     e_m = math.exp(v[0])
@@ -213,11 +221,8 @@ def map_collide(data, R, m, E, gamma, A, v0):
         delta_max from the stuck side's compression tree.
     """
     nan = math.nan
-    sR, ln_d, g_zero, L = _log_inputs(R, m, E, gamma, v0)
-    st = STATUS_OUTSIDE
-    v = scratch(8)
-    if A > 0.0 and v0 > 0.0:
-        st = map_log(data, math.log(A * v0) - ln_d, g_zero, L, v)
+    v = scratch(8)  # in this frame: a stack buffer lives only as long as its caller
+    st, sR, ln_d, g_zero, L = _si_lookup(data, R, m, E, gamma, A, v0, v, 6)
     if st == STATUS_OUTSIDE:
         return (nan, nan, nan, nan, nan, nan, nan, nan, nan, STATUS_OUTSIDE)
     p = m * v0
