@@ -125,9 +125,10 @@ def test_collision_map_figures(tmp_path, saved):
     G, B = np.meshgrid(lg[:-1], lb[:-1], indexing="ij")
     grid = pd.DataFrame({"log10_g_low": G.ravel(), "log10_g_high": G.ravel() + 0.3, "log10_beta_low": B.ravel(),
                          "log10_beta_high": B.ravel() + 0.275})
-    for k in ("J_c", "e", "t_col", "a_max", "delta_max"):
+    for k in ("J_c", "e", "t_col", "a_max", "delta_max", "a_max_stuck", "delta_max_stuck"):
         grid[k] = 10 ** (-11 + 0.5 * np.sin(G.ravel() + B.ravel()))
-    cm = SimpleNamespace(header={"domain": {"g_min": 1e-3, "g_max": 1e3, "beta_min": 1e-4, "beta_max": 30.0, "beta_end": 30.0}},
+    cm = SimpleNamespace(header={"domain": {"g_min": 1e-3, "g_max": 1e3, "beta_min": 1e-4, "beta_max": 30.0, "beta_end": 30.0,
+                                            "beta_comp": 0.1}},
                          boundary_ln_g=lambda beta: np.log(2.0 + beta), dissipation="consistent", break_point="pull-off")
     boxes = pd.DataFrame({"study": ["paper"], "g_min": [0.1], "g_max": [10.0], "beta_min": [1e-3], "beta_max": [0.1]})
     collision_map.error_figure(cm, grid, boxes, tmp_path / "errors.png")
