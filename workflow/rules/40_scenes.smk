@@ -55,9 +55,11 @@ if "scenes" in config:
         script:
             "../scripts/warm_scenes.py"
 
-    # an order-only input (ancient: its rerun reruns nothing downstream by itself; the scene
-    # jobs import the same modules, so a code edit reruns them through their own code inputs)
-    SCENE_WARM = ancient(rules.warm_scenes.output)
+    # an input of every scene job, as warm_numba's output is of the simulations: the scene jobs
+    # import the modules it compiles, so its rerun is theirs anyway.  (As an ancient() input it
+    # hid the jobs' own code edits from Snakemake: test_workflow's every-module edit left
+    # scene_channel_flow and the sensitivity jobs unscheduled.)
+    SCENE_WARM = rules.warm_scenes.output
 
     if "pair" in SC:
 
