@@ -77,8 +77,13 @@ def test_poly_picks_true_degree_and_recovers_function():
 
 def test_degree_choice_and_reported_cv_use_the_same_folds(monkeypatch):
     """Issue 11 item 9: the poly degree is chosen on sklearn KFold folds, and the reported
-    cv_rms_rel refits on exactly those folds (it used a different, numpy-permutation split)."""
+    cv_rms_rel refits on exactly those folds (it used a different, numpy-permutation split).
+    The folds and the degree scores are written out in numpy (scikit-learn cost ~1 s of
+    start-up per fit job): both are checked against scikit-learn, the independent reference."""
     import sklearn.model_selection as ms
+    from sklearn.linear_model import LinearRegression
+    from sklearn.pipeline import make_pipeline
+    from sklearn.preprocessing import PolynomialFeatures
 
     from cohesive.closures import fit as F
 
@@ -86,19 +91,20 @@ def test_degree_choice_and_reported_cv_use_the_same_folds(monkeypatch):
     with np.errstate(divide="ignore", invalid="ignore"):  # g = 0 on the gamma = 0 rows, not used
         lg, lb = np.log(df.g), np.log(df.beta)
         df["J_c"] = np.exp(0.3 + 0.9 * lg - 0.1 * lb + 0.05 * lg * lb) * df.m_eff * df.v0 * (1 + 0.01 * np.sin(lg))
-    chosen, reported = [], []
-    real_cvs, real_refit = ms.cross_val_score, F._refit
+    chosen, reported, scored = [], [], []
+    real_cv, real_refit = F.cv_rms_log, F._refit
 
-    def spy_cvs(model, X, y, cv, **kw):
-        chosen.append([tuple(np.sort(tr)) for tr, _ in (cv.split(X) if hasattr(cv, "split") else cv)])
-        return real_cvs(model, X, y, cv=cv, **kw)
+    def spy_cv(M, ly, folds):
+        chosen.append([tuple(np.sort(tr)) for tr, _ in folds])
+        scored.append((M, ly, folds))
+        return real_cv(M, ly, folds)
 
     def spy_refit(spec, x, y, p_hat, poly, rows=None):
         if rows is not None:
             reported.append(tuple(np.sort(rows)))
         return real_refit(spec, x, y, p_hat, poly, rows)
 
-    monkeypatch.setattr(ms, "cross_val_score", spy_cvs)
+    monkeypatch.setattr(F, "cv_rms_log", spy_cv)
     monkeypatch.setattr(F, "_refit", spy_refit)
     spec = ClosureSpec.from_config("q", {"target": "J_c", "form": "poly", "scale": "momentum", "inputs": ["g", "beta"],
                                          "degrees": [1, 2], "bootstrap": 0, "cv_folds": 4, "seed": 5})
@@ -106,9 +112,15 @@ def test_degree_choice_and_reported_cv_use_the_same_folds(monkeypatch):
     n = c.metrics["n"]
     assert len(chosen) == 2 and all(f == chosen[0] for f in chosen)  # one split for every degree
     assert sorted(reported) == sorted(chosen[0]) and len(reported) == 4
-    assert chosen[0] == [tuple(np.sort(tr)) for tr, _ in
-                         ms.KFold(4, shuffle=True, random_state=5).split(np.arange(n))]
-
+    sk = list(ms.KFold(4, shuffle=True, random_state=5).split(np.arange(n)))
+    assert chosen[0] == [tuple(tr) for tr, _ in sk]
+    assert all(np.array_equal(a, b) and np.array_equal(c_, d) for (a, c_), (b, d) in zip(F.kfold(n, 4, 5), sk))
+    # the score of each degree is scikit-learn's (a linear regression on the same columns), to rounding
+    for d, (M, ly, folds) in zip(spec.degrees, scored):
+        z = M[:, 1:1 + len(spec.inputs)]  # the degree-1 columns are the standardised log inputs
+        model = make_pipeline(PolynomialFeatures(d), LinearRegression())
+        ref = -ms.cross_val_score(model, z, ly, cv=folds, scoring="neg_root_mean_squared_error").mean()
+        assert c.metadata["cv_rms_log_by_degree"][str(d)] == pytest.approx(ref, rel=1e-9)
 
 def test_series_recovers_c1_synthetic():
     df = design()

@@ -192,6 +192,30 @@ def test_sensitivity_table_pairs_the_seeds(tmp_path):
     assert not em["significant"].any()
 
 
+def test_sensitivity_table_reads_one_file_per_scene(tmp_path):
+    """The pipeline writes one file per scene (``variants``: the baseline first); the table is the same."""
+    files = [_run_file(tmp_path, "clouds", S.BASELINE, [0.50, 0.60, 0.70]),
+             _run_file(tmp_path, "clouds", "rotation-off", [0.51, 0.61, 0.71])]
+    scene = tmp_path / "clouds.json"
+    scene.write_text(json.dumps({"scene": "clouds", "variants": [json.loads(p.read_text()) for p in files]}))
+    pd.testing.assert_frame_equal(S.sensitivity_table([scene]), S.sensitivity_table(files))
+    assert len(S.load_runs([scene])) == 2
+
+
+def test_run_scene_runs_the_baseline_first_and_hands_it_on(monkeypatch):
+    calls = []
+
+    def fake(cfg, scene, name, flow_npz=None, baseline_json=None):
+        calls.append((name, baseline_json))
+        return {"variant": name, "runs": [{"mean_e_m": 0.5}]}
+
+    monkeypatch.setattr(S, "run_variant", fake)
+    out = S.run_scene(SCENES_CFG, "clouds")
+    assert calls[0] == (S.BASELINE, None) and [c[0] for c in calls[1:]] == S.variants(SCENES_CFG, "clouds")
+    assert all(b is out["variants"][0] for _, b in calls[1:])  # em-constant needs the baseline's mean e_m
+    assert [v["variant"] for v in out["variants"]] == [c[0] for c in calls]
+
+
 def test_sensitivity_table_needs_the_baseline(tmp_path):
     with pytest.raises(InputError, match="baseline"):
         S.sensitivity_table([_run_file(tmp_path, "clouds", "rotation-off", [0.5, 0.6])])

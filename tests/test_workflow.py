@@ -177,10 +177,9 @@ def check_editing_one_closure_refits_only_it(wd, tmp_path, repo):
     assert jobs.get("fit_closure") == 1 and "simulate_chunk" not in jobs and "design" not in jobs, jobs
     assert "closure=jc_power" in out
     # exactly the scenes that use it rerun: jc_power feeds only the `refit` provider (issue 16)
-    runs = scheduled_wildcards(out)
-    n_cloud, n_channel = (len(cfg["scenes"][s]["gammas"]) for s in ("clouds", "channel"))
-    assert runs["scene_clouds_run"] == {f"provider=refit, gi={i}" for i in range(n_cloud)}, runs
-    assert runs["scene_channel_run"] == {f"provider=refit, gi={i}" for i in range(n_channel)}, runs
+    runs = scheduled_wildcards(out)  # one job per provider runs all its gammas
+    assert runs["scene_clouds_run"] == {"provider=refit"}, runs
+    assert runs["scene_channel_run"] == {"provider=refit"}, runs
     assert "scene_sensitivity_run" not in runs and "scene_channel_flow" not in runs, runs
     assert jobs.get("scene_pair") == 1  # one job runs every provider of the pair scene
 

@@ -1,7 +1,8 @@
 # Scenes of the paper's Section 8 (issue 5): pair (Figs. 8-9), clouds (Figs. 11-13),
 # channel (Fig. 14).  Active only when the config has a `scenes:` section
-# (workflow/schemas/scenes.schema.yaml, docs/scenes.md).  Every (provider, gamma)
-# ensemble is one job, so editing one provider or adding a gamma reruns only that.
+# (workflow/schemas/scenes.schema.yaml, docs/scenes.md).  Every provider's ensembles
+# (all its gammas) are one job, so editing one provider reruns only its jobs; one job
+# per (provider, gamma) cost ~2 s of start-up each (imports, numba cache) for 2-10 s of work.
 # fmt: off
 # (snakefmt 2.1 re-nests the `if "clouds"` / `if "channel"` blocks below into the `if "pair"`
 # block, changing which rules exist: this file is kept out of its formatting)
@@ -19,7 +20,7 @@ if "scenes" in config:
         return P.canonical(keep)
 
     def _run_params(scene):
-        """The config one (provider, gamma) ensemble depends on: its scene without the provider
+        """The config one provider's ensembles depend on: its scene without the provider
         list and the snapshot choice, and its own provider (adding a provider reruns nothing else)."""
 
         def params(wildcards):
@@ -38,7 +39,6 @@ if "scenes" in config:
 
     wildcard_constraints:
         provider="|".join(sorted(SC["providers"])) or "NO_PROVIDER",
-        gi=r"\d+",
 
     rule warm_scenes:
         """Compile the scene engine once into numba's cache before the scene jobs load it
@@ -100,14 +100,14 @@ if "scenes" in config:
                 warm=SCENE_WARM,
                 code=code("scene_clouds_run.py"),
             output:
-                json="results/scenes/clouds/runs/{provider}_g{gi}.json",
-                npz="results/scenes/clouds/runs/{provider}_g{gi}.npz",
+                json=[f"results/scenes/clouds/runs/{{provider}}_g{i}.json" for i in range(len(SC["clouds"]["gammas"]))],
+                npz=[f"results/scenes/clouds/runs/{{provider}}_g{i}.npz" for i in range(len(SC["clouds"]["gammas"]))],
             params:
                 cfg=_run_params("clouds"),
             log:
-                "results/logs/scenes/clouds/{provider}_g{gi}.log",
+                "results/logs/scenes/clouds/{provider}.log",
             benchmark:
-                "results/benchmarks/scenes/clouds/{provider}_g{gi}.tsv"
+                "results/benchmarks/scenes/clouds/{provider}.tsv"
             threads: SCENE_THREADS
             script:
                 "../scripts/scene_clouds_run.py"
@@ -170,14 +170,14 @@ if "scenes" in config:
                 warm=SCENE_WARM,
                 code=code("scene_channel_run.py"),
             output:
-                json="results/scenes/channel/runs/{provider}_g{gi}.json",
-                npz="results/scenes/channel/runs/{provider}_g{gi}.npz",
+                json=[f"results/scenes/channel/runs/{{provider}}_g{i}.json" for i in range(len(SC["channel"]["gammas"]))],
+                npz=[f"results/scenes/channel/runs/{{provider}}_g{i}.npz" for i in range(len(SC["channel"]["gammas"]))],
             params:
                 cfg=_run_params("channel"),
             log:
-                "results/logs/scenes/channel/{provider}_g{gi}.log",
+                "results/logs/scenes/channel/{provider}.log",
             benchmark:
-                "results/benchmarks/scenes/channel/{provider}_g{gi}.tsv"
+                "results/benchmarks/scenes/channel/{provider}.tsv"
             threads: SCENE_THREADS
             script:
                 "../scripts/scene_channel_run.py"
@@ -211,12 +211,13 @@ if "scenes" in config:
         ALL_TARGETS.extend(rules.scene_channel_summary.output)
         ALL_TARGETS.extend(rules.scene_channel_flow.output)
 
-    # One factor at a time from each scene's baseline (issue 12): one job per
-    # (scene, variant), paired seeds; results/scenes/sensitivity.csv.
+    # One factor at a time from each scene's baseline (issue 12): one job per scene runs its
+    # baseline and every variant (they depend on the same config), paired seeds;
+    # results/scenes/sensitivity.csv.
     if "sensitivity" in SC:
         from cohesive.study import sensitivity as SS
 
-        SENS_RUNS = [(s, v) for s in SW.SCENES if s in SC for v in [SS.BASELINE] + SS.variants(SC, s)]
+        SENS_SCENES = [s for s in SW.SCENES if s in SC]
         SENS_PROVIDER = SS.settings(SC)["provider"]
 
         def _sens_params(wildcards):
@@ -229,8 +230,6 @@ if "scenes" in config:
             inp = {"closures": SW.provider_files(SC, SENS_PROVIDER)}
             if wildcards.scene == "channel":
                 inp["flow"] = "results/scenes/channel/flow.npz"
-            if wildcards.variant == "em-constant":
-                inp["baseline"] = f"results/scenes/sensitivity/{wildcards.scene}/{SS.BASELINE}.json"
             return inp
 
         rule scene_sensitivity_run:
@@ -239,23 +238,22 @@ if "scenes" in config:
                 warm=SCENE_WARM,
                 code=code("scene_sensitivity_run.py"),
             output:
-                json="results/scenes/sensitivity/{scene}/{variant}.json",
+                json="results/scenes/sensitivity/{scene}.json",
             params:
                 cfg=_sens_params,
             wildcard_constraints:
                 scene="|".join(SW.SCENES),
-                variant="|".join(sorted(set(v for _, v in SENS_RUNS))),
             log:
-                "results/logs/scenes/sensitivity/{scene}/{variant}.log",
+                "results/logs/scenes/sensitivity/{scene}.log",
             benchmark:
-                "results/benchmarks/scenes/sensitivity/{scene}/{variant}.tsv"
+                "results/benchmarks/scenes/sensitivity/{scene}.tsv"
             threads: SCENE_THREADS
             script:
                 "../scripts/scene_sensitivity_run.py"
 
         rule scene_sensitivity:
             input:
-                json=[f"results/scenes/sensitivity/{s}/{v}.json" for s, v in SENS_RUNS],
+                json=[f"results/scenes/sensitivity/{s}.json" for s in SENS_SCENES],
                 code=code("scene_sensitivity.py"),
             output:
                 table="results/scenes/sensitivity.csv",

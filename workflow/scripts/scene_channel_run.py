@@ -1,8 +1,9 @@
-"""Channel scene: every seed of one (provider, gamma)."""
+"""Channel scene: every seed of every gamma of one provider."""
 from cohesive.study import pipeline
 from cohesive.scenes import workflow
 
 pipeline.setup_logging(snakemake.log[0])
 pipeline.set_threads(snakemake.threads)
-workflow.run_channel_ensemble(snakemake.params.cfg, snakemake.wildcards.provider, snakemake.wildcards.gi,
-                              snakemake.input.flow, snakemake.output.json, snakemake.output.npz)
+for gi, (json_path, npz_path) in enumerate(zip(snakemake.output.json, snakemake.output.npz)):
+    workflow.run_channel_ensemble(snakemake.params.cfg, snakemake.wildcards.provider, gi,
+                                  snakemake.input.flow, json_path, npz_path)

@@ -10,11 +10,12 @@ R^2 in the fit space (of ln y for ``log``, of y for ``relative``), RMS and
 maximum relative error, k-fold cross-validated RMS relative error, the number
 of points and the fitted range of every input (the closure's validity range).
 
-Cross-validation folds: one shuffled split, :func:`kfold`
-(``sklearn.model_selection.KFold(cv_folds, shuffle=True, random_state=seed)``),
-for everything.  For ``poly`` the total degree is chosen on these folds
-(scikit-learn ``PolynomialFeatures`` + ``LinearRegression`` on the centred log
-inputs, mean of the per-fold RMS of ln y); the reported ``cv_rms_rel`` refits
+Cross-validation folds: one shuffled split, :func:`kfold` (the folds of
+``sklearn.model_selection.KFold(cv_folds, shuffle=True, random_state=seed)``,
+written out in numpy), for everything.  For ``poly`` the total degree is chosen
+on these folds (:func:`cv_rms_log`: least squares on the standardised log inputs,
+mean of the per-fold RMS of ln y; the score of scikit-learn's ``PolynomialFeatures``
++ ``LinearRegression``, which the tests check); the reported ``cv_rms_rel`` refits
 the chosen form on the same folds, so for ``poly`` it is slightly optimistic
 (the degree choice is not nested).
 """
@@ -75,12 +76,25 @@ def select(df: pd.DataFrame, spec: ClosureSpec):
 def kfold(n: int, k: int, seed: int) -> list:
     """(train, test) index arrays of the shuffled k-fold split of ``n`` points (k capped at n).
 
-    ``sklearn.model_selection.KFold(k, shuffle=True, random_state=seed)``: the
-    one split used both to choose a ``poly`` degree and for the reported CV error.
+    The split of ``sklearn.model_selection.KFold(k, shuffle=True, random_state=seed)``,
+    index for index (tests/test_closures.py checks it against scikit-learn): the
+    indices are shuffled by ``numpy.random.RandomState(seed)``, cut into k folds
+    whose first ``n % k`` are one longer, and both halves are returned sorted.
+    The one split chooses a ``poly`` degree and gives the reported CV error.
+    Written out because importing scikit-learn cost ~1 s of CPU in every fit job.
     """
-    from sklearn.model_selection import KFold  # imported here: scikit-learn costs ~1 s of start-up
-
-    return list(KFold(min(k, n), shuffle=True, random_state=seed).split(np.arange(n)))
+    k = min(k, n)
+    order = np.arange(n)
+    np.random.RandomState(seed).shuffle(order)
+    sizes = np.full(k, n // k)
+    sizes[: n % k] += 1
+    folds, start = [], 0
+    for size in sizes:
+        test = np.zeros(n, dtype=bool)
+        test[order[start:start + size]] = True
+        folds.append((np.flatnonzero(~test), np.flatnonzero(test)))
+        start += size
+    return folds
 
 
 def _residual_fn(spec, x, y, extra):
@@ -137,24 +151,31 @@ def _poly_transform(x):
     return mu, np.where(s > 0, s, 1.0)
 
 
+def cv_rms_log(M, ly, folds) -> float:
+    """Mean over ``folds`` of the test RMS of ln y from least squares on the training rows.
+
+    ``M`` is the design matrix (constant column included), ``ly`` = ln y: the score
+    scikit-learn's ``cross_val_score(..., scoring="neg_root_mean_squared_error")``
+    reports (with the sign flipped) for a linear regression on those columns.
+    """
+    rms = []
+    for tr, te in folds:
+        c = np.linalg.lstsq(M[tr], ly[tr], rcond=None)[0]
+        rms.append(float(np.sqrt(np.mean((M[te] @ c - ly[te]) ** 2))))
+    return float(np.mean(rms))
+
+
 def choose_degree(spec, x, y):
     """Total degree of ``poly`` minimising the k-fold CV RMS of ln y; returns (degree, {degree: score})."""
-    # imported here: scikit-learn costs ~1 s of start-up and only poly needs it
-    from sklearn.linear_model import LinearRegression
-    from sklearn.model_selection import cross_val_score
-    from sklearn.pipeline import make_pipeline
-    from sklearn.preprocessing import PolynomialFeatures
-
     mu, s = _poly_transform(x)
-    z = (np.log(x) - mu) / s
+    ly = np.log(y)
     folds = kfold(len(y), spec.cv_folds, spec.seed)
     scores = {}
     for d in spec.degrees:
-        n_terms = forms.poly_terms(len(spec.inputs), d).shape[0]
-        if n_terms >= len(y) * (1 - 1 / spec.cv_folds):
+        terms = forms.poly_terms(len(spec.inputs), d)
+        if terms.shape[0] >= len(y) * (1 - 1 / spec.cv_folds):
             continue  # under-determined in a fold
-        model = make_pipeline(PolynomialFeatures(d), LinearRegression())
-        scores[d] = float(-cross_val_score(model, z, np.log(y), cv=folds, scoring="neg_root_mean_squared_error").mean())
+        scores[d] = cv_rms_log(forms.poly_design(x, terms, mu, s), ly, folds)
     if not scores:
         raise ValueError(f"closure {spec.name}: too few points ({len(y)}) for any of degrees {spec.degrees}")
     return min(scores, key=scores.get), scores

@@ -182,7 +182,7 @@ def record_arrays(prefix, rec):
 
 
 def run_clouds_ensemble(cfg, name, gi, json_path, npz_path):
-    """All seeds of one (provider, gamma) of the clouds scene."""
+    """All seeds of one (provider, gamma) of the clouds scene (``gi``: index into the scene's gammas)."""
     scene = clouds_scene(cfg)
     oc = provider(cfg, name)
     g = scene.gammas[int(gi)]

@@ -8,8 +8,9 @@ paired replicates (same initial state per seed) and the effect's 95 % CI
 is the Student-t interval of the per-seed differences.
 
 :data:`VARIANTS` is the catalogue; :func:`run_variant` runs one variant of
-one scene and :func:`sensitivity_table` turns the run files into
-``results/scenes/sensitivity.csv``.
+one scene, :func:`run_scene` the baseline and every variant of one scene (one
+pipeline job per scene, ``results/scenes/sensitivity/<scene>.json``), and
+:func:`sensitivity_table` turns the run files into ``results/scenes/sensitivity.csv``.
 """
 from __future__ import annotations
 
@@ -186,9 +187,9 @@ def run_variant(cfg, scene, name, flow_npz=None, baseline_json=None):
         ``"baseline"`` or a :data:`VARIANTS` name.
     flow_npz : path, optional
         The channel's spun-up flow (``results/scenes/channel/flow.npz``).
-    baseline_json : path, optional
-        The baseline's run file (needed by ``em-constant``: e_m is held at
-        the baseline's mean e_m over all particle collisions).
+    baseline_json : path or dict, optional
+        The baseline's run file or its run dict (needed by ``em-constant``: e_m is
+        held at the baseline's mean e_m over all particle collisions).
 
     Returns
     -------
@@ -204,7 +205,7 @@ def run_variant(cfg, scene, name, flow_npz=None, baseline_json=None):
     oc = make_provider(prov, name=settings(cfg)["provider"])
     e_fix = None
     if name == "em-constant":
-        base = json.loads(Path(baseline_json).read_text())
+        base = baseline_json if isinstance(baseline_json, dict) else json.loads(Path(baseline_json).read_text())
         ems = np.array([r["mean_e_m"] for r in base["runs"]], dtype=float)
         # a baseline without particle collisions has no e_m to hold: the variant is the baseline
         e_fix = float(ems[np.isfinite(ems)].mean()) if np.isfinite(ems).any() else None
@@ -234,6 +235,36 @@ def run_variant(cfg, scene, name, flow_npz=None, baseline_json=None):
     return {"scene": scene, "variant": name, "factor": v.factor if v else BASELINE,
             "level": v.level if v else BASELINE, "baseline_level": v.baseline_level if v else BASELINE,
             "gamma": gamma, "provider": settings(cfg)["provider"], "runs": runs}
+
+
+def run_scene(cfg, scene, flow_npz=None, log=None) -> dict:
+    """The baseline and every variant of one scene (:func:`run_variant` each, baseline first).
+
+    One pipeline job per scene: every variant of a scene depends on the same config
+    (the scene, the material and the sensitivity section), so one job per variant
+    only multiplied the start-up (~2 s each for 2-7 s of work).
+
+    Returns
+    -------
+    dict
+        ``scene`` and ``variants``: the run dicts of :func:`run_variant`, baseline first.
+    """
+    base = run_variant(cfg, scene, BASELINE, flow_npz=flow_npz)
+    done = [base]
+    for name in variants(cfg, scene):
+        done.append(run_variant(cfg, scene, name, flow_npz=flow_npz, baseline_json=base))
+        if log is not None:
+            log(f"sensitivity {scene} {name}: {done[-1]['runs']}")
+    return {"scene": scene, "variants": done}
+
+
+def load_runs(paths) -> list:
+    """The run dicts in ``paths``: files of :func:`run_scene` (``variants``) or of one :func:`run_variant`."""
+    runs = []
+    for p in paths:
+        d = json.loads(Path(p).read_text())
+        runs.extend(d["variants"] if "variants" in d else [d])
+    return runs
 
 
 #: the metrics reported per scene (issue 12: pair thresholds; clouds efficiency and mean e_m; channel efficiency)
@@ -272,8 +303,8 @@ def _metric_rows(base, var, metric, deterministic):
 
 
 def sensitivity_table(run_jsons) -> pd.DataFrame:
-    """``sensitivity.csv`` from the run files of every (scene, variant), baselines included."""
-    runs = [json.loads(Path(p).read_text()) for p in run_jsons]
+    """``sensitivity.csv`` from the run files (:func:`load_runs`) of every scene and variant, baselines included."""
+    runs = load_runs(run_jsons)
     base = {r["scene"]: r for r in runs if r["variant"] == BASELINE}
     rows = []
     for r in runs:
