@@ -34,6 +34,12 @@ from cohesive.study import snakefile as _snakefile  # noqa: E402
 
 _snakefile.check_config(config)
 
+# Snakemake re-walks the ready jobs on a 1-s timer whose chains multiply with every finished job
+# (hundreds of CPU seconds in the main process of the default pipeline): keep one pending
+from cohesive.study import scheduling as _scheduling  # noqa: E402
+
+_scheduling.coalesce_reevaluations()
+
 ALL_TARGETS = []
 
 
