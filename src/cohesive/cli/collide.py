@@ -199,14 +199,14 @@ def batch(a) -> int:
     if a.wall or a.json:
         raise InputError(f"{'--wall' if a.wall else '--json'} cannot be combined with --from")
     tables.check_out(a.out)
+    if not a.cmap and not tables.is_parquet(a.out):
+        return _batch_csv(a)
     table, v = tables.read(a.infile, tables.REQUIRED)
     if a.cmap:
         cm = load_map(a)
         res = cm.evaluate(*(v[c] for c in tables.REQUIRED), threads=a.threads)
         print(f"collision map {a.cmap}: {cm.n_fallback} of {table.num_rows} rows outside its domain (integrator)",
               file=sys.stderr)
-    elif not tables.is_parquet(a.out):
-        return _batch_csv(a, table, v)
     else:
         res = collide_batch(*(v[c] for c in tables.REQUIRED), **_options(a), threads=a.threads,
                             progress=sys.stderr.isatty())
@@ -216,44 +216,51 @@ def batch(a) -> int:
     return _summary(a, table.num_rows, res)
 
 
-#: rows integrated per block of a CSV batch: block k is written while block k + 1 is integrated
-BLOCK_ROWS = 16384
+#: rows of a CSV batch's blocks (:func:`cohesive.cli.stream.block_size`): the first, the largest, and the
+#: least near the end.  Block k is written while block k + 1 is integrated; the first starts after one chunk is
+#: read, and the last, written after the integration has ended, is short.
+FIRST_ROWS, BLOCK_ROWS, LAST_ROWS = 1024, 16384, 1024
 
 
-def _batch_csv(a, table, v) -> int:
-    """Integrate and write a CSV batch block by block, the writing of one block overlapping the next's integration.
+def _batch_csv(a) -> int:
+    """A batch with CSV output: read, integrate and write overlapping (:mod:`cohesive.cli.stream`).
 
-    Both run without the GIL (numba's parallel batch kernel and pyarrow's CSV
-    writer), so on a machine with a free core the writing costs no wall time
-    but that of the last block.
+    The reader, the integrator (numba's parallel batch kernel) and pyarrow's
+    CSV writer all run without the GIL, so on a machine with a free core the
+    reading and writing cost no wall time but that of the first chunk and
+    the last block.
     """
-    from cohesive.cli import tables
+    from cohesive.cli import stream, tables
     from cohesive.integrator import collide_batch
 
-    n = table.num_rows
+    rows = stream.Rows(a.infile, tables.REQUIRED)
     parts = []
     bar = None
     if sys.stderr.isatty():
         from tqdm import tqdm
 
-        bar = tqdm(total=n, unit="collision", disable=None)
+        bar = tqdm(total=rows.total(), unit="collision", disable=None)
 
     def blocks():
-        for s in range(0, n, BLOCK_ROWS):
-            res = collide_batch(*(v[c][s:s + BLOCK_ROWS] for c in tables.REQUIRED), **_options(a), threads=a.threads)
-            parts.append(res)
-            if bar is not None:
-                bar.update(len(res["status"]))
-            yield tables.with_columns(table.slice(s, BLOCK_ROWS), {k: res[k] for k in OUT_KEYS})
+        try:
+            for _, table, v in rows.blocks(FIRST_ROWS, BLOCK_ROWS, LAST_ROWS):
+                res = collide_batch(*(v[c] for c in tables.REQUIRED), **_options(a), threads=a.threads)
+                parts.append(res)
+                if bar is not None:
+                    bar.total = rows.total()
+                    bar.update(len(res["status"]))
+                yield tables.with_columns(table, {k: res[k] for k in OUT_KEYS})
+        finally:
+            rows.close()
 
-    names = table.column_names + [k for k in OUT_KEYS if k not in table.column_names]
+    names = rows.names + [k for k in OUT_KEYS if k not in rows.names]
     try:
-        tables.write_csv_blocks(a.out, names, blocks(), tables.needs_quotes(table))
+        tables.write_csv_blocks(a.out, names, blocks(), rows.quoted)
     finally:
         if bar is not None:
             bar.close()
     res = {k: np.concatenate([p[k] for p in parts]) if parts else np.zeros(0) for k in ("status", "stuck")}
-    return _summary(a, n, res)
+    return _summary(a, sum(len(p["status"]) for p in parts), res)
 
 
 def _summary(a, n: int, res) -> int:

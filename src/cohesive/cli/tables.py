@@ -40,8 +40,8 @@ def is_parquet(path: str) -> bool:
     return path.lower().endswith(PARQUET_EXT)
 
 
-def _source(path: str):
-    """(bytes or path, display name, is Parquet) of ``--from``."""
+def source(path: str):
+    """(bytes or path, display name, is Parquet) of ``--from``; stdin (``-``) is read whole."""
     if path == "-":
         data = sys.stdin.buffer.read()
         return data, "stdin", data[:4] == b"PAR1"
@@ -64,24 +64,41 @@ def read(path: str, required=REQUIRED) -> tuple:
         Missing file or column, unreadable table, or a cell that is not a
         number or out of range (naming row and column; row 1 is the CSV header).
     """
-    src, name, parquet = _source(path)
-    if parquet:
-        try:
-            table = pq.read_table(pa.BufferReader(src) if isinstance(src, bytes) else src)
-        except (pa.ArrowException, OSError) as err:
-            raise InputError(f"--from {name}: cannot be read as Parquet: {err}") from None
-    else:
-        table = _read_csv(src, name, required)
-    missing = [c for c in required if c not in table.column_names]
+    src, name, parquet = source(path)
+    table = read_parquet(src, name) if parquet else _read_csv(src, name, required)
+    check_columns(table.column_names, name, required)
+    return table, validate(table, src, name, parquet, required)
+
+
+def read_parquet(src, name: str) -> pa.Table:
+    """The whole Parquet table ``src`` (a path or bytes, shown as ``name`` in errors)."""
+    try:
+        return pq.read_table(pa.BufferReader(src) if isinstance(src, bytes) else src)
+    except (pa.ArrowException, OSError) as err:
+        raise InputError(f"--from {name}: cannot be read as Parquet: {err}") from None
+
+
+def check_columns(names, name: str, required=REQUIRED) -> None:
+    """Raise an InputError naming the required columns missing from ``names``."""
+    missing = [c for c in required if c not in names]
     if missing:
         raise InputError(f"--from {name}: missing column(s) {', '.join(missing)}; required: {', '.join(required)}")
+
+
+def validate(table: pa.Table, src, name: str, parquet: bool, required=REQUIRED) -> dict:
+    """{column: float64 array} of the ``required`` columns of ``table``, each cast and range-checked whole.
+
+    ``table`` is the input ``src`` or, for a CSV, any run of its rows (a block
+    of the streaming reader): a failed check starts the slow pass over the
+    whole ``src``, which names the first bad row and column of the input.
+    """
     values = {}
     for col in required:
         v = _floats(table.column(col))
         if v is None or not _in_range(v, col).all():
-            _raise_first_bad(src, name, parquet, table, required)
+            raise_first_bad(src, name, parquet, table, required)
         values[col] = np.ascontiguousarray(v, dtype=np.float64)
-    return table, values
+    return values
 
 
 def _floats(column):
@@ -107,18 +124,58 @@ def _header(src) -> list:
     return next(csv.reader([line]), [])
 
 
-def _read_csv(src, name: str, required) -> pa.Table:
+def _convert(src, name: str, required) -> pacsv.ConvertOptions:
+    """Every column of the header as text (the required ones are cast by :func:`validate`)."""
     header = _header(src)
     if not header:
         raise InputError(f"--from {name}: empty file; expected a header with {', '.join(required)}")
-    types = {c: pa.string() for c in header}  # every cell as written; the required ones are cast in read()
-    convert = pacsv.ConvertOptions(column_types=types, strings_can_be_null=False, quoted_strings_can_be_null=False)
+    return pacsv.ConvertOptions(column_types={c: pa.string() for c in header}, strings_can_be_null=False,
+                                quoted_strings_can_be_null=False)
+
+
+def _read_csv(src, name: str, required) -> pa.Table:
+    convert = _convert(src, name, required)
     try:
         return pacsv.read_csv(io.BytesIO(src) if isinstance(src, bytes) else src, convert_options=convert)
     except (pa.ArrowInvalid, UnicodeDecodeError):
         # not numeric, a ragged row, bad encoding: the slow pass names the place
-        _raise_first_bad(src, name, False, None, required)
-        raise  # pragma: no cover - _raise_first_bad always raises for a table pyarrow refuses
+        raise_first_bad(src, name, False, None, required)
+        raise  # pragma: no cover - raise_first_bad always raises for a table pyarrow refuses
+
+
+#: bytes per chunk of the streaming CSV reader (pyarrow's default block size, as read_csv uses)
+CHUNK_BYTES = 1 << 20
+
+
+def open_csv(src, name: str, required=REQUIRED) -> pacsv.CSVStreamingReader:
+    """pyarrow's streaming reader over the CSV ``src``: one chunk of :data:`CHUNK_BYTES` per batch, every cell as text.
+
+    Single-threaded (it runs beside the integrator).  The header is checked
+    for the ``required`` columns; a chunk pyarrow refuses raises the slow
+    pass's InputError, here and in :func:`next_batch`.
+    """
+    convert = _convert(src, name, required)
+    options = pacsv.ReadOptions(use_threads=False, block_size=CHUNK_BYTES)
+    try:
+        reader = pacsv.open_csv(io.BytesIO(src) if isinstance(src, bytes) else src, read_options=options,
+                                convert_options=convert)
+    except (pa.ArrowInvalid, UnicodeDecodeError):
+        raise_first_bad(src, name, False, None, required)
+        raise  # pragma: no cover
+    if any(c not in reader.schema.names for c in required):
+        raise_first_bad(src, name, False, None, required)  # a ragged row later on is reported first, as by read()
+    return reader
+
+
+def next_batch(reader, src, name: str, required=REQUIRED):
+    """The next batch of :func:`open_csv`'s ``reader`` as a table, or None at the end of the input."""
+    try:
+        return pa.Table.from_batches([reader.read_next_batch()])
+    except StopIteration:
+        return None
+    except (pa.ArrowInvalid, UnicodeDecodeError):
+        raise_first_bad(src, name, False, None, required)
+        raise  # pragma: no cover
 
 
 def _csv_rows(src, name):
@@ -129,7 +186,7 @@ def _csv_rows(src, name):
         raise InputError(f"--from {name}: cannot be read as CSV: {err}") from None
 
 
-def _raise_first_bad(src, name, parquet, table, required):
+def raise_first_bad(src, name, parquet, table, required):
     """The slow pass, on error only: raise an InputError for the first bad row (then column)."""
     if parquet:
         header = table.column_names
@@ -221,32 +278,51 @@ def needs_quotes(table: pa.Table) -> bool:
     return False
 
 
-def write_csv_blocks(path: str, names, blocks, quoted: bool) -> None:
+def write_csv_blocks(path: str, names, blocks, quoted) -> None:
     """Write the CSV header ``names`` and then the tables ``blocks`` (same columns), in order, to ``path``.
 
-    ``blocks`` may be a generator that computes each block: while block k is
-    formatted (pyarrow's writer, which releases the GIL) and written by a
-    background thread, the caller's generator computes block k + 1.  No
-    quotes, unless ``quoted`` (every text cell quoted, as pyarrow's "needed"
-    style does).  The header is written as Python's csv module writes it.
-    ``path`` is written atomically; ``-`` is stdout.
+    ``blocks`` may be a generator that computes each block: a background
+    thread formats (pyarrow's writer, which releases the GIL) and writes each
+    block while the caller's generator computes the next ones.  The header is
+    written as Python's csv module writes it.  ``path`` is written
+    atomically; ``-`` is stdout.
+
+    Parameters
+    ----------
+    path : str
+        Output file, or ``-`` for stdout.
+    names : list of str
+        The header.
+    blocks : iterable of pyarrow.Table
+        The rows, in order.
+    quoted : bool or callable
+        Quote every text cell (as pyarrow's "needed" style does), or none.  A
+        callable returning the choice is called once in the writer thread
+        before anything is written, and may block: nothing reaches ``path``
+        (stdout) until it returns, and if it raises, nothing is written.
+        Meanwhile the caller goes on computing blocks, which queue up.
     """
+    from collections import deque
     from concurrent.futures import ThreadPoolExecutor
 
     head = io.StringIO()
     csv.writer(head, lineterminator="\n").writerow(list(names))
-    options = _QUOTED if quoted else _PLAIN
+
+    def start(fh):
+        q = quoted() if callable(quoted) else quoted
+        fh.write(head.getvalue().encode())
+        return _QUOTED if q else _PLAIN
 
     def fill(fh) -> None:
-        fh.write(head.getvalue().encode())
         with ThreadPoolExecutor(max_workers=1) as pool:
-            pending = None
+            options = pool.submit(start, fh)
+            pending = deque([options])
             for block in blocks:
-                if pending is not None:
-                    pending.result()  # one block in flight; its errors surface here
-                pending = pool.submit(_write_block, block, fh, options)
-            if pending is not None:
-                pending.result()
+                pending.append(pool.submit(lambda b: _write_block(b, fh, options.result()), block))
+                while pending and (pending[0].done() or (len(pending) > _MAX_PENDING and options.done())):
+                    pending.popleft().result()  # errors surface here
+            for f in pending:
+                f.result()
 
     if path == "-":
         sys.stdout.flush()
@@ -260,6 +336,10 @@ def write_csv_blocks(path: str, names, blocks, quoted: bool) -> None:
             fill(fh)
 
     atomic_write(path, to_file)
+
+
+#: blocks queued for the writer before the caller waits for the oldest (while ``quoted`` blocks, they queue freely)
+_MAX_PENDING = 2
 
 
 def _write_block(table: pa.Table, fh, options) -> None:
