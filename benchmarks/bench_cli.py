@@ -6,9 +6,9 @@ as CSV and Parquet, then times, interleaved and best of ``--repeats``:
 * ``collide_batch`` on the arrays (the integrator with its gamma = 0 partner);
 * the CLI in this process, ``main(["collide", "--from", IN, "--out", OUT, "--threads", "1"])``,
   for CSV and Parquet input/output;
-* the CSV run again as one block (``cohesive.cli.collide.BLOCK_ROWS`` beyond the row
-  count: integrate everything, then write; the CLI before the block-wise overlap of
-  writing with integrating), for a before/after in one run;
+* the CSV run again as one block (``cohesive.cli.collide.FIRST_ROWS``, ``BLOCK_ROWS`` and
+  ``LAST_ROWS`` beyond the row count: read everything, integrate, then write; the CLI
+  before reading and writing overlapped the integration), for a before/after in one run;
 * optionally a second CLI implementation from a file (``--other path/to/cli.py``, e.g. an
   older ``cohesive/cli.py``) on the same files, for a before/after in one run.
 
@@ -53,13 +53,14 @@ def _time(fn):
 
 
 def _one_block(fn):
-    """Run ``fn`` with the CSV batch integrated as one block (no overlap of writing and integrating)."""
-    rows = cohesive.cli.collide.BLOCK_ROWS
-    cohesive.cli.collide.BLOCK_ROWS = 1 << 62
+    """Run ``fn`` with the CSV batch integrated as one block: read everything, integrate, then write (no overlap)."""
+    C = cohesive.cli.collide
+    sizes = C.FIRST_ROWS, C.BLOCK_ROWS, C.LAST_ROWS
+    C.FIRST_ROWS = C.BLOCK_ROWS = C.LAST_ROWS = 1 << 62
     try:
         return fn()
     finally:
-        cohesive.cli.collide.BLOCK_ROWS = rows
+        C.FIRST_ROWS, C.BLOCK_ROWS, C.LAST_ROWS = sizes
 
 
 class _Replay:

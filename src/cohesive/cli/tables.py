@@ -2,9 +2,10 @@
 
 The format follows the file extension (``.parquet``/``.pq`` Parquet, anything else
 CSV); ``-`` is stdin (CSV, or Parquet recognised by its magic bytes) or stdout
-(CSV).  Reading is pyarrow's multi-threaded C++ parser, every CSV column as
-text; the required columns are converted to float64 (pyarrow's cast) and
-checked as whole arrays.  Only when a check fails does a second, row-by-row
+(CSV).  Reading is pyarrow's C++ parser (:func:`read`: the whole table,
+multi-threaded; :func:`open_csv`: chunk by chunk, for :mod:`cohesive.cli.stream`),
+every CSV column as text; the required columns are converted to float64
+(pyarrow's cast) and checked as whole arrays (:func:`validate`).  Only when a check fails does a second, row-by-row
 pass over the text find the first bad row and column and quote the cell as
 written.  Every input column is carried through unchanged: a CSV cell is
 written back as the user wrote it (no float formatting of the inputs, which
