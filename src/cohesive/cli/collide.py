@@ -233,7 +233,7 @@ def _batch_csv(a) -> int:
     from cohesive.cli import stream, tables
     from cohesive.integrator import collide_batch
 
-    rows = stream.Rows(a.infile, tables.REQUIRED)
+    rows = stream.Rows(a.infile, tables.REQUIRED, first=FIRST_ROWS)
     parts = []
     bar = None
     if sys.stderr.isatty():

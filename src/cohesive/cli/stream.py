@@ -47,6 +47,9 @@ class Rows:
         ``--from``: a CSV or Parquet file, or ``-`` for stdin.
     required : tuple of str
         The columns cast to float64 and checked (:data:`cohesive.cli.tables.RANGE`).
+    first : int
+        Rows of the caller's first block: they are checked and handed out
+        before the rest of the first chunk.
 
     Raises
     ------
@@ -56,11 +59,11 @@ class Rows:
         :meth:`block` or :meth:`quoted`: a bad cell or row of the CSV.
     """
 
-    def __init__(self, path: str, required=tables.REQUIRED):
+    def __init__(self, path: str, required=tables.REQUIRED, first: int = 1024):
         self._cond = threading.Condition()
-        self._tables: list = []  # one pyarrow.Table per chunk read
-        self._values: list = []  # per chunk: {column: float64 array}
-        self._ends = [0]  # rows read before chunk i: _ends[i]; all rows read: _ends[-1]
+        self._tables: list = []  # the rows read: one pyarrow.Table per chunk (the first chunk in two)
+        self._values: list = []  # and its {column: float64 array}
+        self._ends = [0]  # rows before table i: _ends[i]; all rows read: _ends[-1]
         self._quoted = False
         self._done, self._error, self._stop = False, None, False
         src, name, parquet = tables.source(path)
@@ -73,18 +76,18 @@ class Rows:
             return
         reader = tables.open_csv(src, name, required)
         self.names = reader.schema.names
-        threading.Thread(target=self._read, args=(reader, src, name, required), daemon=True,
+        threading.Thread(target=self._read, args=(reader, src, name, required, max(1, first)), daemon=True,
                          name="cohesive-csv-reader").start()
 
-    def _add(self, table: pa.Table, values: dict, quoted: bool) -> None:
+    def _add(self, table: pa.Table, values: dict, quoted: bool | None = None) -> None:
         with self._cond:
             self._tables.append(table)
             self._values.append(values)
             self._ends.append(self._ends[-1] + table.num_rows)
-            self._quoted = self._quoted or quoted
             self._cond.notify_all()
+        self._quoted = self._quoted or (tables.needs_quotes(table) if quoted is None else quoted)
 
-    def _read(self, reader, src, name, required) -> None:
+    def _read(self, reader, src, name, required, first: int) -> None:
         error = None
         try:
             while True:
@@ -93,8 +96,11 @@ class Rows:
                 table = tables.next_batch(reader, src, name, required)
                 if table is None:
                     break
-                if table.num_rows:
-                    self._add(table, tables.validate(table, src, name, False, required), tables.needs_quotes(table))
+                # the first rows alone first: the caller starts integrating before the rest of the chunk is checked
+                pieces = (table.slice(0, first), table.slice(first)) if not self._tables else (table,)
+                for piece in pieces:
+                    if piece.num_rows:
+                        self._add(piece, tables.validate(piece, src, name, False, required))
         except BaseException as err:  # handed to the caller's thread
             error = err
         with self._cond:

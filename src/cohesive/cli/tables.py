@@ -5,9 +5,9 @@ CSV); ``-`` is stdin (CSV, or Parquet recognised by its magic bytes) or stdout
 (CSV).  Reading is pyarrow's C++ parser (:func:`read`: the whole table,
 multi-threaded; :func:`open_csv`: chunk by chunk, for :mod:`cohesive.cli.stream`),
 every CSV column as text; the required columns are converted to float64
-(pyarrow's cast) and checked as whole arrays (:func:`validate`).  Only when a check fails does a second, row-by-row
-pass over the text find the first bad row and column and quote the cell as
-written.  Every input column is carried through unchanged: a CSV cell is
+(pyarrow's cast) and checked as whole arrays (:func:`validate`).  Only when a
+check fails does a second, row-by-row pass over the text find the first bad
+row and column and quote the cell as written.  Every input column is carried through unchanged: a CSV cell is
 written back as the user wrote it (no float formatting of the inputs, which
 was a third of the CSV writer's time); Parquet output gets the inputs as
 float64.
@@ -339,8 +339,9 @@ def write_csv_blocks(path: str, names, blocks, quoted) -> None:
     atomic_write(path, to_file)
 
 
-#: blocks queued for the writer before the caller waits for the oldest (while ``quoted`` blocks, they queue freely)
-_MAX_PENDING = 2
+#: blocks queued for the writer before the caller waits for the oldest (while ``quoted`` blocks, they queue freely);
+#: 1: block k - 1 must be written before block k + 1 is integrated, so the writer is at most one block behind
+_MAX_PENDING = 1
 
 
 def _write_block(table: pa.Table, fh, options) -> None:
