@@ -33,27 +33,27 @@ def _one_block(monkeypatch):
         monkeypatch.setattr(C, name, 1 << 62)
 
 
-@pytest.mark.parametrize("total", [1, 2, 5, 17, 1000, 1025, 5000, 100000])
+@pytest.mark.parametrize("total", [1, 2, 5, 17, 1000, 1025, 2049, 3000, 5000, 100000, 1234567])
 @pytest.mark.parametrize("known_after", [0, 3])
 def test_block_sizes_cover_the_rows_growing_then_shrinking(total, known_after):
-    """Sizes add up to the rows; the first is `first`; none exceeds `largest`; the last is at most `last`
-    once the total is known in time (from the start, or only after three blocks: then a short input may end
-    on a larger block)."""
-    first, largest, last = 1024, 16384, 1024
+    """Sizes add up to the rows, none exceeds `largest`, the first at most `first`, growing to a peak and then
+    shrinking; with the total known in time (from the start, or only after three blocks: then a short input
+    may end on a larger block) the final block is `last` rows (or the whole input, if that is shorter)."""
+    first, largest, last = 1024, 16384, 2048
     sizes, start = [], 0
     while start < total:
         size = min(stream.block_size(sizes[-1] if sizes else 0, start, total if len(sizes) >= known_after else None,
                                      first, largest, last), total - start)
         sizes.append(size)
         start += size
-    assert sum(sizes) == total and sizes[0] == min(first, total) and max(sizes) <= largest
+    assert sum(sizes) == total and max(sizes) <= largest and sizes[0] <= max(first, min(total, last))
     if known_after == 0 or total >= 100000:
-        assert sizes[-1] <= last
+        assert sizes[-1] == last if total > last else sizes == [total]
     peak = sizes.index(max(sizes))
     assert sizes[:peak + 1] == sorted(sizes[:peak + 1])  # growing, then
     assert sizes[peak:] == sorted(sizes[peak:], reverse=True)  # shrinking
     if total >= 100000:
-        assert largest in sizes and len(sizes) < total // largest + 12
+        assert sizes[:3] == [first, 4 * first, largest] and len(sizes) <= total // largest + 4
 
 
 @pytest.mark.parametrize("quoted_at", [None, 57])

@@ -217,9 +217,9 @@ def batch(a) -> int:
 
 
 #: rows of a CSV batch's blocks (:func:`cohesive.cli.stream.block_size`): the first, the largest, and the
-#: least near the end.  Block k is written while block k + 1 is integrated; the first starts after one chunk is
-#: read, and the last, written after the integration has ended, is short.
-FIRST_ROWS, BLOCK_ROWS, LAST_ROWS = 1024, 16384, 1024
+#: final block's.  Block k is written while block k + 1 is integrated; the first starts as soon as its rows are
+#: read, and the final one, written after the integration has ended, is short.
+FIRST_ROWS, BLOCK_ROWS, LAST_ROWS = 1024, 16384, 2048
 
 
 def _batch_csv(a) -> int:

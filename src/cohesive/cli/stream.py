@@ -16,9 +16,10 @@ machine with a free core the CLI costs little wall time beyond the integrator's:
   leaves no output (not even on stdout), and the quoting style, which depends on
   every text cell, is known.
 
-Blocks grow from a small first block (integration starts after one chunk is
-read) and, once the row count is known, shrink again, so that the last block,
-whose writing cannot overlap anything, is short.  A bad cell is reported as by
+Blocks grow from a small first block (integration starts as soon as its rows
+are read and checked, before the rest of the first chunk) and, once the row
+count is known, the final block is short: its writing is the only one that
+cannot overlap the integration.  A bad cell is reported as by
 :func:`cohesive.cli.tables.read`, naming the first bad row and column of the
 whole input, at the end of the block being integrated when the reader found it.
 A Parquet input is read whole (it is binary and fast).
@@ -163,7 +164,7 @@ class Rows:
 
 
 def block_size(previous: int, start: int, total: int | None, first: int, largest: int, last: int) -> int:
-    """Rows of the next block: ``first``, then doubling up to ``largest``; near the end, halving down to ``last``.
+    """Rows of the next block: ``first``, then 4 times the previous up to ``largest``; the final block ``last``.
 
     Parameters
     ----------
@@ -174,17 +175,21 @@ def block_size(previous: int, start: int, total: int | None, first: int, largest
     total : int or None
         The number of rows, if the reader has finished.
     first, largest, last : int
-        The first block's rows, the largest block's, and the least a block
-        near the end is cut down to (the last may be smaller: what is left).
+        The first block's rows, the largest block's, and the final block's
+        (or what is left, if less).
 
     Returns
     -------
     int
-        With ``total`` known, at most half the rows left (but at least
-        ``last``): the final block's writing, after the integration has
-        ended, then takes ~``last`` rows' time.
+        Few blocks (each costs a hand-over between threads), and with
+        ``total`` known, the block before the final one ends ``last`` rows
+        before the end: its writing overlaps the final block's integration,
+        and only the final block's writing, ~``last`` rows' time, comes after
+        the integration has ended.  Growing by 4 keeps each block's writing
+        (~1 µs per row) shorter than the next block's integration (~30 µs per row).
     """
-    size = min(largest, max(first, 2 * previous))
+    size = min(largest, max(first, 4 * previous))
     if total is not None:
-        size = min(size, max(last, -(-(total - start) // 2)))
+        rest = total - start
+        size = min(size, rest - last) if rest > last else rest
     return max(1, size)
