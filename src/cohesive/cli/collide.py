@@ -242,14 +242,21 @@ def _batch_csv(a) -> int:
         bar = tqdm(total=rows.total(), unit="collision", disable=None)
 
     def blocks():
+        # the next block's rows are fetched before this block goes to the writer: once the writer thread
+        # wakes up, the caller goes straight into the integrator (no waiting for the GIL in between)
         try:
-            for _, table, v in rows.blocks(FIRST_ROWS, BLOCK_ROWS, LAST_ROWS):
+            it = rows.blocks(FIRST_ROWS, BLOCK_ROWS, LAST_ROWS)
+            block = next(it, None)
+            while block is not None:
+                _, table, v = block
                 res = collide_batch(*(v[c] for c in tables.REQUIRED), **_options(a), threads=a.threads)
                 parts.append(res)
                 if bar is not None:
                     bar.total = rows.total()
                     bar.update(len(res["status"]))
-                yield tables.with_columns(table, {k: res[k] for k in OUT_KEYS})
+                out = tables.with_columns(table, {k: res[k] for k in OUT_KEYS})
+                block = next(it, None)
+                yield out
         finally:
             rows.close()
 
