@@ -114,3 +114,84 @@ def test_rules_stay_lean():
     assert mods("combine_chunks") == root | {"cohesive.atomic", "cohesive.study", "cohesive.study.chunks",
                                              "cohesive.study.pipeline"}
     assert "cohesive.study.tables" in mods("closure_tables") & mods("paper_comparison")
+
+
+LAZY_INIT = """
+import importlib
+from cohesive.maps.kernel import evaluate
+_LAZY = {"make": "cohesive.maps.build", "Spec": "cohesive.maps.build", "report": "cohesive.maps.report"}
+
+
+def __getattr__(name):
+    return getattr(importlib.import_module(_LAZY[name]), name)
+"""
+
+
+def test_lazy_reexports_count_only_for_importers_of_their_names(tmp_path):
+    src = _package(tmp_path, {
+        "cohesive/__init__.py": "",
+        "cohesive/maps/__init__.py": LAZY_INIT,
+        "cohesive/maps/kernel.py": "def evaluate():\n    pass\n",
+        "cohesive/maps/build.py": "from cohesive.maps.kernel import evaluate\nfrom cohesive import sampler\n",
+        "cohesive/maps/report.py": "",
+        "cohesive/sampler.py": "",
+        "cohesive/scene.py": "from cohesive.maps import evaluate\n",          # eager name only
+        "cohesive/study.py": "def f():\n    from cohesive.maps import make\n",  # one lazy name
+    })
+    base = ["cohesive", "cohesive.maps", "cohesive.maps.kernel"]
+    build = ["cohesive.maps.build", "cohesive.sampler"]
+    cases = {
+        "from cohesive.maps.kernel import evaluate\n": base,
+        "from cohesive.scene import x\n": base + ["cohesive.scene"],
+        "from cohesive.study import f\n": base + build + ["cohesive.study"],
+        "from cohesive.maps import Spec, evaluate\n": base + build,
+        "from cohesive.maps import *\n": base + build + ["cohesive.maps.report"],
+        "import cohesive.maps\n": base + build + ["cohesive.maps.report"],
+        "import cohesive.maps.kernel\n": base + build + ["cohesive.maps.report"],  # binds cohesive -> maps
+        "import cohesive.maps.kernel as k\n": base,
+        "from cohesive import maps\n": base + build + ["cohesive.maps.report"],
+    }
+    for i, (text, want) in enumerate(cases.items()):
+        script = src / f"s{i}.py"
+        script.write_text(text)
+        assert codedeps.script_modules(script, src) == sorted(want), text
+    assert codedeps.import_graph(src).importers("cohesive.maps.build") == {"cohesive.study"}
+
+
+def test_lazy_table_is_required_and_literal(tmp_path):
+    import pytest
+
+    src = _package(tmp_path, {"cohesive/__init__.py": "def __getattr__(name):\n    raise AttributeError(name)\n"})
+    with pytest.raises(ValueError, match="_LAZY"):
+        codedeps.import_graph(src)
+    (src / "cohesive" / "__init__.py").write_text("_LAZY = dict(make='cohesive.b')\n")
+    with pytest.raises(ValueError, match="literal"):
+        codedeps.import_graph(src)
+    (src / "cohesive" / "__init__.py").write_text("_LAZY = {'make': 'cohesive.b'}\n")
+    with pytest.raises(ValueError, match="do not exist"):
+        codedeps.import_graph(src)
+
+
+def test_scene_jobs_do_not_run_the_map_builder():
+    """The scenes evaluate maps (cmap, kernel, chebyshev) but never build one: an edit of the builder
+    reruns the map rules only (collision_map.__init__ exports the builder's names lazily)."""
+    def mods(name):
+        return set(codedeps.script_modules(ROOT / "workflow" / "scripts" / f"{name}.py", ROOT / "src"))
+
+    builder = {"cohesive.collision_map.build", "cohesive.collision_map.index", "cohesive.collision_map.sampling"}
+    for s in ("scene_pair", "scene_clouds_run", "scene_channel_run", "scene_channel_flow", "scene_sensitivity_run",
+              "warm_scenes", "warm_numba", "simulate_chunk", "thresholds"):
+        assert not mods(s) & builder, (s, sorted(mods(s) & builder))
+    assert {"cohesive.collision_map.kernel", "cohesive.collision_map.chebyshev"} <= mods("scene_pair")
+    assert builder <= mods("collision_map_build")
+
+
+def test_lazy_table_of_the_collision_map_resolves():
+    """Every name of cohesive.collision_map._LAZY is defined by the module the table names."""
+    import importlib
+
+    import cohesive.collision_map as cm
+
+    for name, target in cm._LAZY.items():
+        assert getattr(cm, name) is getattr(importlib.import_module(target), name), name
+    assert set(cm._LAZY) <= set(cm.__all__) <= set(dir(cm))
