@@ -26,7 +26,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from cohesive.collision_map.chebyshev import build_tree
+from cohesive.collision_map.chebyshev import build_tree, eval_points
 from cohesive.collision_map.cmap import FORMAT, FORMAT_VERSION, CollisionMap
 from cohesive.collision_map.index import evaluation_layout
 from cohesive.collision_map.sampling import scaled_outputs, sticking_boundary
@@ -131,9 +131,7 @@ class MapSpec:
 
 def _tree_eval_1d(tree, x):
     """Vectorised output 0 of a 1-D tree (Python side, for the builder)."""
-    from cohesive.collision_map.chebyshev import eval_tree
-
-    return np.array([eval_tree(tree["nodes"], tree["split"], tree["box"], tree["coef"], 0, float(v), 0.0) for v in x])
+    return eval_points(tree, x)[:, 0]
 
 
 def _end_of_boundary(spec: MapSpec) -> float:

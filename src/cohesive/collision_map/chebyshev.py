@@ -61,7 +61,8 @@ def coefficients(F: np.ndarray) -> np.ndarray:
     nx, ny = F.shape[1], F.shape[2]
     Mx = cheb_matrix(nx)
     My = cheb_matrix(ny) if ny > 1 else np.ones((1, 1))
-    return np.einsum("ki,pijo,lj->pokl", Mx, F, My)
+    # one direction at a time: a three-operand einsum loops over all of (i, j) per output, ~10x slower
+    return np.einsum("lj,pokj->pokl", My, np.einsum("ki,pijo->pokj", Mx, F))
 
 
 def tails(C: np.ndarray) -> tuple:
@@ -427,3 +428,19 @@ def eval_tree(nodes, split, box, coef, k, x, y):
     if p < 0:
         return math.nan
     return eval_output(coef, box, p, k, x, y)
+
+
+@njit(cache=True)
+def _eval_points(nodes, split, box, coef, x, y, out):
+    for i in range(x.shape[0]):
+        for k in range(out.shape[1]):
+            out[i, k] = eval_tree(nodes, split, box, coef, k, x[i], y[i])
+
+
+def eval_points(tree: dict, x, y=None) -> np.ndarray:
+    """Every output of a tree (:func:`eval_tree`) at the points (x, y): [n, n_out] (the builder's batch form)."""
+    x = np.ascontiguousarray(np.asarray(x, dtype=float).ravel())
+    y = np.zeros(x.size) if y is None else np.ascontiguousarray(np.broadcast_to(np.asarray(y, dtype=float).ravel(), x.shape))
+    out = np.empty((x.size, tree["coef"].shape[1]))
+    _eval_points(tree["nodes"], tree["split"], tree["box"], tree["coef"], x, y, out)
+    return out

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from cohesive.collision_map.chebyshev import cheb_points, coefficients, eval_tree
+from cohesive.collision_map.chebyshev import cheb_points, coefficients, eval_points
 
 
 def index_grid(tree: dict, root: tuple, cells: tuple) -> tuple:
@@ -108,8 +108,7 @@ def uniform_line(tree: dict, x0: float, x1: float, n: int, tol, k_min: int = 0, 
     n_out = tree["coef"].shape[1]
 
     def old(x):
-        return np.array([[eval_tree(tree["nodes"], tree["split"], tree["box"], tree["coef"], o, float(v), 0.0)
-                          for o in range(n_out)] for v in x])
+        return eval_points(tree, x)
 
     t = cheb_points(n)
     # inside the patch only: the old tree may jump at its own patch edges by its noise
@@ -207,8 +206,13 @@ def _sub_coefficients(C, m, sx, sy, a, b):
     ya, yb = -1.0 + 2.0 * b / sy, -1.0 + 2.0 * (b + 1) / sy
     Tx = _tmat(0.5 * (xa + xb) + 0.5 * (xb - xa) * tn, n)
     Ty = _tmat(0.5 * (ya + yb) + 0.5 * (yb - ya) * tn, n)
-    F = np.einsum("xi,pkij,yj->pxyk", Tx, C, Ty)
+    F = np.einsum("pkxj,yj->pxyk", np.einsum("xi,pkij->pkxj", Tx, C), Ty)
     return coefficients(F), (xa, xb, ya, yb)
+
+
+def _values(C, Tx, Ty):
+    """Values [P, n_out, nx, ny] of the series C [P, n_out, n, n] at the T-matrices Tx [nx, n], Ty [ny, n]."""
+    return np.einsum("pkxj,yj->pkxy", np.einsum("xi,pkij->pkxj", Tx, C), Ty)
 
 
 def _sub_change(C, Cn, m, lim):
@@ -217,9 +221,8 @@ def _sub_change(C, Cn, m, lim):
     tn = cheb_points(m)
     chk = np.concatenate([[-0.999, 0.999], 0.5 * (tn[1:] + tn[:-1])])
     xa, xb, ya, yb = lim
-    old = np.einsum("xi,pkij,yj->pkxy", _tmat(0.5 * (xa + xb) + 0.5 * (xb - xa) * chk, n), C,
-                    _tmat(0.5 * (ya + yb) + 0.5 * (yb - ya) * chk, n))
-    new = np.einsum("xi,pkij,yj->pkxy", _tmat(chk, m), Cn, _tmat(chk, m))
+    old = _values(C, _tmat(0.5 * (xa + xb) + 0.5 * (xb - xa) * chk, n), _tmat(0.5 * (ya + yb) + 0.5 * (yb - ya) * chk, n))
+    new = _values(Cn, _tmat(chk, m), _tmat(chk, m))
     return np.abs(new - old).max(axis=(2, 3))
 
 
