@@ -141,12 +141,11 @@ def lazy_table(tree: ast.Module, name: str) -> dict[str, str] | None:
     """
     table, getattr_def = None, False
     for node in tree.body:
-        target = node.targets[0] if isinstance(node, ast.Assign) and len(node.targets) == 1 else \
-            node.target if isinstance(node, ast.AnnAssign) else None
-        if isinstance(target, ast.Name) and target.id == "_LAZY":
+        targets = node.targets if isinstance(node, ast.Assign) else [node.target] if isinstance(node, ast.AnnAssign) else []
+        if any(isinstance(t, ast.Name) and t.id == "_LAZY" for t in targets):
             try:
                 table = ast.literal_eval(node.value)
-            except ValueError:
+            except (ValueError, TypeError, SyntaxError):
                 table = None
             if not (isinstance(table, dict) and all(isinstance(k, str) and isinstance(v, str)
                                                     for k, v in table.items())):
