@@ -61,8 +61,7 @@ def coefficients(F: np.ndarray) -> np.ndarray:
     nx, ny = F.shape[1], F.shape[2]
     Mx = cheb_matrix(nx)
     My = cheb_matrix(ny) if ny > 1 else np.ones((1, 1))
-    # one direction at a time: a three-operand einsum loops over all of (i, j) per output, ~10x slower
-    return np.einsum("lj,pokj->pokl", My, np.einsum("ki,pijo->pokj", Mx, F))
+    return np.einsum("ki,pijo,lj->pokl", Mx, F, My)
 
 
 def tails(C: np.ndarray) -> tuple:

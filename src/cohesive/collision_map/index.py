@@ -206,12 +206,18 @@ def _sub_coefficients(C, m, sx, sy, a, b):
     ya, yb = -1.0 + 2.0 * b / sy, -1.0 + 2.0 * (b + 1) / sy
     Tx = _tmat(0.5 * (xa + xb) + 0.5 * (xb - xa) * tn, n)
     Ty = _tmat(0.5 * (ya + yb) + 0.5 * (yb - ya) * tn, n)
-    F = np.einsum("pkxj,yj->pxyk", np.einsum("xi,pkij->pkxj", Tx, C), Ty)
+    # the stored coefficients: kept in the three-operand form, whose rounding the map files have
+    F = np.einsum("xi,pkij,yj->pxyk", Tx, C, Ty)
     return coefficients(F), (xa, xb, ya, yb)
 
 
 def _values(C, Tx, Ty):
-    """Values [P, n_out, nx, ny] of the series C [P, n_out, n, n] at the T-matrices Tx [nx, n], Ty [ny, n]."""
+    """Values [P, n_out, nx, ny] of the series C [P, n_out, n, n] at the T-matrices Tx [nx, n], Ty [ny, n].
+
+    One direction at a time: the three-operand einsum loops over every (i, j)
+    per value, ~10x slower (only the acceptance test of :func:`reexpand_2d`
+    uses this; its values differ from that form by rounding).
+    """
     return np.einsum("pkxj,yj->pkxy", np.einsum("xi,pkij->pkxj", Tx, C), Ty)
 
 
