@@ -121,8 +121,8 @@ def warm_up() -> dict:
     counts = {}
     for name, spec in WARM_PROVIDERS.items():
         oc = make_provider(spec, name=name)
-        out = run_pair(PairScene(), oc, 0.37, 0.01, 0.0)
-        counts[f"pair_{name}"] = 1  # run_pair raises unless exactly one collision happened
+        run_pair(PairScene(), oc, 0.37, 0.01, 0.0)  # raises unless exactly one collision happened
+        counts[f"pair_{name}"] = 1
         sc = replace(CloudsScene(), n_per_cloud=24, size=(0.12, 0.12, 0.12), gap=0.01, t_end=1.0, t_efficiency=1.0,
                      snapshots=(), dt=0.1)
         counts[f"clouds_{name}"] = run_clouds(sc, oc, 0.37, 1)["summary"]["collisions"]
