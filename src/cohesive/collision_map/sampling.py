@@ -52,6 +52,13 @@ def cost_order(beta, g) -> np.ndarray:
     return np.lexsort((-np.asarray(g, float), -np.asarray(beta, float))).astype(np.int64)
 
 
+@njit(inline="always")
+def _next_point(counter, order):
+    """The next point a worker takes (dearest first), or -1 when the batch is done."""
+    j = _take(counter)
+    return order[j] if j < order.shape[0] else -1
+
+
 def _workers(n: int) -> int:
     """Workers of a batch of n points: numba's thread count (at least 1, at most n)."""
     return max(1, min(int(n), numba.get_num_threads()))
@@ -59,13 +66,11 @@ def _workers(n: int) -> int:
 
 @njit(parallel=True, cache=True)
 def _scaled_kernel(g, beta, law, brk, rtol, order, workers, counter, out):
-    n = order.shape[0]
     for _w in prange(workers):
         while True:
-            j = _take(counter)
-            if j >= n:
+            i = _next_point(counter, order)
+            if i < 0:
                 break
-            i = order[j]
             r = collide_scaled(g[i], beta[i], _METHOD_DEFAULT, law, brk, rtol, 2000.0, _MAX_STEPS)
             out[i, 0] = r[0]
             out[i, 1] = r[1]
@@ -91,13 +96,11 @@ def scaled_outputs(g, beta, law: int, brk: int, rtol: float) -> np.ndarray:
 
 @njit(parallel=True, cache=True)
 def _bisect_kernel(beta, lo0, hi0, law, brk, rtol, iters, order, workers, counter, out):
-    n = order.shape[0]
     for _w in prange(workers):
         while True:
-            j = _take(counter)
-            if j >= n:
+            i = _next_point(counter, order)
+            if i < 0:
                 break
-            i = order[j]
             lo = lo0
             hi = hi0
             for _it in range(iters):
