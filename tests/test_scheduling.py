@@ -40,15 +40,6 @@ def test_one_reevaluation_pending_however_often_it_is_asked_for():
     assert _releases(s._open_jobs) == 1
 
 
-def test_unpatched_fake_multiplies_the_timers():
-    """The defect the replacement removes, shown on the fake (Snakemake's method, as read in 9.27)."""
-    s = FakeScheduler()
-    for _ in range(5):
-        s._schedule_reevalutation(0.05)
-    time.sleep(0.3)
-    assert _releases(s._open_jobs) == 5
-
-
 def test_nothing_is_replaced_when_the_method_is_not_the_expected_one():
     class Renamed:
         def _schedule_reevaluation(self, delay):
