@@ -53,6 +53,10 @@ class CloudsScene:
         agglomerates do not spin).
     e_m_fixed : float or None
         Constant e_m [-] instead of the provider's e_m(v) (sensitivity study).
+    agglomerate : str
+        ``"merged"`` (an agglomerate is one sphere of the summed volume, the
+        paper's model) or ``"rigid"`` (two sticking spheres stay a rigid
+        two-sphere body; :class:`cohesive.scenes.system.CollisionModel`).
     """
 
     material: Material = Material()
@@ -70,6 +74,7 @@ class CloudsScene:
     friction_load: int = 0
     rotation: bool = True
     e_m_fixed: float | None = None
+    agglomerate: str = "merged"
 
     def __post_init__(self):
         if self.n_per_cloud < 1:
@@ -84,7 +89,8 @@ class CloudsScene:
     @classmethod
     def from_config(cls, cfg, material):
         keys = {"n_per_cloud": int, "speed": float, "gap": float, "friction": float, "t_end": float,
-                "t_efficiency": float, "dt": float, "n_first": int, "friction_load": int, "rotation": bool}
+                "t_efficiency": float, "dt": float, "n_first": int, "friction_load": int, "rotation": bool,
+                "agglomerate": str}
         kw = {k: f(cfg[k]) for k, f in keys.items() if k in cfg}
         if "size" in cfg:
             kw["size"] = tuple(float(s) for s in cfg["size"])
@@ -130,7 +136,7 @@ def run_clouds(scene: CloudsScene, provider: Provider, gamma, seed, progress=Non
     pos, vel = initial_state(scene, seed)
     model = CollisionModel.for_material(provider, scene.material, gamma, scene.friction,
                                         friction_load=scene.friction_load, rotation=scene.rotation,
-                                        e_m_fixed=scene.e_m_fixed)
+                                        e_m_fixed=scene.e_m_fixed, agglomerate=scene.agglomerate)
     sys_ = ParticleSystem(pos, vel, scene.material.radius, scene.material.density, Domain(), model)
     p0 = sys_.momentum()
     m0 = sys_.total_mass()

@@ -66,6 +66,10 @@ class Domain:
         return lo, hi, per, walls
 
 
+#: agglomerate models of :class:`CollisionModel`
+AGGLOMERATES = ("merged", "rigid")
+
+
 @dataclass(frozen=True)
 class CollisionModel:
     """Particle-particle and particle-wall collision model.
@@ -96,6 +100,12 @@ class CollisionModel:
     e_m_fixed : float or None
         A constant e_m [-] used instead of the provider's at particle
         contacts (the provider still gives J_c); None: the provider's e_m(v).
+    agglomerate : str
+        ``"merged"``: a sticking pair becomes one sphere of the summed volume
+        (the paper's model); ``"rigid"``: two sticking spheres stay a rigid
+        two-sphere body (exact free rotation, contacts on its spheres; an
+        agglomeration involving such a body is merged into one sphere).
+        ``"rigid"`` needs rotation and a domain without walls and fluid.
     """
 
     provider: Provider
@@ -109,6 +119,7 @@ class CollisionModel:
     max_events_per_step: int = 10_000_000
     rotation: bool = True
     e_m_fixed: float | None = None
+    agglomerate: str = "merged"
 
     def __post_init__(self):
         check_positive("E_eff", self.E_eff)
@@ -120,6 +131,10 @@ class CollisionModel:
             raise InputError(f"e_wall = {self.e_wall}; allowed 0 <= e_wall <= 1")
         if self.e_m_fixed is not None and not 0.0 <= self.e_m_fixed <= 1.0:
             raise InputError(f"e_m_fixed = {self.e_m_fixed}; allowed 0 <= e_m_fixed <= 1 or None")
+        if self.agglomerate not in AGGLOMERATES:
+            raise InputError(f"agglomerate = {self.agglomerate!r}; allowed: {', '.join(AGGLOMERATES)}")
+        if self.agglomerate == "rigid" and not self.rotation:
+            raise InputError("agglomerate = 'rigid' needs rotation (a two-sphere body without rotation is not a rigid body)")
         if not isinstance(self.provider, Provider):
             raise InputError(f"provider = {self.provider!r} is not a cohesive.providers provider")
 
@@ -130,12 +145,12 @@ class CollisionModel:
 
     @classmethod
     def for_material(cls, provider, material, gamma, friction, e_wall=1.0, f_wall=0.0, friction_load=0,
-                     rotation=True, e_m_fixed=None):
+                     rotation=True, e_m_fixed=None, agglomerate="merged"):
         """The model of ``provider`` for a scene material (E*, A) and gamma [J/m^2]."""
         return cls(provider=provider, E_eff=material.E_eff, gamma=float(gamma), A=material.A,
                    friction=float(friction), e_wall=float(e_wall), f_wall=float(f_wall),
                    friction_load=int(friction_load), rotation=bool(rotation),
-                   e_m_fixed=None if e_m_fixed is None else float(e_m_fixed))
+                   e_m_fixed=None if e_m_fixed is None else float(e_m_fixed), agglomerate=str(agglomerate))
 
     def arrays(self, gravity=(0.0, 0.0, 0.0)):
         """(matf, mati, iparams, fparams) of :func:`cohesive.scenes.engine.advance`."""
@@ -154,6 +169,7 @@ class CollisionModel:
         mati[engine.MI_MAXEV] = self.max_events_per_step
         mati[engine.MI_REFUSE] = 1 if self.provider.on_out_of_range == "error" else 0
         mati[engine.MI_NOROT] = 0 if self.rotation else 1
+        mati[engine.MI_RIGID] = 1 if self.agglomerate == "rigid" else 0
         if self.e_m_fixed is not None:
             mati[engine.MI_EMFIX] = 1
             matf[engine.MF_EMFIX] = self.e_m_fixed
@@ -267,6 +283,10 @@ class ParticleSystem:
         self.mass = sphere_mass(self.radius, self.density)
         self.alive = np.ones(n, dtype=bool)
         self.cnt = np.zeros(n, dtype=np.int64)
+        self.bdy = np.zeros((n, engine.N_BD))
+        if self.model.agglomerate == "rigid" and (self.fluid is not None or self.domain.walls):
+            raise InputError("agglomerate = 'rigid' is implemented for domains without walls and fluid only "
+                             "(no wall contact or drag law of a two-sphere body)")
         lo, hi, per, walls = self.domain.arrays()
         self._dom = (lo, hi, per, walls)
         self._mod = self.model.arrays(self.gravity)
@@ -329,7 +349,7 @@ class ParticleSystem:
         matf, mati, ip, fp = self._mod
         with engine.engine_threads(self.pos.shape[0]):
             out = engine.advance(
-                self.pos, self.vel, self.omega, self.radius, self.mass, self.alive, self.cnt,
+                self.pos, self.vel, self.omega, self.radius, self.mass, self.alive, self.cnt, self.bdy,
                 lo, hi, per, walls, matf, mati, ip, fp, self.u, self._fl,
                 t0, h, nsteps, self._rec_f, self._rec_i, self._n_rec,
             )
@@ -369,7 +389,7 @@ class ParticleSystem:
         lo, hi, per, walls = self._dom
         matf, mati, ip, fp = self._mod
         out = engine.advance_reference(
-            self.pos, self.vel, self.omega, self.radius, self.mass, self.alive,
+            self.pos, self.vel, self.omega, self.radius, self.mass, self.alive, self.bdy,
             lo, hi, per, walls, matf, mati, ip, fp,
             self.t, h, nsteps, self._rec_f, self._rec_i, self._n_rec,
         )
@@ -394,17 +414,38 @@ class ParticleSystem:
     def total_mass(self):
         return float(self.mass[self.alive].sum())
 
+    @property
+    def pair_bodies(self):
+        """Boolean mask of the slots that are rigid two-sphere bodies (``agglomerate = 'rigid'``)."""
+        return self.alive & (self.bdy[:, engine.BD_KIND] == engine.BODY_PAIR)
+
     def kinetic_energy(self):
-        """Translational + rotational kinetic energy [J]."""
+        """Translational + rotational kinetic energy [J] (a two-sphere body's rotation: (1/2) w.L)."""
         a = self.alive
+        body = self.pair_bodies
+        sph = a & ~body
         m = self.mass[a]
-        I = 0.4 * m * self.radius[a] ** 2
-        return float(0.5 * (m * (self.vel[a] ** 2).sum(axis=1)).sum() + 0.5 * (I * (self.omega[a] ** 2).sum(axis=1)).sum())
+        I = 0.4 * self.mass[sph] * self.radius[sph] ** 2
+        L = self.bdy[body, engine.BD_L:engine.BD_L + 3]
+        return float(0.5 * (m * (self.vel[a] ** 2).sum(axis=1)).sum() + 0.5 * (I * (self.omega[sph] ** 2).sum(axis=1)).sum()
+                     + 0.5 * (self.omega[body] * L).sum())
+
+    def spheres(self):
+        """Centres [m] (k, 3), radii [m] (k,) and slot (k,) of every live sphere, the two
+        spheres of a rigid two-sphere body included."""
+        a = self.alive & ~self.pair_bodies
+        body = np.flatnonzero(self.pair_bodies)
+        b = self.bdy[body]
+        axis = b[:, engine.BD_AX:engine.BD_AX + 3]
+        x = np.concatenate([self.pos[a], self.pos[body] - b[:, [engine.BD_D1]] * axis,
+                            self.pos[body] + b[:, [engine.BD_D2]] * axis])
+        r = np.concatenate([self.radius[a], b[:, engine.BD_R1], b[:, engine.BD_R2]])
+        slot = np.concatenate([np.flatnonzero(a), body, body])
+        return x, r, slot
 
     def min_gap(self):
-        """Smallest surface gap [m] between live particles (O(N^2); for tests)."""
-        a = np.flatnonzero(self.alive)
-        x = self.pos[a]
+        """Smallest surface gap [m] between live spheres of different slots (O(N^2); for tests)."""
+        x, r, slot = self.spheres()
         d = x[:, None, :] - x[None, :, :]
         lo, hi, per, _ = self._dom
         for ax in range(3):
@@ -412,7 +453,6 @@ class ParticleSystem:
                 L = hi[ax] - lo[ax]
                 d[..., ax] -= L * np.rint(d[..., ax] / L)
         dist = np.sqrt((d**2).sum(axis=-1))
-        s = self.radius[a][:, None] + self.radius[a][None, :]
-        g = dist - s
-        np.fill_diagonal(g, np.inf)
+        g = dist - (r[:, None] + r[None, :])
+        g[slot[:, None] == slot[None, :]] = np.inf
         return float(g.min()) if g.size else float("inf")

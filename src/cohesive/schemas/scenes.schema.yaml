@@ -121,6 +121,9 @@ properties:
       n_first: {type: integer, minimum: 1, description: "number of first collisions of the mean e_m (Fig. 13)"}
       rotation: {$ref: "#/$defs/rotation", description: "rotational degree of freedom (default true)"}
       e_m_fixed: {$ref: "#/$defs/e_m_fixed", description: "constant e_m [-] instead of the provider's (default null)"}
+      agglomerate:
+        description: "merged = an agglomerate is one sphere of the summed volume (default, the paper's); rigid = two sticking spheres stay a rigid two-sphere body (larger agglomerates merged)"
+        enum: [merged, rigid]
       seeds: {$ref: "#/$defs/seeds", description: "ensemble: a number of seeds from seed_base, or a list (default 5)"}
       seed_base: {type: integer, minimum: 0, description: "first seed when seeds is a number (default 0)"}
       snapshot:

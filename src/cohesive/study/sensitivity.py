@@ -69,6 +69,7 @@ VARIANTS = {v.name: v for v in (
     Variant("fload-repulsive", "friction load", "repulsive (1+e_m)m*u", "net", _FLOW),
     Variant("friction-off", "friction", "off", "on", _FLOW),
     Variant("rotation-off", "rotation", "off", "on", _FLOW),
+    Variant("agglomerate-rigid", "agglomerate", "rigid two-sphere body", "merged sphere", ("clouds",)),
     Variant("coupling-twoway", "fluid coupling", "two-way", "one-way", ("channel",)),
     Variant("insertion-rest", "insertion velocity", "at rest", "local fluid velocity", ("channel",)),
     Variant("insertion-random", "insertion velocity", "fluid + random", "local fluid velocity", ("channel",)),
@@ -136,6 +137,8 @@ def scene_setup(cfg, scene, name):
             sc["wall_friction"] = 0.0
     elif name == "rotation-off":
         sc["rotation"] = False
+    elif name == "agglomerate-rigid":
+        sc["agglomerate"] = "rigid"
     elif name == "coupling-twoway":
         sc["fluid"] = dict(sc.get("fluid", {}), two_way=True)
     elif name == "insertion-rest":

@@ -18,6 +18,14 @@ from numba import njit, prange
 TREE_SUBTREES = 64
 
 
+@njit(cache=True)
+def min_image(d, L, periodic):
+    """Minimum-image component of a separation d along a periodic axis."""
+    if periodic:
+        return d - L * math.floor(d / L + 0.5)
+    return d
+
+
 # ---------------------------------------------------------------------------
 # cell list
 # ---------------------------------------------------------------------------

@@ -4,7 +4,9 @@ Collisions are processed by :mod:`cohesive.hardsphere` kernels with the
 (e_m, J_c) of the configured provider (:func:`cohesive.providers.provider_outcome`,
 whose :func:`cohesive.providers.provider_in_range` flag is recorded too);
 agglomerating pairs are merged into one sphere of the summed volume at the
-centre of mass (the sphere of the lower original id survives).  Every collision is appended to
+centre of mass (the sphere of the lower original id survives), or, with
+``mati[MI_RIGID]``, two spheres become a rigid two-sphere body
+(:mod:`.rigid`, which also collides such bodies).  Every collision is appended to
 the record (:func:`record`, columns ``RF_*`` / ``RI_*``).
 """
 from __future__ import annotations
@@ -15,12 +17,14 @@ import numpy as np
 from numba import njit
 
 from cohesive.hardsphere import AGGLOMERATED, collide_pair_kernel, collide_wall_kernel, kinetic_energy_kernel, merge_kernel
-from cohesive.scenes.engine.events import min_image
+from cohesive.hardsphere.agglomerate import angular_momentum_about, centre_of_mass
+from cohesive.scenes.engine.cells import min_image
 from cohesive.providers.kernel import provider_in_range, provider_outcome
 from cohesive.scenes.engine.layout import (
     MF_A, MF_EMFIX, MF_ESTAR, MF_EWALL, MF_F, MF_FWALL, MF_GAMMA, MI_EMFIX, MI_FLOAD, MI_KIND, MI_NOROT, MI_REFUSE,
-    N_RF, N_RI, N_RX, RF_EM, RF_JC, RF_T, RF_VN, RF_VT, RI_AGG, RI_I, RI_INRANGE, RI_J,
+    MI_RIGID, N_RF, N_RI, N_RX, RF_EM, RF_JC, RF_T, RF_VN, RF_VT, RI_AGG, RI_I, RI_INRANGE, RI_J,
 )
+from cohesive.scenes.engine.rigid import is_pair_body, make_pair_body, process_body_pair
 
 
 @njit(cache=True)
@@ -49,11 +53,13 @@ def record(rec_f, rec_i, n_rec, t, vn, e_m, J_c, i, j, agg, inside, xf):
 
 
 @njit(cache=True)
-def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf, mati, ip, fp):
+def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf, mati, ip, fp, bdy, ids):
     """Collide spheres a and b at time t of the step (state updated in place).
 
     The pair is ordered: a is the sphere of the lower original id (the
-    separation is evaluated as x_a - x_b, and a survives a merge).
+    separation is evaluated as x_a - x_b, and a survives a merge).  ``bdy``,
+    ``ids``: the body table (by original id) and the slots' original ids; a
+    pair with a two-sphere body goes to :func:`.rigid.process_body_pair`.
 
     Returns
     -------
@@ -69,6 +75,10 @@ def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         Record extras: tangential speed [m/s], R* [m], m* [kg], kinetic-energy
         change of the collision and of the merge [J].
     """
+    rigid = mati[MI_RIGID] != 0
+    if rigid and (is_pair_body(bdy, ids[a]) or is_pair_body(bdy, ids[b])):
+        return process_body_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf, mati, ip, fp,
+                                 bdy, ids)
     d = np.empty(3)
     dv = np.empty(3)
     for k in range(3):
@@ -120,6 +130,11 @@ def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         wb_n[:] = 0.0
     ke1 = kinetic_energy_kernel(ma, ra, va_n, wa_n) + kinetic_energy_kernel(mb, rb, vb_n, wb_n)
     xf[3] = ke1 - ke0
+    if regime == AGGLOMERATED and rigid:
+        xc, vc = centre_of_mass(xa, va, ma, xb, vb, mb)
+        L = angular_momentum_about(xc, xa, va, wa, ra, ma, xb, vb, wb, rb, mb, vc)
+        make_pair_body(a, b, t, xa, xb, xc, vc, L, x0, vel, omg, rad, mass, alive, bdy, ids)
+        return vn, e_m, J_c, inside, b, xf  # no merge: its energy change stays 0
     if regime == AGGLOMERATED:
         xf[4] = merge_pair(a, b, t, xa, va, wa, xb, vb, wb, ke1, norot, x0, vel, omg, rad, mass, alive)
         return vn, e_m, J_c, inside, b, xf

@@ -35,9 +35,10 @@ from cohesive.scenes.engine.collisions import process_pair, process_wall, record
 from cohesive.scenes.engine.coupling import first_half, second_half
 from cohesive.scenes.engine.events import predict
 from cohesive.scenes.engine.layout import (
-    FL_H, FL_NU, FL_ON, MF_EWALL, MF_GX, MF_GY, MF_GZ, MI_MAXEV,
+    FL_H, FL_NU, FL_ON, MF_EWALL, MF_GX, MF_GY, MF_GZ, MI_MAXEV, MI_RIGID,
     STATUS_EVENT_CAP, STATUS_OK, STATUS_OUT_OF_RANGE, STATUS_PROVIDER_FAILED, STATUS_STEP_TOO_LARGE,
 )
+from cohesive.scenes.engine.rigid import is_pair_body, rebase_body
 from cohesive.scenes.engine.order import (
     N_BOUNDS, N_CHUNKS, State, bounds, cell_keys, chunk, counting_sort, grid_shape, inverse, permute,
 )
@@ -109,16 +110,16 @@ def grid_phase(a, b, lo, hi, periodic, dt, g, start, scratch):
 
 
 @njit(cache=True)
-def predict_all(dt, s, lo, hi, periodic, walls, g, q, rmax, vmax):
+def predict_all(dt, s, lo, hi, periodic, walls, g, q, rmax, vmax, rigid):
     """Earliest event in [0, dt] of every live particle, and the event tree."""
     predict_slots(dt, s.pos, s.vel, s.rad, s.alive, s.cnt, s.ids, lo, hi, periodic, walls,
-                  g.head, g.nxt, g.glo, g.gw, g.gn, rmax, vmax, q.ev_t, q.ev_p, q.ev_c)
+                  g.head, g.nxt, g.glo, g.gw, g.gn, rmax, vmax, q.ev_t, q.ev_p, q.ev_c, rigid, s.bdy)
     tree_build(q.tree, q.tree.shape[0] // 2, s.pos.shape[0], q.ev_t, s.ids)
 
 
 @njit(cache=True, parallel=True)
 def predict_slots(dt, pos, vel, rad, alive, cnt, ids, lo, hi, periodic, walls, head, nxt, glo, gw, gn,
-                  rmax, vmax, ev_t, ev_p, ev_c):
+                  rmax, vmax, ev_t, ev_p, ev_c, rigid, bdy):
     """The predictions of :func:`predict_all`, in parallel over chunks of slots."""
     n = pos.shape[0]
     for c in prange(N_CHUNKS):
@@ -126,16 +127,16 @@ def predict_slots(dt, pos, vel, rad, alive, cnt, ids, lo, hi, periodic, walls, h
         for i in range(s0, s1):
             if alive[i]:
                 predict(i, 0.0, dt, pos, vel, rad, cnt, ids, lo, hi, periodic, walls,
-                        head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c)
+                        head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c, rigid, bdy)
             else:
                 ev_t[i] = np.inf
 
 
 @njit(cache=True)
-def repredict(i, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax):
+def repredict(i, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax, rigid):
     """Predict slot i's next event from time t and update the tree."""
     predict(i, t, dt, s.pos, s.vel, s.rad, s.cnt, s.ids, lo, hi, periodic, walls,
-            g.head, g.nxt, g.glo, g.gw, g.gn, rmax, vmax, q.ev_t, q.ev_p, q.ev_c)
+            g.head, g.nxt, g.glo, g.gw, g.gn, rmax, vmax, q.ev_t, q.ev_p, q.ev_c, rigid, s.bdy)
     tree_update(q.tree, q.tree.shape[0] // 2, i, q.ev_t, s.ids)
 
 
@@ -157,7 +158,8 @@ def pair_event(i, p, t, tstep, dt, s, lo, hi, periodic, walls, matf, mati, ip, f
     """
     a, b = (i, p) if s.ids[i] < s.ids[p] else (p, i)
     vn, e_m, J_c, inside, dead, xf = process_pair(a, b, t, s.pos, s.vel, s.omg, s.rad, s.mass, s.alive,
-                                                  lo, hi, periodic, matf, mati, ip, fp)
+                                                  lo, hi, periodic, matf, mati, ip, fp, s.bdy, s.ids)
+    rigid = mati[MI_RIGID] != 0
     if dead == -2:
         return rec_f, rec_i, n_rec, vmax, rmax, STATUS_PROVIDER_FAILED
     if dead == -3:
@@ -177,8 +179,8 @@ def pair_event(i, p, t, tstep, dt, s, lo, hi, periodic, walls, matf, mati, ip, f
     else:
         rebin(b, s.pos, g.glo, g.gw, g.gn, periodic, g.head, g.nxt, g.prv, g.cell_of)
         vmax = max(vmax, speed(s.vel, b))
-        repredict(b, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax)
-    repredict(a, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax)
+        repredict(b, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax, rigid)
+    repredict(a, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax, rigid)
     return rec_f, rec_i, n_rec, vmax, rmax, STATUS_OK
 
 
@@ -193,7 +195,7 @@ def wall_event(i, w, t, tstep, dt, s, lo, hi, periodic, walls, matf, mati, g, q,
     s.cnt[i] += 1
     rebin(i, s.pos, g.glo, g.gw, g.gn, periodic, g.head, g.nxt, g.prv, g.cell_of)
     vmax = max(vmax, speed(s.vel, i))
-    repredict(i, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax)
+    repredict(i, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax, mati[MI_RIGID] != 0)
     return rec_f, rec_i, n_rec, vmax
 
 
@@ -227,7 +229,7 @@ def event_loop(tstep, dt, s, lo, hi, periodic, walls, matf, mati, ip, fp, g, q, 
         p = q.ev_p[i]
         if p < n:
             if (not s.alive[p]) or s.cnt[p] != q.ev_c[i]:  # stale: the partner collided since
-                repredict(i, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax)
+                repredict(i, t, dt, s, lo, hi, periodic, walls, g, q, rmax, vmax, mati[MI_RIGID] != 0)
                 continue
             rec_f, rec_i, n_rec, vmax, rmax, st = pair_event(
                 i, p, t, tstep, dt, s, lo, hi, periodic, walls, matf, mati, ip, fp, g, q, rmax, vmax,
@@ -258,14 +260,23 @@ def free_flight(t_flight, pos, vel, alive, lo, hi, periodic):
 
 
 @njit(cache=True)
-def load_state(pos, vel, omg, rad, mass, alive, cnt):
-    """The working state (a copy in the caller's order, ids 0..N-1) and the spare one."""
+def rebase_bodies(s, t_flight):
+    """Carry every two-sphere body's axis to the end of the free flight (serial; bodies are few)."""
+    for i in range(s.pos.shape[0]):
+        if s.alive[i] and is_pair_body(s.bdy, s.ids[i]):
+            rebase_body(s.bdy, s.ids[i], s.omg, i, t_flight)
+
+
+@njit(cache=True)
+def load_state(pos, vel, omg, rad, mass, alive, cnt, bdy):
+    """The working state (a copy in the caller's order, ids 0..N-1) and the spare one; both
+    share the caller's body table ``bdy`` (rows by original id: never permuted, updated in place)."""
     n = pos.shape[0]
     a = State(pos.copy(), vel.copy(), omg.copy(), rad.copy(), mass.copy(), alive.copy(), cnt.copy(),
-              np.arange(n), np.zeros(n, dtype=np.int64))
+              np.arange(n), np.zeros(n, dtype=np.int64), bdy)
     b = State(np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3)), np.empty(n), np.empty(n),
               np.empty(n, dtype=np.bool_), np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64),
-              np.empty(n, dtype=np.int64))
+              np.empty(n, dtype=np.int64), bdy)
     return a, b
 
 
@@ -331,17 +342,20 @@ def one_step(tstep, dt, a, b, lo, hi, periodic, walls, matf, mati, ip, fp, u, fl
         return a, b, g, start, rec_f, rec_i, n_rec, STATUS_STEP_TOO_LARGE, 0
     if fluid_on:
         inverse(a.ids, order)
-    predict_all(dt, a, lo, hi, periodic, walls, g, q, rmax, vmax)
+    rigid = mati[MI_RIGID] != 0
+    predict_all(dt, a, lo, hi, periodic, walls, g, q, rmax, vmax, rigid)
     rec_f, rec_i, n_rec, status, n_step_events, t_flight = event_loop(
         tstep, dt, a, lo, hi, periodic, walls, matf, mati, ip, fp, g, q, rmax, vmax, rec_f, rec_i, n_rec)
     free_flight(t_flight, a.pos, a.vel, a.alive, lo, hi, periodic)
+    if rigid:
+        rebase_bodies(a, t_flight)
     if status == STATUS_OK:
         second_half(dt, order, a.pos, a.vel, a.rad, a.mass, a.alive, u, fluid, acc, src, e_resp, fluid_on, has_g)
     return a, b, g, start, rec_f, rec_i, n_rec, status, n_step_events
 
 
 @njit(cache=True)
-def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf, mati, ip, fp,
+def advance(pos, vel, omg, rad, mass, alive, cnt, bdy, lo, hi, periodic, walls, matf, mati, ip, fp,
             u, fluid, t0, dt, nsteps, rec_f, rec_i, n_rec):
     """Advance the particles (and fluid) by ``nsteps`` steps of ``dt`` [s].
 
@@ -355,6 +369,9 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
         False for slots removed by a merge.
     cnt : ndarray of int64, shape (N,)
         Collision counters (incremented at every velocity change).
+    bdy : ndarray, shape (N, N_BD)
+        Body table by original id (columns ``BD_*`` of :mod:`.layout`; all
+        zero: spheres only); updated when mati[MI_RIGID] forms two-sphere bodies.
     lo, hi : ndarray, shape (3,)
         Box bounds [m]; +-inf along open axes.
     periodic : ndarray of int64, shape (3,)
@@ -392,7 +409,7 @@ def advance(pos, vel, omg, rad, mass, alive, cnt, lo, hi, periodic, walls, matf,
     n_events : int
         Events popped (valid collisions and stale re-predictions).
     """
-    a, b = load_state(pos, vel, omg, rad, mass, alive, cnt)
+    a, b = load_state(pos, vel, omg, rad, mass, alive, cnt, bdy)
     g, q, start, scratch = workspace(pos.shape[0])
     force = forcing(matf, u, fluid, dt)
     order = np.arange(pos.shape[0])

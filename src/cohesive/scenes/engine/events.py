@@ -14,15 +14,8 @@ import math
 import numpy as np
 from numba import njit
 
-from cohesive.scenes.engine.cells import axis_range, coord, wrap
-
-
-@njit(cache=True)
-def min_image(d, L, periodic):
-    """Minimum-image component of a separation d along a periodic axis."""
-    if periodic:
-        return d - L * math.floor(d / L + 0.5)
-    return d
+from cohesive.scenes.engine.cells import axis_range, coord, min_image, wrap
+from cohesive.scenes.engine.rigid import body_pair_time
 
 
 @njit(cache=True)
@@ -133,8 +126,11 @@ def wall_time(x0, vel, rad, i, wall, tnow, dt):
 # ---------------------------------------------------------------------------
 @njit(cache=True)
 def predict(i, tnow, dt, x0, vel, rad, cnt, ids, lo, hi, periodic, walls,
-            head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c):
+            head, nxt, glo, gw, gn, rmax, vmax, ev_t, ev_p, ev_c, rigid, bdy):
     """Earliest event of slot i in [tnow, dt] (writes ev_t/ev_p/ev_c).
+
+    With ``rigid`` set, a pair with a two-sphere body (``bdy``, by original
+    id) is timed by :func:`cohesive.scenes.engine.rigid.body_pair_time`.
 
     Candidates: the particles in the cells within ceil(reach/w) layers of
     i's cell, reach = r_i + r_max + (|v_i| + v_max) dt, and the walls.
@@ -181,7 +177,9 @@ def predict(i, tnow, dt, x0, vel, rad, cnt, ids, lo, hi, periodic, walls,
                 while j >= 0:
                     if j != i:
                         # evaluated as the ordered pair (min, max): bitwise symmetric
-                        if idi < ids[j]:
+                        if rigid and (bdy[idi, 0] != 0.0 or bdy[ids[j], 0] != 0.0):
+                            t = body_pair_time(x0, vel, rad, bdy, ids, i, j, tnow, dt, lo, hi, periodic)
+                        elif idi < ids[j]:
                             t = contact_time(
                                 min_image(xi0 - x0[j, 0], L0, p0), min_image(xi1 - x0[j, 1], L1, p1),
                                 min_image(xi2 - x0[j, 2], L2, p2),

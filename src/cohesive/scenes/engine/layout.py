@@ -15,9 +15,22 @@ N_MATF = 10
 # refuse (1: stop at the first collision outside the provider's fitted region);
 # zero is the default model: MI_NOROT != 0 switches rotation off (no tangential
 # impulse, agglomerates do not spin), MI_EMFIX != 0 replaces the provider's e_m
-# by matf[MF_EMFIX]
-MI_KIND, MI_FLOAD, MI_MAXEV, MI_REFUSE, MI_NOROT, MI_EMFIX = range(6)
-N_MATI = 6
+# by matf[MF_EMFIX], MI_RIGID != 0 keeps a sticking pair of spheres as a rigid
+# two-sphere body (table ``bdy``) instead of merging it into one sphere
+MI_KIND, MI_FLOAD, MI_MAXEV, MI_REFUSE, MI_NOROT, MI_EMFIX, MI_RIGID = range(7)
+N_MATI = 7
+# columns of the body table ``bdy`` (one row per original particle id; the row
+# of a slot's surviving id describes the body the slot stands for): kind
+# (BODY_SPHERE or BODY_PAIR), the unit axis from sphere 1 to sphere 2 at the
+# start of the step (extrapolated back along the free rotation, like x0), the
+# distances of the two centres from the centre of mass [m], their radii [m]
+# and masses [kg], the angular momentum about the centre of mass [kg m^2/s]
+# and the principal moments I_perp, I_par [kg m^2].  A BODY_PAIR slot holds
+# the centre of mass in x0, its velocity in vel, the total mass in mass, the
+# bounding radius max(d_k + r_k) in rad and the angular velocity in omg.
+BD_KIND, BD_AX, BD_D1, BD_D2, BD_R1, BD_R2, BD_M1, BD_M2, BD_L, BD_IPERP, BD_IPAR = 0, 1, 4, 5, 6, 7, 8, 9, 10, 13, 14
+N_BD = 15
+BODY_SPHERE, BODY_PAIR = 0, 1
 # indices of the fluid parameter vector ``fluid``
 FL_ON, FL_H, FL_NU, FL_RHO, FL_UBULK, FL_TWOWAY, FL_LX, FL_LZ = range(8)
 N_FLUID = 8

@@ -30,7 +30,7 @@ from cohesive.scenes.engine.cells import cell_of_particle
 #: The per-particle arrays carried by the permutation: positions, velocities,
 #: angular velocities (N, 3), radii, masses (N,), alive flags, collision
 #: counters, original ids and the cell keys (N,).
-State = namedtuple("State", ["pos", "vel", "omg", "rad", "mass", "alive", "cnt", "ids", "key"])
+State = namedtuple("State", ["pos", "vel", "omg", "rad", "mass", "alive", "cnt", "ids", "key", "bdy"])
 
 #: chunks of the parallel loops (independent of the thread count)
 N_CHUNKS = 64

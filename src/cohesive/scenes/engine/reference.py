@@ -12,11 +12,14 @@ from numba import njit
 
 from cohesive.scenes.engine.collisions import process_pair, process_wall, record
 from cohesive.scenes.engine.events import pair_time, wall_time
-from cohesive.scenes.engine.layout import MF_EWALL, MI_MAXEV, STATUS_EVENT_CAP, STATUS_OK, STATUS_OUT_OF_RANGE, STATUS_PROVIDER_FAILED
+from cohesive.scenes.engine.layout import (
+    MF_EWALL, MI_MAXEV, MI_RIGID, STATUS_EVENT_CAP, STATUS_OK, STATUS_OUT_OF_RANGE, STATUS_PROVIDER_FAILED,
+)
+from cohesive.scenes.engine.rigid import body_pair_time, is_pair_body, rebase_body
 
 
 @njit(cache=True)
-def advance_reference(pos, vel, omg, rad, mass, alive, lo, hi, periodic, walls, matf, mati, ip, fp,
+def advance_reference(pos, vel, omg, rad, mass, alive, bdy, lo, hi, periodic, walls, matf, mati, ip, fp,
                       t0, dt, nsteps, rec_f, rec_i, n_rec):
     """Brute-force reference of :func:`advance` (no fluid, no body force).
 
@@ -25,6 +28,8 @@ def advance_reference(pos, vel, omg, rad, mass, alive, lo, hi, periodic, walls, 
     independent of the cell list, the event tree and the stale-event logic.
     """
     n = pos.shape[0]
+    ids = np.arange(n)
+    rigid = mati[MI_RIGID] != 0
     max_ev = mati[MI_MAXEV]
     status = STATUS_OK
     for step in range(nsteps):
@@ -41,7 +46,10 @@ def advance_reference(pos, vel, omg, rad, mass, alive, lo, hi, periodic, walls, 
                 for j in range(i + 1, n):
                     if not alive[j]:
                         continue
-                    t = pair_time(pos, vel, rad, i, j, tnow, dt, lo, hi, periodic)
+                    if rigid and (is_pair_body(bdy, i) or is_pair_body(bdy, j)):
+                        t = body_pair_time(pos, vel, rad, bdy, ids, i, j, tnow, dt, lo, hi, periodic)
+                    else:
+                        t = pair_time(pos, vel, rad, i, j, tnow, dt, lo, hi, periodic)
                     if t < best_t:
                         best_t = t
                         best_a = i
@@ -61,7 +69,7 @@ def advance_reference(pos, vel, omg, rad, mass, alive, lo, hi, periodic, walls, 
             tnow = best_t
             if best_b < n:
                 vn, e_m, J_c, inside, dead, xf = process_pair(best_a, best_b, tnow, pos, vel, omg, rad, mass,
-                                                              alive, lo, hi, periodic, matf, mati, ip, fp)
+                                                              alive, lo, hi, periodic, matf, mati, ip, fp, bdy, ids)
                 if dead == -2 or dead == -3:
                     status = STATUS_PROVIDER_FAILED if dead == -2 else STATUS_OUT_OF_RANGE
                     break
@@ -80,6 +88,8 @@ def advance_reference(pos, vel, omg, rad, mass, alive, lo, hi, periodic, walls, 
                         L = hi[ax] - lo[ax]
                         x = x - L * math.floor((x - lo[ax]) / L)
                     pos[i, ax] = x
+                if rigid and is_pair_body(bdy, i):
+                    rebase_body(bdy, i, omg, i, dt)
         if status != STATUS_OK:
             break
     return rec_f, rec_i, n_rec, status
