@@ -224,10 +224,88 @@ def test_rigid_model_input_checks():
         CollisionModel.fixed(0.5, agglomerate="glued")
     with pytest.raises(InputError, match="needs rotation"):
         CollisionModel.fixed(0.5, agglomerate="rigid", rotation=False)
-    m = CollisionModel.fixed(0.5, agglomerate="rigid")
-    with pytest.raises(InputError, match="without walls and fluid"):
-        ParticleSystem([[0, 0, 0.01]], [[0, 0, 0]], R, RHO, Domain(lo=(0, 0, 0), hi=(1, 1, 1), walls=((2, "lo"),)), m)
-    fl = ChannelFluid(H=1.0, nu=1e-5, rho=1.0, U_bulk=0.01, Lx=1.0, Lz=1.0)
-    with pytest.raises(InputError, match="without walls and fluid"):
-        ParticleSystem([[0.5, 0.5, 0.5]], [[0, 0, 0]], R, RHO,
-                       Domain(lo=(0, 0, 0), hi=(1, 1, 1), periodic=(True, False, True)), m, fluid=fl)
+
+
+def _walled_box(n=40, seed=5):
+    """Spheres in a 0.08 m box with walls normal to y and z, periodic in x."""
+    rng = np.random.default_rng(seed)
+    pos = []
+    while len(pos) < n:
+        x = rng.uniform(0.006, 0.074, 3)
+        if all(np.linalg.norm(x - p) > 2.2 * R for p in pos):
+            pos.append(x)
+    dom = Domain(lo=(0.0, 0.0, 0.0), hi=(0.08, 0.08, 0.08), periodic=(True, False, False),
+                 walls=((1, "lo"), (1, "hi"), (2, "lo"), (2, "hi")))
+    return np.array(pos), rng.normal(0, 0.03, (n, 3)), dom
+
+
+def test_walled_box_with_rigid_bodies_matches_the_reference_and_keeps_the_energy_books():
+    pos, vel, dom = _walled_box()
+    model = CollisionModel.fixed(0.7, J_c=4e-6, friction=0.3, e_wall=0.8, f_wall=0.2, agglomerate="rigid")
+    s = ParticleSystem(pos, vel, R, RHO, dom, model)
+    ref = ParticleSystem(pos, vel, R, RHO, dom, model)
+    E0 = s.kinetic_energy()
+    s.run(3.0, 0.02)
+    ref.run_reference(3.0, 0.02)
+    rec, rr = s.record, ref.record
+    wall = rec.j < 0
+    body_wall = wall & (rec.m_eff < 0.999 * s.mass.max())
+    assert s.pair_bodies.sum() >= 2 and body_wall.sum() >= 3  # bodies formed and hit the walls
+    np.testing.assert_array_equal(rec.i, rr.i)
+    np.testing.assert_array_equal(rec.j, rr.j)
+    np.testing.assert_allclose(rec.t, rr.t, rtol=0, atol=1e-9)
+    assert s.kinetic_energy() - E0 == pytest.approx((rec.dKE + rec.dKE_merge).sum(), rel=1e-9)
+    assert (rec.dKE <= 1e-18).all()
+    # no sphere of a body is ever beyond a wall
+    x, r, slot = s.spheres()
+    for ax in (1, 2):
+        assert (x[:, ax] - r >= -1e-9 * R).all() and (x[:, ax] + r <= 0.08 + 1e-9 * R).all()
+
+
+def test_wall_contact_time_of_a_spinning_body_is_the_first_root():
+    """A spinning body drifting to the wall z = 0: its first sphere-wall contact against a fine scan and brentq."""
+    dom = Domain(lo=(-1.0, -1.0, 0.0), hi=(1.0, 1.0, 1.0), walls=((2, "lo"),))
+    model = CollisionModel.fixed(0.6, J_c=1.0, friction=0.2, agglomerate="rigid")
+    s = ParticleSystem([[0.0, 0.0, 0.05], [0.0102, 0.004, 0.05]], [[0.02, 0.0, -0.003], [-0.02, 0.0, -0.003]],
+                       R, RHO, dom, model)
+    s.run(0.05, 0.01)
+    assert s.pair_bodies[0]
+    row = s.bdy[0]
+    L = row[engine.BD_L:engine.BD_L + 3]
+    k = L / np.linalg.norm(L)
+    a0 = row[engine.BD_AX:engine.BD_AX + 3]
+    rate = np.linalg.norm(L) / row[engine.BD_IPERP]
+
+    def gap(t):
+        ang = rate * t
+        a = a0 * np.cos(ang) + np.cross(k, a0) * np.sin(ang) + k * (k @ a0) * (1 - np.cos(ang))
+        z = s.pos[0, 2] + s.vel[0, 2] * t
+        return min(z - row[engine.BD_D1] * a[2], z + row[engine.BD_D2] * a[2]) - R
+
+    ts = np.linspace(0, 20.0, 400001)
+    g = np.array([gap(t) for t in ts])
+    hit = np.flatnonzero(g <= 0)[0]
+    t_ref = brentq(gap, ts[hit - 1], ts[hit], xtol=1e-15)
+    t_now, n0 = s.t, len(s.record.t)
+    s.run(t_now + 20.0, 0.01)
+    assert s.record.j[n0] == -1
+    assert s.record.t[n0] - t_now == pytest.approx(t_ref, abs=1e-9)
+
+
+def test_drag_of_a_body_is_the_doublets_stokes_resistance():
+    """At Re -> 0 the drag kick relaxes a body's velocity with tau = M/(3 pi mu d), d = 0.6907 (2 r1 + 2 r2)."""
+    from cohesive.scenes.engine.coupling import drag_kick_ordered
+    from cohesive.scenes.engine.rigid import DOUBLET_DRAG
+
+    assert DOUBLET_DRAG == pytest.approx(0.6907, abs=1e-4)
+    fl = ChannelFluid(H=1.0, nu=1e-5, rho=1.0, U_bulk=0.0, Lx=1.0, Lz=1.0).array()
+    M = 2 * 5.236e-4
+    bdy = np.zeros((1, engine.N_BD))
+    bdy[0, engine.BD_KIND] = engine.BODY_PAIR
+    bdy[0, engine.BD_R1] = bdy[0, engine.BD_R2] = R
+    vel = np.array([[0.0, 1e-9, 0.0]])
+    h = 100.0
+    drag_kick_ordered(h, np.arange(1), np.array([[0.0, 0.5, 0.0]]), vel, np.array([2 * R]), np.array([M]),
+                      np.ones(1, dtype=bool), bdy, np.zeros(129), fl, np.zeros(3), np.zeros(129))
+    tau = M / (3 * np.pi * 1e-5 * DOUBLET_DRAG * 4 * R)
+    assert vel[0, 1] == pytest.approx(1e-9 * np.exp(-h / tau), rel=1e-6)  # Schiller-Naumann 0.15 Re^0.687 ~ 1e-7

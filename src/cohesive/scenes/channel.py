@@ -63,6 +63,9 @@ class ChannelScene:
         deviation ``insertion_sigma`` [m/s] in each direction.
     insertion_sigma : float
         [m/s], used by ``insertion="random"``.
+    agglomerate : str
+        ``"merged"`` (default) or ``"rigid"`` (two sticking spheres stay a rigid
+        two-sphere body; :class:`cohesive.scenes.system.CollisionModel`).
     """
 
     material: Material = Material()
@@ -85,6 +88,7 @@ class ChannelScene:
     friction_load: int = 0
     rotation: bool = True
     e_m_fixed: float | None = None
+    agglomerate: str = "merged"
     insertion: str = "fluid"
     insertion_sigma: float = 0.0
 
@@ -104,7 +108,8 @@ class ChannelScene:
         kw = {}
         for k, f in {"n_particles": int, "friction": float, "wall_restitution": float, "wall_friction": float,
                      "t_end": float, "dt": float, "spin_up": float, "spin_up_dt": float,
-                     "friction_load": int, "rotation": bool}.items():
+                     "friction_load": int, "rotation": bool,
+                     "agglomerate": str}.items():
             if k in cfg:
                 kw[k] = f(cfg[k])
         for k, key in {"fluid_density": "density", "fluid_viscosity": "viscosity",
@@ -193,7 +198,7 @@ def run_channel(scene: ChannelScene, provider: Provider, gamma, seed, u0=None, p
     model = CollisionModel.for_material(provider, scene.material, gamma, scene.friction,
                                         e_wall=scene.wall_restitution, f_wall=scene.wall_friction,
                                         friction_load=scene.friction_load, rotation=scene.rotation,
-                                        e_m_fixed=scene.e_m_fixed)
+                                        e_m_fixed=scene.e_m_fixed, agglomerate=scene.agglomerate)
     sys_ = ParticleSystem(pos, vel, scene.material.radius, scene.material.density, scene.domain, model,
                           fluid=scene.fluid, gravity=scene.gravity, u=u0.copy())
     m0 = sys_.total_mass()

@@ -105,7 +105,7 @@ class CollisionModel:
         (the paper's model); ``"rigid"``: two sticking spheres stay a rigid
         two-sphere body (exact free rotation, contacts on its spheres; an
         agglomeration involving such a body is merged into one sphere).
-        ``"rigid"`` needs rotation and a domain without walls and fluid.
+        ``"rigid"`` needs rotation.
     """
 
     provider: Provider
@@ -284,9 +284,6 @@ class ParticleSystem:
         self.alive = np.ones(n, dtype=bool)
         self.cnt = np.zeros(n, dtype=np.int64)
         self.bdy = np.zeros((n, engine.N_BD))
-        if self.model.agglomerate == "rigid" and (self.fluid is not None or self.domain.walls):
-            raise InputError("agglomerate = 'rigid' is implemented for domains without walls and fluid only "
-                             "(no wall contact or drag law of a two-sphere body)")
         lo, hi, per, walls = self.domain.arrays()
         self._dom = (lo, hi, per, walls)
         self._mod = self.model.arrays(self.gravity)

@@ -32,6 +32,9 @@ $defs:
   rotation:
     description: false = no rotational degree of freedom (no tangential impulse, agglomerates do not spin)
     type: boolean
+  agglomerate:
+    description: "merged = an agglomerate is one sphere of the summed volume (the paper's); rigid = two sticking spheres stay a rigid two-sphere body (larger agglomerates merged)"
+    enum: [merged, rigid]
   e_m_fixed:
     description: a constant e_m [-] instead of the provider's e_m(v) (null = the provider's)
     oneOf:
@@ -121,9 +124,7 @@ properties:
       n_first: {type: integer, minimum: 1, description: "number of first collisions of the mean e_m (Fig. 13)"}
       rotation: {$ref: "#/$defs/rotation", description: "rotational degree of freedom (default true)"}
       e_m_fixed: {$ref: "#/$defs/e_m_fixed", description: "constant e_m [-] instead of the provider's (default null)"}
-      agglomerate:
-        description: "merged = an agglomerate is one sphere of the summed volume (default, the paper's); rigid = two sticking spheres stay a rigid two-sphere body (larger agglomerates merged)"
-        enum: [merged, rigid]
+      agglomerate: {$ref: "#/$defs/agglomerate", description: "agglomerate model (default merged)"}
       seeds: {$ref: "#/$defs/seeds", description: "ensemble: a number of seeds from seed_base, or a list (default 5)"}
       seed_base: {type: integer, minimum: 0, description: "first seed when seeds is a number (default 0)"}
       snapshot:
@@ -164,6 +165,7 @@ properties:
       gravity: {$ref: "#/$defs/vec3", description: "body acceleration [m/s^2] (default none, docs/scenes.md)"}
       rotation: {$ref: "#/$defs/rotation", description: "rotational degree of freedom (default true)"}
       e_m_fixed: {$ref: "#/$defs/e_m_fixed", description: "constant e_m [-] instead of the provider's (default null)"}
+      agglomerate: {$ref: "#/$defs/agglomerate", description: "agglomerate model (default merged)"}
       insertion:
         description: >
           particle velocity at insertion: fluid = the local fluid velocity (default), rest = zero,

@@ -69,7 +69,7 @@ VARIANTS = {v.name: v for v in (
     Variant("fload-repulsive", "friction load", "repulsive (1+e_m)m*u", "net", _FLOW),
     Variant("friction-off", "friction", "off", "on", _FLOW),
     Variant("rotation-off", "rotation", "off", "on", _FLOW),
-    Variant("agglomerate-rigid", "agglomerate", "rigid two-sphere body", "merged sphere", ("clouds",)),
+    Variant("agglomerate-rigid", "agglomerate", "rigid two-sphere body", "merged sphere", _FLOW),
     Variant("coupling-twoway", "fluid coupling", "two-way", "one-way", ("channel",)),
     Variant("insertion-rest", "insertion velocity", "at rest", "local fluid velocity", ("channel",)),
     Variant("insertion-random", "insertion velocity", "fluid + random", "local fluid velocity", ("channel",)),

@@ -6,7 +6,7 @@ whose :func:`cohesive.providers.provider_in_range` flag is recorded too);
 agglomerating pairs are merged into one sphere of the summed volume at the
 centre of mass (the sphere of the lower original id survives), or, with
 ``mati[MI_RIGID]``, two spheres become a rigid two-sphere body
-(:mod:`.rigid`, which also collides such bodies).  Every collision is appended to
+(:mod:`.rigid`, :mod:`.rigid_collisions`).  Every collision is appended to
 the record (:func:`record`, columns ``RF_*`` / ``RI_*``).
 """
 from __future__ import annotations
@@ -24,7 +24,8 @@ from cohesive.scenes.engine.layout import (
     MF_A, MF_EMFIX, MF_ESTAR, MF_EWALL, MF_F, MF_FWALL, MF_GAMMA, MI_EMFIX, MI_FLOAD, MI_KIND, MI_NOROT, MI_REFUSE,
     MI_RIGID, N_RF, N_RI, N_RX, RF_EM, RF_JC, RF_T, RF_VN, RF_VT, RI_AGG, RI_I, RI_INRANGE, RI_J,
 )
-from cohesive.scenes.engine.rigid import is_pair_body, make_pair_body, process_body_pair
+from cohesive.scenes.engine.rigid import is_pair_body
+from cohesive.scenes.engine.rigid_collisions import make_pair_body, process_body_pair, process_body_wall
 
 
 @njit(cache=True)
@@ -59,7 +60,7 @@ def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
     The pair is ordered: a is the sphere of the lower original id (the
     separation is evaluated as x_a - x_b, and a survives a merge).  ``bdy``,
     ``ids``: the body table (by original id) and the slots' original ids; a
-    pair with a two-sphere body goes to :func:`.rigid.process_body_pair`.
+    pair with a two-sphere body goes to :func:`.rigid_collisions.process_body_pair`.
 
     Returns
     -------
@@ -172,12 +173,15 @@ def merge_pair(a, b, t, xa, va, wa, xb, vb, wb, ke1, norot, x0, vel, omg, rad, m
 
 
 @njit(cache=True)
-def process_wall(i, wall, t, x0, vel, omg, rad, mass, matf, mati):
+def process_wall(i, wall, t, x0, vel, omg, rad, mass, matf, mati, bdy, ids):
     """Standard hard-sphere wall collision of sphere i at time t (in place).
 
     Returns the normal approach speed [m/s] and the record extras (as
-    :func:`process_pair`, with R* = r, m* = m).
+    :func:`process_pair`, with R* = r, m* = m).  A two-sphere body goes to
+    :func:`.rigid_collisions.process_body_wall`.
     """
+    if mati[MI_RIGID] != 0 and is_pair_body(bdy, ids[i]):
+        return process_body_wall(i, wall, t, x0, vel, omg, rad, mass, matf, mati, bdy, ids)
     ax = int(wall[0])
     s = wall[2]
     n = np.zeros(3)

@@ -14,18 +14,20 @@ import math
 import numpy as np
 from numba import njit
 
-from cohesive.scenes.engine.layout import FL_H, FL_LX, FL_LZ, FL_NU, FL_RHO, FL_TWOWAY, FL_UBULK
+from cohesive.scenes.engine.layout import FL_H, FL_LX, FL_LZ, FL_NU, FL_RHO, FL_TWOWAY, FL_UBULK, N_BD
+from cohesive.scenes.engine.rigid import drag_diameter
 from cohesive.scenes.fluid import channel_step
 
 
 @njit(cache=True)
 def drag_kick(h, pos, vel, rad, mass, alive, u, fluid, g, src):
-    """:func:`drag_kick_ordered` over the slots in index order."""
-    drag_kick_ordered(h, np.arange(pos.shape[0]), pos, vel, rad, mass, alive, u, fluid, g, src)
+    """:func:`drag_kick_ordered` over the slots in index order (spheres only)."""
+    drag_kick_ordered(h, np.arange(pos.shape[0]), pos, vel, rad, mass, alive, np.zeros((pos.shape[0], N_BD)),
+                      u, fluid, g, src)
 
 
 @njit(cache=True)
-def drag_kick_ordered(h, order, pos, vel, rad, mass, alive, u, fluid, g, src):
+def drag_kick_ordered(h, order, pos, vel, rad, mass, alive, bdy, u, fluid, g, src):
     """Exact exponential drag (+ body acceleration) update over h [s].
 
     dv/dt = (u_f - v)/tau + g with the Schiller-Naumann relaxation time
@@ -35,6 +37,10 @@ def drag_kick_ordered(h, order, pos, vel, rad, mass, alive, u, fluid, g, src):
     particles is subtracted from ``src`` [kg m/s per node] (two-way coupling),
     summed over the slots in the order ``order`` (the engine passes the slots
     in original-id order, so the sums do not depend on the storage order).
+    A two-sphere body (``bdy``, by original id) is dragged at its centre of
+    mass with the doublet's orientation-averaged Stokes resistance
+    (:func:`cohesive.scenes.engine.rigid.drag_diameter`); no drag torque acts
+    (as on the spheres).
     """
     H = fluid[FL_H]
     nu = fluid[FL_NU]
@@ -57,7 +63,7 @@ def drag_kick_ordered(h, order, pos, vel, rad, mass, alive, u, fluid, g, src):
         elif wgt > 1.0:
             wgt = 1.0
         uf = (1.0 - wgt) * u[k] + wgt * u[k + 1]
-        d = 2.0 * rad[i]
+        d = drag_diameter(bdy, q, rad[i])
         r0 = uf - vel[i, 0]
         r1 = -vel[i, 1]
         r2 = -vel[i, 2]
@@ -87,21 +93,21 @@ def body_kick(h, vel, alive, g):
 
 
 @njit(cache=True)
-def first_half(dt, order, pos, vel, rad, mass, alive, u, fluid, g, src, fluid_on, has_g):
+def first_half(dt, order, pos, vel, rad, mass, alive, bdy, u, fluid, g, src, fluid_on, has_g):
     """Coupling before the ballistic part of a step of dt [s] (clears the drag source;
     ``order``: the slots in original-id order)."""
     if fluid_on:
         src[:] = 0.0
-        drag_kick_ordered(0.5 * dt, order, pos, vel, rad, mass, alive, u, fluid, g, src)
+        drag_kick_ordered(0.5 * dt, order, pos, vel, rad, mass, alive, bdy, u, fluid, g, src)
     elif has_g:
         body_kick(0.5 * dt, vel, alive, g)
 
 
 @njit(cache=True)
-def second_half(dt, order, pos, vel, rad, mass, alive, u, fluid, g, src, e_resp, fluid_on, has_g):
+def second_half(dt, order, pos, vel, rad, mass, alive, bdy, u, fluid, g, src, e_resp, fluid_on, has_g):
     """Coupling after the ballistic part: second drag half-kick and the fluid step."""
     if fluid_on:
-        drag_kick_ordered(0.5 * dt, order, pos, vel, rad, mass, alive, u, fluid, g, src)
+        drag_kick_ordered(0.5 * dt, order, pos, vel, rad, mass, alive, bdy, u, fluid, g, src)
         if fluid[FL_TWOWAY] == 0.0:
             src[:] = 0.0
         channel_step(u, src, e_resp, fluid[FL_H], fluid[FL_NU], fluid[FL_RHO], fluid[FL_UBULK],

@@ -190,7 +190,7 @@ def wall_event(i, w, t, tstep, dt, s, lo, hi, periodic, walls, matf, mati, g, q,
 
     Returns (rec_f, rec_i, n_rec, vmax).
     """
-    vn, xf = process_wall(i, walls[w], t, s.pos, s.vel, s.omg, s.rad, s.mass, matf, mati)
+    vn, xf = process_wall(i, walls[w], t, s.pos, s.vel, s.omg, s.rad, s.mass, matf, mati, s.bdy, s.ids)
     rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + t, vn, matf[MF_EWALL], 0.0, s.ids[i], -1 - w, 0, 1, xf)
     s.cnt[i] += 1
     rebin(i, s.pos, g.glo, g.gw, g.gn, periodic, g.head, g.nxt, g.prv, g.cell_of)
@@ -336,7 +336,7 @@ def one_step(tstep, dt, a, b, lo, hi, periodic, walls, matf, mati, ip, fp, u, fl
     reallocated), the record, the status and the events popped.
     """
     acc, has_g, fluid_on, src, e_resp = force
-    first_half(dt, order, a.pos, a.vel, a.rad, a.mass, a.alive, u, fluid, acc, src, fluid_on, has_g)
+    first_half(dt, order, a.pos, a.vel, a.rad, a.mass, a.alive, a.bdy, u, fluid, acc, src, fluid_on, has_g)
     a, b, g, start, vmax, rmax, ok = grid_phase(a, b, lo, hi, periodic, dt, g, start, scratch)
     if not ok:
         return a, b, g, start, rec_f, rec_i, n_rec, STATUS_STEP_TOO_LARGE, 0
@@ -350,7 +350,7 @@ def one_step(tstep, dt, a, b, lo, hi, periodic, walls, matf, mati, ip, fp, u, fl
     if rigid:
         rebase_bodies(a, t_flight)
     if status == STATUS_OK:
-        second_half(dt, order, a.pos, a.vel, a.rad, a.mass, a.alive, u, fluid, acc, src, e_resp, fluid_on, has_g)
+        second_half(dt, order, a.pos, a.vel, a.rad, a.mass, a.alive, a.bdy, u, fluid, acc, src, e_resp, fluid_on, has_g)
     return a, b, g, start, rec_f, rec_i, n_rec, status, n_step_events
 
 

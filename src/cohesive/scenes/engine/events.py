@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit
 
 from cohesive.scenes.engine.cells import axis_range, coord, min_image, wrap
-from cohesive.scenes.engine.rigid import body_pair_time
+from cohesive.scenes.engine.rigid import body_pair_time, body_wall_time
 
 
 @njit(cache=True)
@@ -130,7 +130,8 @@ def predict(i, tnow, dt, x0, vel, rad, cnt, ids, lo, hi, periodic, walls,
     """Earliest event of slot i in [tnow, dt] (writes ev_t/ev_p/ev_c).
 
     With ``rigid`` set, a pair with a two-sphere body (``bdy``, by original
-    id) is timed by :func:`cohesive.scenes.engine.rigid.body_pair_time`.
+    id) (or a body with a wall) is timed by :func:`cohesive.scenes.engine.rigid.body_pair_time`
+    (:func:`~cohesive.scenes.engine.rigid.body_wall_time`).
 
     Candidates: the particles in the cells within ceil(reach/w) layers of
     i's cell, reach = r_i + r_max + (|v_i| + v_max) dt, and the walls.
@@ -194,8 +195,12 @@ def predict(i, tnow, dt, x0, vel, rad, cnt, ids, lo, hi, periodic, walls,
                             best_p = j
                             best_id = ids[j]
                     j = nxt[j]
+    body = rigid and bdy[idi, 0] != 0.0
     for w in range(walls.shape[0]):
-        t = wall_time(x0, vel, rad, i, walls[w], tnow, dt)
+        if body:
+            t = body_wall_time(x0, vel, rad, bdy, ids, i, walls[w], tnow, dt)
+        else:
+            t = wall_time(x0, vel, rad, i, walls[w], tnow, dt)
         if t < best_t:
             best_t = t
             best_p = n + w

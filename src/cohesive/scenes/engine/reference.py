@@ -15,7 +15,7 @@ from cohesive.scenes.engine.events import pair_time, wall_time
 from cohesive.scenes.engine.layout import (
     MF_EWALL, MI_MAXEV, MI_RIGID, STATUS_EVENT_CAP, STATUS_OK, STATUS_OUT_OF_RANGE, STATUS_PROVIDER_FAILED,
 )
-from cohesive.scenes.engine.rigid import body_pair_time, is_pair_body, rebase_body
+from cohesive.scenes.engine.rigid import body_pair_time, body_wall_time, is_pair_body, rebase_body
 
 
 @njit(cache=True)
@@ -55,7 +55,10 @@ def advance_reference(pos, vel, omg, rad, mass, alive, bdy, lo, hi, periodic, wa
                         best_a = i
                         best_b = j
                 for w in range(walls.shape[0]):
-                    t = wall_time(pos, vel, rad, i, walls[w], tnow, dt)
+                    if rigid and is_pair_body(bdy, i):
+                        t = body_wall_time(pos, vel, rad, bdy, ids, i, walls[w], tnow, dt)
+                    else:
+                        t = wall_time(pos, vel, rad, i, walls[w], tnow, dt)
                     if t < best_t:
                         best_t = t
                         best_a = i
@@ -77,7 +80,7 @@ def advance_reference(pos, vel, omg, rad, mass, alive, bdy, lo, hi, periodic, wa
                                              best_a, best_b, 1 if dead >= 0 else 0, inside, xf)
             else:
                 w = best_b - n
-                vn, xf = process_wall(best_a, walls[w], tnow, pos, vel, omg, rad, mass, matf, mati)
+                vn, xf = process_wall(best_a, walls[w], tnow, pos, vel, omg, rad, mass, matf, mati, bdy, ids)
                 rec_f, rec_i, n_rec = record(rec_f, rec_i, n_rec, tstep + tnow, vn, matf[MF_EWALL], 0.0,
                                              best_a, -1 - w, 0, 1, xf)
         for i in range(n):

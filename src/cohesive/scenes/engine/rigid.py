@@ -15,9 +15,9 @@ rate of at most w = |dV| + Omega_a d_a + Omega_b d_b, so stepping by g_min/w
 never passes a contact; the contact is declared at g <= EPS_GAP (sigma) if
 the pair approaches there.  Walls: the same with the wall gap.
 
-An agglomeration involving a two-sphere body is merged into one sphere of
-the summed volume (as in the default model): bodies of three or more
-spheres are not modelled (their free rotation is not a fixed-axis one).
+Collisions of bodies: :mod:`.rigid_collisions`.  Walls: the same search
+with the wall gap.  The drag of a body (channel) uses the orientation-averaged
+Stokes resistance of a touching doublet (:func:`drag_diameter`).
 """
 from __future__ import annotations
 
@@ -26,17 +26,11 @@ import math
 import numpy as np
 from numba import njit
 
-from cohesive.hardsphere.contact import AGGLOMERATED
-from cohesive.hardsphere.rigid import (
-    axial_inverse_inertia, cluster_inertia, collide_bodies_kernel, contact_matrix, rigid_kinetic_energy,
-    rotate_about, sphere_inverse_inertia,
-)
+from cohesive.hardsphere.rigid import axial_inverse_inertia, rotate_about
 from cohesive.hardsphere.vectors import cross, dot, norm
 from cohesive.scenes.engine.cells import min_image
-from cohesive.providers.kernel import provider_in_range, provider_outcome
 from cohesive.scenes.engine.layout import (
-    MF_A, MF_EMFIX, MF_ESTAR, MF_F, MF_GAMMA, MI_EMFIX, MI_FLOAD, MI_KIND, MI_REFUSE, N_RX,
-    BD_AX, BD_D1, BD_D2, BD_IPAR, BD_IPERP, BD_KIND, BD_L, BD_M1, BD_M2, BD_R1, BD_R2, BODY_PAIR, BODY_SPHERE,
+    BD_AX, BD_D1, BD_D2, BD_IPAR, BD_IPERP, BD_KIND, BD_L, BD_R1, BD_R2, BODY_PAIR,
 )
 
 #: relative surface gap (of r_k + r_l) at which a contact is declared
@@ -206,17 +200,6 @@ def body_pair_time(x0, vel, rad, bdy, ids, i, j, tnow, dt, lo, hi, periodic):
 
 
 @njit(cache=True)
-def body_kinetic_energy(bdy, idb, mass, rad, vel, omg, slot, t):
-    """Kinetic energy [J] of a slot at time t: (1/2) M V^2 + (1/2) w.L for a body, the sphere's otherwise."""
-    v = vel[slot]
-    if is_pair_body(bdy, idb):
-        w = body_omega(bdy, idb, axis_at(bdy, idb, t))
-        return 0.5 * mass[slot] * dot(v, v) + 0.5 * dot(w, bdy[idb, BD_L:BD_L + 3])
-    wv = omg[slot]
-    return 0.5 * mass[slot] * dot(v, v) + 0.2 * mass[slot] * rad[slot] * rad[slot] * dot(wv, wv)
-
-
-@njit(cache=True)
 def set_angular_momentum(bdy, idb, L, t):
     """Give a body a new angular momentum at time t; its axis stays where it is at t."""
     a_t = axis_at(bdy, idb, t)
@@ -240,196 +223,74 @@ def rebase_body(bdy, idb, omg, slot, t):
         omg[slot, q] = w[q]
 
 
-@njit(cache=True)
-def make_pair_body(a, b, t, xa, xb, xc, vc, L, x0, vel, omg, rad, mass, alive, bdy, ids):
-    """Turn touching spheres a, b (centres xa, xb at time t) into the rigid two-sphere body of slot a.
 
-    xc, vc, L: centre of mass [m], its velocity [m/s] and the angular momentum
-    about it [kg m^2/s] (kept); b is removed.
+#: Stokes resistance of two touching equal spheres, per sphere and in units of an
+#: isolated sphere's 6 pi mu r: 0.645 moving along the line of centres, 0.716
+#: across it (Stimson & Jeffery 1926; Happel & Brenner, Low Reynolds number
+#: hydrodynamics, 1965); orientation-averaged as the mean mobility,
+#: 3/(1/0.645 + 2/0.716) = 0.6907
+DOUBLET_DRAG = 3.0 / (1.0 / 0.645 + 2.0 / 0.716)
+
+
+@njit(cache=True)
+def drag_diameter(bdy, idb, r_slot):
+    """Diameter [m] of the sphere with the slot's Stokes drag: 2 r for a sphere, DOUBLET_DRAG (2 r1 + 2 r2)
+    for a two-sphere body (the touching equal-sphere factor, also used for unequal spheres)."""
+    if bdy[idb, BD_KIND] == BODY_PAIR:
+        return DOUBLET_DRAG * 2.0 * (bdy[idb, BD_R1] + bdy[idb, BD_R2])
+    return 2.0 * r_slot
+
+
+@njit(cache=True)
+def body_wall_time(x0, vel, rad, bdy, ids, i, wall, tnow, dt):
+    """Contact time in [tnow, dt] of a two-sphere body with a wall (axis, coordinate [m], side), or inf.
+
+    Conservative advancement inside the window in which the bounding sphere
+    reaches the wall; the contact is returned only if its sphere approaches.
     """
-    ia = ids[a]
-    ma = mass[a]
-    mb = mass[b]
-    M = ma + mb
-    sep = xb - xa
-    d = norm(sep)
-    I_par = 0.4 * (ma * rad[a] ** 2 + mb * rad[b] ** 2)
-    row = bdy[ia]
-    row[:] = 0.0
-    row[BD_KIND] = BODY_PAIR
-    row[BD_D1] = mb / M * d
-    row[BD_D2] = ma / M * d
-    row[BD_R1] = rad[a]
-    row[BD_R2] = rad[b]
-    row[BD_M1] = ma
-    row[BD_M2] = mb
-    row[BD_IPAR] = I_par
-    row[BD_IPERP] = I_par + ma * mb / M * d * d
-    for q in range(3):
-        row[BD_AX + q] = sep[q] / d
-    w = set_angular_momentum(bdy, ia, L, t)
-    for q in range(3):
-        vel[a, q] = vc[q]
-        omg[a, q] = w[q]
-        x0[a, q] = xc[q] - vc[q] * t
-        vel[b, q] = 0.0
-        omg[b, q] = 0.0
-    rad[a] = max(row[BD_D1] + row[BD_R1], row[BD_D2] + row[BD_R2])
-    mass[a] = M
-    alive[b] = False
+    idb = ids[i]
+    ax = int(wall[0])
+    c = wall[1]
+    s = wall[2]
+    h0 = s * (x0[i, ax] - c)
+    sv = s * vel[i, ax]
+    R = rad[i]
+    t = tnow
+    t_out = dt
+    if sv < 0.0:
+        t = max(t, (R - h0) / sv)
+    elif sv > 0.0:
+        t_out = min(t_out, (R - h0) / sv)
+    elif h0 > R:
+        return np.inf
+    if not t <= t_out:
+        return np.inf
+    w = abs(sv) + _arm_rate(bdy, idb)
+    if w == 0.0:
+        return np.inf
+    for _ in range(MAX_ADVANCE):
+        offs, radii, nm = members(bdy, idb, R, t)
+        h = h0 + sv * t
+        gap, k = wall_gap(h, s, ax, offs, radii, nm)
+        eps = EPS_GAP * radii[k]
+        if gap <= eps:
+            om = body_omega(bdy, idb, axis_at(bdy, idb, t))
+            if s * (vel[i, ax] + cross(om, offs[k])[ax]) < 0.0:
+                return t
+        t += max(abs(gap), eps) / w
+        if t > t_out:
+            return np.inf
+    return np.inf
 
 
 @njit(cache=True)
-def _own_angular_momentum(bdy, idb, mass, rad, omg, slot):
-    """Angular momentum of a slot about its own centre of mass [kg m^2/s]."""
-    if is_pair_body(bdy, idb):
-        return bdy[idb, BD_L:BD_L + 3].copy()
-    return 0.4 * mass[slot] * rad[slot] * rad[slot] * omg[slot]
-
-
-@njit(cache=True)
-def _sphere_masses(bdy, idb, mass, n):
-    """Masses [kg] of a slot's n spheres."""
-    ms = np.empty(n)
-    if n == 2:
-        ms[0] = bdy[idb, BD_M1]
-        ms[1] = bdy[idb, BD_M2]
-    else:
-        ms[0] = mass
-    return ms
-
-
-@njit(cache=True)
-def merge_bodies(a, b, t, xa, xb, x0, vel, omg, rad, mass, alive, bdy, ids):
-    """Merge slots a and b (COMs xa, xb at time t, pre-collision state) into one sphere of the
-    summed volume in slot a; b is removed.
-
-    Returns the kinetic energies [J] of the rigid cluster of all their spheres
-    (momentum and angular momentum kept) and of the merged sphere.
-    """
-    ia = ids[a]
-    ib = ids[b]
-    ma = mass[a]
-    mb = mass[b]
-    M = ma + mb
-    xc = xa + mb / M * (xb - xa)
-    vc = (ma * vel[a] + mb * vel[b]) / M
-    L = (_own_angular_momentum(bdy, ia, mass, rad, omg, a) + _own_angular_momentum(bdy, ib, mass, rad, omg, b)
-         + ma * cross(xa - xc, vel[a] - vc) + mb * cross(xb - xc, vel[b] - vc))
-    oa, ra, na = members(bdy, ia, rad[a], t)
-    ob, rb, nb = members(bdy, ib, rad[b], t)
-    xs = np.empty((na + nb, 3))
-    rs = np.empty(na + nb)
-    ms = np.empty(na + nb)
-    msa = _sphere_masses(bdy, ia, ma, na)
-    msb = _sphere_masses(bdy, ib, mb, nb)
-    for k in range(na):
-        xs[k] = xa + oa[k]
-        rs[k] = ra[k]
-        ms[k] = msa[k]
-    for k in range(nb):
-        xs[na + k] = xb + ob[k]
-        rs[na + k] = rb[k]
-        ms[na + k] = msb[k]
-    ke_rigid = rigid_kinetic_energy(M, vc, cluster_inertia(xs, rs, ms, xc), L)
-    r = np.sum(rs ** 3) ** (1.0 / 3.0)
-    w = L / (0.4 * M * r * r)
-    for q in range(3):
-        vel[a, q] = vc[q]
-        omg[a, q] = w[q]
-        x0[a, q] = xc[q] - vc[q] * t
-        vel[b, q] = 0.0
-        omg[b, q] = 0.0
-    rad[a] = r
-    mass[a] = M
-    bdy[ia, BD_KIND] = BODY_SPHERE
-    bdy[ib, BD_KIND] = BODY_SPHERE
-    alive[b] = False
-    return ke_rigid, 0.5 * M * dot(vc, vc) + 0.5 * dot(w, L)
-
-
-@njit(cache=True)
-def _inverse_inertia(bdy, idb, mass, rad, slot, t):
-    if is_pair_body(bdy, idb):
-        return axial_inverse_inertia(axis_at(bdy, idb, t), bdy[idb, BD_IPERP], bdy[idb, BD_IPAR])
-    return sphere_inverse_inertia(mass[slot], rad[slot])
-
-
-@njit(cache=True)
-def _apply(bdy, idb, x0, vel, omg, mass, rad, slot, x, rho, J, t):
-    """Impulse J [kg m/s] at lever arm rho [m] on slot (COM x at time t)."""
-    for q in range(3):
-        vel[slot, q] += J[q] / mass[slot]
-        x0[slot, q] = x[q] - vel[slot, q] * t
-    dL = cross(rho, J)
-    if is_pair_body(bdy, idb):
-        w = set_angular_momentum(bdy, idb, bdy[idb, BD_L:BD_L + 3] + dL, t)
-        omg[slot] = w
-    else:
-        omg[slot] += dL / (0.4 * mass[slot] * rad[slot] * rad[slot])
-
-
-@njit(cache=True)
-def process_body_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf, mati, ip, fp, bdy, ids):
-    """Collide slots a and b, at least one a two-sphere body, at time t (in place).
-
-    The contact is that of their closest spheres; the provider sees those
-    spheres' R* and the contact's normal effective mass m_n = 1/(n.K.n)
-    (:mod:`cohesive.hardsphere.rigid`), which is also recorded as m*.
-    Returns as :func:`cohesive.scenes.engine.collisions.process_pair`; an
-    agglomeration merges both into one sphere (:func:`merge_bodies`).
-    """
-    ia = ids[a]
-    ib = ids[b]
-    D, dv = separation(x0, vel, a, b, t, lo, hi, periodic)
-    xa = np.empty(3)
-    for q in range(3):
-        xa[q] = x0[a, q] + vel[a, q] * t
-    xb = xa - D
-    oa, ra, na = members(bdy, ia, rad[a], t)
-    ob, rb, nb = members(bdy, ib, rad[b], t)
-    gap, k, l = closest_members(D, oa, ra, na, ob, rb, nb)
-    pa = xa + oa[k]
-    sep = (xb + ob[l]) - pa
-    n = sep / norm(sep)
-    contact = pa + ra[k] * n
-    rho_a = contact - xa
-    rho_b = contact - xb
-    wa = slot_omega(bdy, ia, omg, a, t)
-    wb = slot_omega(bdy, ib, omg, b, t)
-    g0 = (vel[a] + cross(wa, rho_a)) - (vel[b] + cross(wb, rho_b))
-    vn = dot(n, g0)
-    K = contact_matrix(rho_a, mass[a], _inverse_inertia(bdy, ia, mass, rad, a, t),
-                       rho_b, mass[b], _inverse_inertia(bdy, ib, mass, rad, b, t))
-    m_n = 1.0 / dot(n, K @ n)
-    R_eff = ra[k] * rb[l] / (ra[k] + rb[l])
-    xf = np.zeros(N_RX)
-    E = matf[MF_ESTAR]
-    gamma = matf[MF_GAMMA]
-    A = matf[MF_A]
-    inside = 1 if provider_in_range(mati[MI_KIND], ip, fp, R_eff, m_n, E, gamma, A, vn) else 0
-    if inside == 0 and mati[MI_REFUSE] != 0:
-        return vn, math.nan, math.nan, inside, -3, xf
-    e_m, J_c, J_cc, J_cr = provider_outcome(mati[MI_KIND], ip, fp, R_eff, m_n, E, gamma, A, vn)
-    if e_m != e_m:
-        return vn, e_m, J_c, inside, -2, xf
-    if mati[MI_EMFIX] != 0:
-        e_m = matf[MF_EMFIX]
-    rel = dv + cross(wa, oa[k]) - cross(wb, ob[l])  # centre velocities of the touching spheres
-    xf[0] = math.sqrt(max(0.0, dot(rel, rel) - vn * vn))
-    xf[1] = R_eff
-    xf[2] = m_n
-    ke0 = body_kinetic_energy(bdy, ia, mass, rad, vel, omg, a, t) + body_kinetic_energy(bdy, ib, mass, rad, vel, omg, b, t)
-    # overlapping spheres (a merged sphere grown into a neighbour) get no tangential impulse
-    f = matf[MF_F] if gap >= -EPS_GAP * (ra[k] + rb[l]) else 0.0
-    J, m_n, regime = collide_bodies_kernel(n, g0, K, e_m, f, J_c, mati[MI_FLOAD])
-    if regime == AGGLOMERATED:
-        ke_rigid, ke_merged = merge_bodies(a, b, t, xa, xb, x0, vel, omg, rad, mass, alive, bdy, ids)
-        xf[3] = ke_rigid - ke0
-        xf[4] = ke_merged - ke_rigid
-        return vn, e_m, J_c, inside, b, xf
-    _apply(bdy, ia, x0, vel, omg, mass, rad, a, xa, rho_a, J, t)
-    _apply(bdy, ib, x0, vel, omg, mass, rad, b, xb, rho_b, -J, t)
-    xf[3] = (body_kinetic_energy(bdy, ia, mass, rad, vel, omg, a, t)
-             + body_kinetic_energy(bdy, ib, mass, rad, vel, omg, b, t) - ke0)
-    return vn, e_m, J_c, inside, -1, xf
+def wall_gap(h, s, ax, offs, radii, nm):
+    """Smallest wall gap [m] of a slot's spheres (h: its centre of mass's distance from the wall) and which."""
+    best = np.inf
+    bk = 0
+    for k in range(nm):
+        gap = h + s * offs[k, ax] - radii[k]
+        if gap < best:
+            best = gap
+            bk = k
+    return best, bk
