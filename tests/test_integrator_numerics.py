@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from cohesive.physics import groups
+from cohesive.physics import groups, hertz
 from cohesive.integrator import collide, collide_batch
 from cohesive.integrator.kernels import SCALED_HERTZ_TIME, collide_scaled
 from cohesive.integrator.reference import collide_reference
@@ -160,6 +160,26 @@ def test_heavy_damping_gamma_zero_creeps_out():
         assert r[8] == 0 and 0 <= r[2] < 1e-4
         assert r[3] > SCALED_HERTZ_TIME
         assert r[9] < 5000
+
+
+def test_gamma_zero_coasting_exit_time_is_converged():
+    """beta >~ 50 without adhesion: e ~ 1e-10, and below x_cut = 1e-3 the pair coasts
+    out over delta/e ~ 1e-2 of t_col ~ 2000.  t_col includes that free-flight
+    remainder, so it agrees with scipy's Radau (integrated to delta = 0) to 1e-9 and
+    does not depend on rtol; closing the contact at the cut lost up to 3.5e-6 of
+    t_col (and 6e-7 of e), varying with where the last step landed."""
+    R, m, E, v0 = 1e-3, 1e-5, 1e9, 0.1
+    beta = 99.0
+    A = beta * hertz.max_overlap(R, m, E, v0) / v0
+    ref = collide_reference(R, m, E, 0.0, A, v0, method="Radau", rtol=1e-13, atol_scale=1e-20, t_max_hertz=1e4)
+    for rtol in (1e-12, 1e-14):
+        r = collide(R, m, E, 0.0, A, v0, rtol=rtol)
+        assert r.status == 0 and not ref.stuck
+        assert r.t_col == pytest.approx(ref.t_col, rel=1e-9)
+        assert r.e == pytest.approx(ref.e, rel=1e-8)  # e ~ 4.6e-11
+    for beta in (52.4, 65.6, 81.3):
+        t = [collide_scaled(0.0, beta, 0, 0, 0, rtol, 1.0, 10**6)[3] for rtol in (1e-11, 1e-12, 1e-13, 1e-14)]
+        assert max(t) / min(t) - 1.0 <= 1e-10, (beta, t)
 
 
 @pytest.mark.parametrize("A, v0", [(3e-4, 0.1), (1e-3, 0.3)])

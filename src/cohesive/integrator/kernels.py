@@ -169,6 +169,31 @@ def _energy(w, x, g):
 
 
 @njit(cache=True)
+def _free_flight_exit(beta, y):
+    """The rest of a gamma = 0 contact closed at x = y[0] <= x_cut, added to y (default formulation).
+
+    Below x_cut the elastic force is negligible and the pair coasts to
+    delta = 0, slowed only by the damping: with P(x) = x^6 = delta^(3/2) at
+    g = 0 (either law), the speed at delta is W_end + d (delta/delta_s)^(3/2),
+    d = (5/4) beta delta_s^(3/2).  The remaining time is
+    int_0^delta_s d delta / |w| = (delta_s/W_end) (1 - (2/5) d/W_end + ...)
+    and the exit speed W_end = |w_s| - d.  Closing the contact at the cut
+    instead dropped delta_s/|w_s| from t_col: up to 2e-6 of t_col at
+    beta ~ 65 (e ~ 4e-10, t_col ~ 1400), varying with where the last step
+    landed below the cut.  Applied only while the coasting is free flight
+    (d <= 1e-2 |w_s|, beta <~ 500); a creeping exit (|w| ~ (2/3) x^4/beta)
+    keeps the cut.
+    """
+    delta = y[0] ** 4
+    W = -y[1]
+    d = 1.25 * beta * delta * math.sqrt(delta)
+    if W > 0.0 and d <= 1e-2 * W:
+        W_end = W - d
+        y[1] = -W_end
+        y[2] += delta / W_end * (1.0 - 0.4 * d / W_end)
+
+
+@njit(cache=True)
 def _recovery(meth, g, beta, law, y, f0, h, target_end, q_cut, K, ynew, fnew, rtol, cnt):
     """Events of an accepted recovery step: separation or turning back.
 
@@ -178,6 +203,8 @@ def _recovery(meth, g, beta, law, y, f0, h, target_end, q_cut, K, ynew, fnew, rt
     n = NSTATE
     if 0.0 < ynew[0] <= q_cut and ynew[0] > target_end:
         _copy(y, ynew)
+        if meth == METHOD_DEFAULT or meth == METHOD_STIFF:
+            _free_flight_exit(beta, y)
         return STATUS_SEPARATED, 0
     nit = 0
     h_break = h if ynew[0] <= target_end else -1.0
