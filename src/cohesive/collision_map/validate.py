@@ -18,8 +18,9 @@ from cohesive.collision_map.sampling import scaled_outputs, sticking_boundary
 #: accuracy bounds of issue 10 (relative unless the output is e, e_m abs, J_eff)
 BOUNDS = {"J_c": 1e-6, "J_c_comp": 1e-6, "J_c_rec": 1e-6, "t_col": 1e-6, "a_max": 1e-6, "delta_max": 1e-6,
           "e_m": 1e-6, "e": 1e-6, "J_eff": 1e-6, "boundary": 1e-9}
-#: beyond this beta the integrator's own e_m and gamma = 0 contact time are reproducible only
-#: to ~1e-6 (rtol 1e-12 vs 1e-14; creeping, overdamped exits)
+#: the table's row ``e_m (beta <= 30)``: kept for comparison with earlier tables (until the
+#: integrator added the coasting rest of a gamma = 0 exit closed at x_cut, its e_m and t_col
+#: beyond beta ~ 50 were reproducible only to ~1e-6; now to ~1e-10)
 RELIABLE_BETA = 30.0
 #: points within this relative distance of the boundary may disagree on the stuck flag
 BOUNDARY_BAND = 1e-6

@@ -277,7 +277,7 @@ def collide_batch(
         ``dissipation``, ``break_point`` and ``e_m_scaled(beta) -> array`` (NaN
         outside its range), e.g. a :class:`cohesive.collision_map.CollisionMap`;
         rows outside its range integrate their partner.  Error: that of the
-        map's e_m, <= 2.2e-8 relative for beta <= 30 (results/collision_map/validation.csv).
+        map's e_m, <= 3e-10 relative (results/collision_map/validation.csv).
     threads : int, optional
         numba thread count for this call.
     progress : bool

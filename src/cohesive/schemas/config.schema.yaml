@@ -85,8 +85,8 @@ properties:
             where a design row's e_m comes from: integrator (default; the gamma = 0 partner is
             integrated) or map (the collision map's e_m(beta) for the integrator's dissipation
             law and break point, results/collision_map/<dissipation>_<break point>.npz, which
-            collision_map.maps must name; half the cost of a row; error <= 2.2e-8 relative for
-            beta <= 30, docs/collision_map.md section 6)
+            collision_map.maps must name; half the cost of a row; error <= 3e-10 relative on the
+            map's beta range, docs/collision_map.md section 6)
           enum: [integrator, map]
           default: integrator
         mapping:
