@@ -131,6 +131,30 @@ def _leaf_box(nodes, box, i, d, s, side):
     return None if p < 0 else (p, box[p])
 
 
+def test_kernels_call_beta_zero_outside(cmap):
+    """A = 0 or v0 = 0 (beta = 0, ln beta = -inf or NaN): status outside, every value NaN, with or without gamma."""
+    A = np.array([0.0, 1e-6, 0.0, 0.0, 1e-6, 1e-6])
+    v0 = np.array([0.1, 0.0, 0.0, 0.1, 0.0, 0.1])
+    gam = np.array([0.37, 0.37, 0.0, 0.0, 0.0, 0.37])
+    R, m, E, gam, A, v0 = _ice(v0, gam, A)
+
+    @njit
+    def both(data, R, m, E, gam, A, v0, out):
+        for i in range(v0.shape[0]):
+            a = map_collide(data, R[i], m[i], E[i], gam[i], A[i], v0[i])
+            b = map_impulse(data, R[i], m[i], E[i], gam[i], A[i], v0[i])
+            for j in range(10):
+                out[i, j] = a[j]
+            for j in range(6):
+                out[i, 10 + j] = b[j]
+
+    out = np.empty((6, 16))
+    both(cmap.data, R, m, E, gam, A, v0, out)
+    assert (out[:5, 9] == -10.0).all() and (out[:5, 15] == -10.0).all()
+    assert np.isnan(out[:5, :9]).all() and np.isnan(out[:5, 10:15]).all()
+    assert out[5, 9] == 0.0 and out[5, 15] == 0.0  # the control: inside
+
+
 def test_fallback_outside_domain(cmap):
     v0 = np.array([0.1, 0.1, 1e-9])  # last: g far beyond g_max (outside)
     gam = np.array([0.37, 0.0, 0.37])

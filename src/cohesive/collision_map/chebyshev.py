@@ -334,13 +334,17 @@ def find_leaf(nodes, split, grid, gbox, x, y):
     return descend(nodes, split, grid[cx, cy], x, y)
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def patch_values(coef, box, p, x, y, k0, k1, out):
     """Outputs k0..k1-1 of 2-D patch p at (x, y) into out[0:k1-k0].
 
     The products T_i(xi) T_j(eta) are formed once per point, in the order of
     the coefficients, and every output is one contiguous dot product with
-    them (vectorised by the compiler).
+    them (vectorised by the compiler).  The Chebyshev recurrences carry their
+    last two values in registers: indexing ``t[i - 1]``, ``t[i - 2]`` made
+    numba emit negative-index wrap-around selects that serialised the loop
+    (the whole call was ~1.4x slower, measured).  ``error_model="numpy"``:
+    no ZeroDivisionError branch for the box widths (never zero).
     """
     nx = coef.shape[2]
     ny = coef.shape[3]
@@ -350,19 +354,11 @@ def patch_values(coef, box, p, x, y, k0, k1, out):
     ty = scratch(32)
     xi = (2.0 * x - box[p, 0] - box[p, 1]) / (box[p, 1] - box[p, 0])
     eta = (2.0 * y - box[p, 2] - box[p, 3]) / (box[p, 3] - box[p, 2])
-    tx[0] = 1.0
-    tx[1] = xi
-    ty[0] = 1.0
-    ty[1] = eta
-    for i in range(2, nx):
-        tx[i] = 2.0 * xi * tx[i - 1] - tx[i - 2]
-    for j in range(2, ny):
-        ty[j] = 2.0 * eta * ty[j - 1] - ty[j - 2]
-    t = 0
+    _recurrence(xi, nx, tx)
+    _recurrence(eta, ny, ty)
     for i in range(nx):
         for j in range(ny):
-            w[t] = tx[i] * ty[j]
-            t += 1
+            w[i * ny + j] = tx[i] * ty[j]
     nn = nx * ny
     for k in range(k0, k1):
         c = sub_view(coef, p * n_out + k, nn)
@@ -372,7 +368,21 @@ def patch_values(coef, box, p, x, y, k0, k1, out):
         out[k - k0] = acc
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, inline="always")
+def _recurrence(t, n, out):
+    """T_0(t) .. T_{n-1}(t) into out[0:n] (n >= 2), the last two values carried in registers."""
+    a = 1.0
+    b = t
+    out[0] = a
+    out[1] = b
+    for i in range(2, n):
+        c = 2.0 * t * b - a
+        out[i] = c
+        a = b
+        b = c
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def line_values(coef, box, p, x, k0, k1, out):
     """Outputs k0..k1-1 of 1-D patch p at x into out[0:k1-k0] (Clenshaw; the outputs' recurrences are independent)."""
     n = coef.shape[2]

@@ -164,12 +164,15 @@ def _log_inputs(R, m, E, gamma, v0):
 
 @njit(cache=True, inline="always")
 def _si_lookup(data, R, m, E, gamma, A, v0, v, n_strip):
-    """The map's stored values of SI inputs into ``v``: (status, sqrt R*, ln delta_H, g = 0, ln g);
-    status STATUS_OUTSIDE for A = 0 or v0 = 0 (beta = 0 is outside the domain)."""
+    """The map's stored values of SI inputs into ``v``: (status, sqrt R*, ln delta_H, g = 0, ln g).
+
+    A = 0 or v0 = 0 (beta = 0) is outside the domain without a test of its
+    own: ln beta is then -inf or NaN, which the domain test rejects.  (A
+    branch around the inlined :func:`map_log` made the whole evaluation
+    ~1.4x slower: measured, docs/collision_map.md section 2.)
+    """
     sR, ln_d, g_zero, L = _log_inputs(R, m, E, gamma, v0)
-    st = STATUS_OUTSIDE
-    if A > 0.0 and v0 > 0.0:
-        st = map_log(data, math.log(A * v0) - ln_d, g_zero, L, v, n_strip)
+    st = map_log(data, math.log(A * v0) - ln_d, g_zero, L, v, n_strip)
     return st, sR, ln_d, g_zero, L
 
 
