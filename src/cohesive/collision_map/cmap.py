@@ -9,6 +9,7 @@ arrays ``meta``, ``{strip,boundary,zero,comp}_{nodes,split,box,coef,grid,gbox}``
 from __future__ import annotations
 
 import json
+import math
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -49,12 +50,18 @@ def pack(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z
 
 @njit(parallel=True, cache=True)
 def _eval_kernel(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4,
-                 c5, R, m, E, gamma, A, v0, out):
+                 c5, R, m, E, gamma, A, v0, out, stuck, status):
+    """:meth:`CollisionMap.evaluate`'s work: out[0:8] the first eight outputs of map_collide
+    (EVAL_KEYS order), out[8] J_eff, ``stuck`` (bool) and ``status`` (int64) per point."""
     for i in prange(R.shape[0]):
         data = pack(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4, c5)
         r = map_collide(data, R[i], m[i], E[i], gamma[i], A[i], v0[i])
-        for j in range(10):
-            out[i, j] = r[j]
+        for j in range(8):
+            out[j, i] = r[j]
+        stuck[i] = r[8] == 1.0
+        status[i] = np.int64(r[9])
+        # J_eff = m* (e_m - e) v0 [kg m/s], NaN when stuck (and outside: e_m, e are NaN)
+        out[8, i] = math.nan if r[8] == 1.0 else m[i] * (r[4] - r[3]) * v0[i]
 
 
 @njit(parallel=True, cache=True)
@@ -83,11 +90,23 @@ def _domain_kernel(meta, g, beta, out):
         out[i] = in_domain_scaled(meta, g[i], beta[i])
 
 
+@njit(cache=True)
+def _inputs_valid(R, m, E, gamma, A, v0):
+    """True when every input is finite and in range (INPUT_KINDS: R*, m*, E*, v0 > 0; gamma, A >= 0), in one pass."""
+    for i in range(R.shape[0]):
+        if not (0.0 < R[i] < math.inf and 0.0 < m[i] < math.inf and 0.0 < E[i] < math.inf and 0.0 < v0[i] < math.inf
+                and 0.0 <= gamma[i] < math.inf and 0.0 <= A[i] < math.inf):
+            return False
+    return True
+
+
 def _inputs(R_eff, m_eff, E_eff, gamma, A, v0):
+    """The six inputs as contiguous float arrays of one length, checked (InputError naming the first bad value)."""
     arrays = np.broadcast_arrays(*(np.atleast_1d(np.asarray(q, dtype=float)) for q in (R_eff, m_eff, E_eff, gamma, A, v0)))
     cols = [np.ascontiguousarray(a.ravel()) for a in arrays]
-    for name, kind, arr in zip(INPUT_KEYS, INPUT_KINDS, cols):
-        check_array(name, arr, kind)
+    if not _inputs_valid(*cols):  # the per-array checks (several passes each) only to name the bad value
+        for name, kind, arr in zip(INPUT_KEYS, INPUT_KINDS, cols):
+            check_array(name, arr, kind)
     return cols
 
 
@@ -210,24 +229,24 @@ class CollisionMap:
             Outside the domain: see :attr:`outside`.
         """
         R, m, E, gam, Ad, v = _inputs(R_eff, m_eff, E_eff, gamma, A, v0)
-        out = np.empty((R.size, 10))
+        out = np.empty((9, R.size))  # one contiguous row per output: the results are views, no copies
+        stuck = np.empty(R.size, dtype=bool)
+        status = np.empty(R.size, dtype=np.int64)
         old = numba.get_num_threads()
         if threads is not None:
             numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
         try:
-            _eval_kernel(*self.flat, R, m, E, gam, Ad, v, out)
+            _eval_kernel(*self.flat, R, m, E, gam, Ad, v, out, stuck, status)
         finally:
             numba.set_num_threads(old)
-        keys = EVAL_KEYS[:10]
-        res = {k: out[:, j].copy() for j, k in enumerate(keys)}
-        res["status"] = res["status"].astype(np.int64)
-        outside = res["status"] == STATUS_OUTSIDE
-        res["fallback"] = np.zeros(R.size, dtype=bool)
+        res = {k: out[j] for j, k in enumerate(EVAL_KEYS[:8])}
+        res.update(stuck=stuck, status=status, J_eff=out[8], fallback=np.zeros(R.size, dtype=bool))
+        outside = status == int(STATUS_OUTSIDE)
         if outside.any():
             self._outside(res, outside, (R, m, E, gam, Ad, v), threads)
-        res["stuck"] = res["stuck"].astype(bool)
-        with np.errstate(invalid="ignore"):
-            res["J_eff"] = np.where(res["stuck"], np.nan, m * (res["e_m"] - res["e"]) * v)
+            if self.outside == "integrator":
+                with np.errstate(invalid="ignore"):
+                    res["J_eff"][outside] = np.where(stuck, np.nan, m * (res["e_m"] - res["e"]) * v)[outside]
         return res
 
     def _outside(self, res, mask, cols, threads):
