@@ -44,6 +44,29 @@ _TWO_FIFTHS = 0.4
 
 
 @njit(cache=True)
+def matvec3(A, x):
+    """A x of a 3x3 matrix and a 3-vector (written out: no BLAS call in the kernels)."""
+    out = np.empty(3)
+    for p in range(3):
+        out[p] = A[p, 0] * x[0] + A[p, 1] * x[1] + A[p, 2] * x[2]
+    return out
+
+
+@njit(cache=True)
+def solve3(A, b):
+    """x with A x = b for a non-singular 3x3 A (Cramer's rule; A is an inertia tensor here)."""
+    c00 = A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1]
+    c01 = A[1, 2] * A[2, 0] - A[1, 0] * A[2, 2]
+    c02 = A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0]
+    det = A[0, 0] * c00 + A[0, 1] * c01 + A[0, 2] * c02
+    x = np.empty(3)
+    x[0] = (b[0] * c00 + A[0, 1] * (b[2] * A[1, 2] - b[1] * A[2, 2]) + A[0, 2] * (b[1] * A[2, 1] - b[2] * A[1, 1])) / det
+    x[1] = (A[0, 0] * (b[1] * A[2, 2] - b[2] * A[1, 2]) + b[0] * c01 + A[0, 2] * (b[2] * A[1, 0] - b[1] * A[2, 0])) / det
+    x[2] = (A[0, 0] * (b[2] * A[1, 1] - b[1] * A[2, 1]) + A[0, 1] * (b[1] * A[2, 0] - b[2] * A[1, 0]) + b[0] * c02) / det
+    return x
+
+
+@njit(cache=True)
 def rotate_about(v, k, angle):
     """v rotated by ``angle`` [rad] about the unit vector k (Rodrigues' formula; new array)."""
     c = math.cos(angle)
@@ -86,7 +109,15 @@ def _skew_sandwich(rho, W):
     S[1, 2] = -rho[0]
     S[2, 0] = -rho[1]
     S[2, 1] = rho[0]
-    return -(S @ W @ S)
+    out = np.empty((3, 3))
+    for p in range(3):
+        for q in range(3):
+            acc = 0.0
+            for k in range(3):
+                for l in range(3):
+                    acc += S[p, k] * W[k, l] * S[l, q]
+            out[p, q] = -acc
+    return out
 
 
 @njit(cache=True)
@@ -103,7 +134,11 @@ def contact_matrix(rho1, m1, W1, rho2, m2, W2):
 def _tangent_basis(n):
     """Two unit vectors spanning the plane normal to the unit vector n."""
     a = np.zeros(3)
-    a[np.argmin(np.abs(n))] = 1.0
+    k = 0
+    for q in (1, 2):
+        if abs(n[q]) < abs(n[k]):
+            k = q
+    a[k] = 1.0
     t1 = cross(n, a)
     t1 = t1 / norm(t1)
     t2 = cross(n, t1)
@@ -114,8 +149,8 @@ def _tangent_basis(n):
 def sticking_tangential_impulse(K, n, g):
     """The contact-plane impulse J_t [kg m/s] with P (g + K J_t) = 0 (g: slip velocity to cancel [m/s])."""
     t1, t2 = _tangent_basis(n)
-    Kt1 = K @ t1
-    Kt2 = K @ t2
+    Kt1 = matvec3(K, t1)
+    Kt2 = matvec3(K, t2)
     a11 = dot(t1, Kt1)
     a12 = dot(t1, Kt2)
     a21 = dot(t2, Kt1)
@@ -152,13 +187,13 @@ def collide_bodies_kernel(n, g0, K, e_m, f, J_c, friction_load):
     regime : int
         REBOUND_STICK, REBOUND_SLIDE or AGGLOMERATED.
     """
-    m_n = 1.0 / dot(n, K @ n)
+    m_n = 1.0 / dot(n, matvec3(K, n))
     u = dot(n, g0)
     if J_c > 0.0 and J_c >= e_m * m_n * u:
         return np.zeros(3), m_n, AGGLOMERATED
     N = (1.0 + e_m) * m_n * u - J_c
     load = friction_normal_load(friction_load, N, (1.0 + e_m) * m_n * u + J_c, (1.0 + e_m) * m_n * u)
-    g = g0 - N * (K @ n)
+    g = g0 - N * matvec3(K, n)
     J_t = sticking_tangential_impulse(K, n, g)
     s = norm(J_t)
     limit = f * load
@@ -187,5 +222,5 @@ def cluster_inertia(xs, rs, ms, xc):
 @njit(cache=True)
 def rigid_kinetic_energy(M, v, I, L):
     """(1/2) M |v|^2 + (1/2) L.I^-1.L [J] of a rigid body (I: inertia tensor [kg m^2], L [kg m^2/s])."""
-    w = np.linalg.solve(I, L)
+    w = solve3(I, L)
     return 0.5 * M * dot(v, v) + 0.5 * dot(w, L)

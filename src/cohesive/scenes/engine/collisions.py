@@ -25,7 +25,7 @@ from cohesive.scenes.engine.layout import (
     MI_RIGID, N_RF, N_RI, N_RX, RF_EM, RF_JC, RF_T, RF_VN, RF_VT, RI_AGG, RI_I, RI_INRANGE, RI_J,
 )
 from cohesive.scenes.engine.rigid import is_pair_body
-from cohesive.scenes.engine.rigid_collisions import make_pair_body, process_body_pair, process_body_wall
+from cohesive.scenes.engine.rigid_collisions import body_contact, make_pair_body, process_body_wall, resolve_body_pair
 
 
 @njit(cache=True)
@@ -60,7 +60,9 @@ def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
     The pair is ordered: a is the sphere of the lower original id (the
     separation is evaluated as x_a - x_b, and a survives a merge).  ``bdy``,
     ``ids``: the body table (by original id) and the slots' original ids; a
-    pair with a two-sphere body goes to :func:`.rigid_collisions.process_body_pair`.
+    pair with a two-sphere body takes the provider's inputs from
+    :func:`.rigid_collisions.body_contact` and is resolved by
+    :func:`.rigid_collisions.resolve_body_pair`.
 
     Returns
     -------
@@ -77,27 +79,13 @@ def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         change of the collision and of the merge [J].
     """
     rigid = mati[MI_RIGID] != 0
-    if rigid and (is_pair_body(bdy, ids[a]) or is_pair_body(bdy, ids[b])):
-        return process_body_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf, mati, ip, fp,
-                                 bdy, ids)
-    d = np.empty(3)
-    dv = np.empty(3)
-    for k in range(3):
-        dv[k] = vel[a, k] - vel[b, k]
-        d[k] = min_image(x0[a, k] - x0[b, k], hi[k] - lo[k], periodic[k]) + dv[k] * t
-    dist = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
-    vn = -(d[0] * dv[0] + d[1] * dv[1] + d[2] * dv[2]) / dist
-    xa = np.empty(3)
-    xb = np.empty(3)
-    for k in range(3):
-        xa[k] = x0[a, k] + vel[a, k] * t
-        xb[k] = xa[k] - d[k]
-    ra = rad[a]
-    rb = rad[b]
-    ma = mass[a]
-    mb = mass[b]
-    R_eff = ra * rb / (ra + rb)
-    m_eff = ma * mb / (ma + mb)
+    body = rigid and (is_pair_body(bdy, ids[a]) or is_pair_body(bdy, ids[b]))
+    # one call site of the provider for spheres and bodies: its kernel (the
+    # integrator for `direct`) is compiled into the engine once
+    if body:
+        vn, R_eff, m_eff, vt = body_contact(a, b, t, x0, vel, omg, rad, mass, lo, hi, periodic, bdy, ids)
+    else:
+        vn, R_eff, m_eff, vt = sphere_contact(a, b, t, x0, vel, rad, mass, lo, hi, periodic)
     xf = np.zeros(N_RX)
     E = matf[MF_ESTAR]
     gamma = matf[MF_GAMMA]
@@ -110,10 +98,57 @@ def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         return vn, e_m, J_c, inside, -2, xf  # the provider failed: state untouched
     if mati[MI_EMFIX] != 0:
         e_m = matf[MF_EMFIX]
-    norot = mati[MI_NOROT] != 0
-    xf[0] = math.sqrt(max(0.0, dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2] - vn * vn))
+    xf[0] = vt
     xf[1] = R_eff
     xf[2] = m_eff
+    if body:
+        dead, xf[3], xf[4] = resolve_body_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic,
+                                               matf[MF_F], mati[MI_FLOAD], e_m, J_c, bdy, ids)
+    else:
+        dead, xf[3], xf[4] = resolve_sphere_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic,
+                                                 matf, mati, e_m, J_c, bdy, ids)
+    return vn, e_m, J_c, inside, dead, xf
+
+
+@njit(cache=True)
+def sphere_separation(a, b, t, x0, vel, lo, hi, periodic):
+    """(separation x_a - x_b [m], its length [m], v_a - v_b [m/s]) of spheres a, b at time t."""
+    d = np.empty(3)
+    dv = np.empty(3)
+    for k in range(3):
+        dv[k] = vel[a, k] - vel[b, k]
+        d[k] = min_image(x0[a, k] - x0[b, k], hi[k] - lo[k], periodic[k]) + dv[k] * t
+    dist = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+    return d, dist, dv
+
+
+@njit(cache=True)
+def sphere_contact(a, b, t, x0, vel, rad, mass, lo, hi, periodic):
+    """Provider inputs of spheres a, b touching at time t: normal approach speed [m/s], R* [m],
+    m* [kg] and the tangential relative speed of the centres [m/s]."""
+    d, dist, dv = sphere_separation(a, b, t, x0, vel, lo, hi, periodic)
+    vn = -(d[0] * dv[0] + d[1] * dv[1] + d[2] * dv[2]) / dist
+    vt = math.sqrt(max(0.0, dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2] - vn * vn))
+    return vn, rad[a] * rad[b] / (rad[a] + rad[b]), mass[a] * mass[b] / (mass[a] + mass[b]), vt
+
+
+@njit(cache=True)
+def resolve_sphere_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf, mati, e_m, J_c, bdy, ids):
+    """Apply the outcome (e_m [-], J_c [kg m/s]) to touching spheres a, b at time t (in place).
+
+    Returns (dead slot or -1, kinetic-energy change of the collision [J] and of the merge [J]).
+    """
+    d, dist, dv = sphere_separation(a, b, t, x0, vel, lo, hi, periodic)
+    xa = np.empty(3)
+    xb = np.empty(3)
+    for k in range(3):
+        xa[k] = x0[a, k] + vel[a, k] * t
+        xb[k] = xa[k] - d[k]
+    ra = rad[a]
+    rb = rad[b]
+    ma = mass[a]
+    mb = mass[b]
+    norot = mati[MI_NOROT] != 0
     va = vel[a].copy()
     vb = vel[b].copy()
     wa = omg[a].copy()
@@ -130,15 +165,13 @@ def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         wa_n[:] = 0.0
         wb_n[:] = 0.0
     ke1 = kinetic_energy_kernel(ma, ra, va_n, wa_n) + kinetic_energy_kernel(mb, rb, vb_n, wb_n)
-    xf[3] = ke1 - ke0
-    if regime == AGGLOMERATED and rigid:
+    if regime == AGGLOMERATED and mati[MI_RIGID] != 0:
         xc, vc = centre_of_mass(xa, va, ma, xb, vb, mb)
         L = angular_momentum_about(xc, xa, va, wa, ra, ma, xb, vb, wb, rb, mb, vc)
         make_pair_body(a, b, t, xa, xb, xc, vc, L, x0, vel, omg, rad, mass, alive, bdy, ids)
-        return vn, e_m, J_c, inside, b, xf  # no merge: its energy change stays 0
+        return b, ke1 - ke0, 0.0  # no merge: its energy change is 0
     if regime == AGGLOMERATED:
-        xf[4] = merge_pair(a, b, t, xa, va, wa, xb, vb, wb, ke1, norot, x0, vel, omg, rad, mass, alive)
-        return vn, e_m, J_c, inside, b, xf
+        return b, ke1 - ke0, merge_pair(a, b, t, xa, va, wa, xb, vb, wb, ke1, norot, x0, vel, omg, rad, mass, alive)
     for k in range(3):
         vel[a, k] = va_n[k]
         vel[b, k] = vb_n[k]
@@ -146,7 +179,7 @@ def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
         omg[b, k] = wb_n[k]
         x0[a, k] = xa[k] - va_n[k] * t
         x0[b, k] = xb[k] - vb_n[k] * t
-    return vn, e_m, J_c, inside, -1, xf
+    return -1, ke1 - ke0, 0.0
 
 
 @njit(cache=True)

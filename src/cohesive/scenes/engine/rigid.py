@@ -26,7 +26,7 @@ import math
 import numpy as np
 from numba import njit
 
-from cohesive.hardsphere.rigid import axial_inverse_inertia, rotate_about
+from cohesive.hardsphere.rigid import axial_inverse_inertia, matvec3, rotate_about
 from cohesive.hardsphere.vectors import cross, dot, norm
 from cohesive.scenes.engine.cells import min_image
 from cohesive.scenes.engine.layout import (
@@ -69,7 +69,7 @@ def axis_at(bdy, idb, t):
 def body_omega(bdy, idb, axis):
     """Angular velocity w = I^-1 L [rad/s] of a two-sphere body with the given axis."""
     L = bdy[idb, BD_L:BD_L + 3]
-    return axial_inverse_inertia(axis, bdy[idb, BD_IPERP], bdy[idb, BD_IPAR]) @ L
+    return matvec3(axial_inverse_inertia(axis, bdy[idb, BD_IPERP], bdy[idb, BD_IPAR]), L)
 
 
 @njit(cache=True)

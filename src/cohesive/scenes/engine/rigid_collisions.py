@@ -1,7 +1,7 @@
 """Collisions of rigid two-sphere bodies in the scene engine (``mati[MI_RIGID]``; docs/scenes.md, section 1).
 
-:func:`process_body_pair` and :func:`process_body_wall` resolve a contact of
-a two-sphere body (:mod:`.rigid`: geometry, motion and contact times) with
+:func:`body_contact` (the provider's inputs), :func:`resolve_body_pair` and
+:func:`process_body_wall` resolve a contact of a two-sphere body (:mod:`.rigid`: geometry, motion and contact times) with
 the rigid-body impulse of :mod:`cohesive.hardsphere.rigid`;
 :func:`make_pair_body` turns a sticking pair of spheres into a body, and an
 agglomeration that involves a body is merged into one sphere of the summed
@@ -17,14 +17,13 @@ from numba import njit
 
 from cohesive.hardsphere.contact import AGGLOMERATED
 from cohesive.hardsphere.rigid import (
-    axial_inverse_inertia, cluster_inertia, collide_bodies_kernel, contact_matrix, rigid_kinetic_energy,
+    axial_inverse_inertia, cluster_inertia, collide_bodies_kernel, contact_matrix, matvec3, rigid_kinetic_energy,
     sphere_inverse_inertia,
 )
 from cohesive.hardsphere.vectors import cross, dot, norm
-from cohesive.providers.kernel import provider_in_range, provider_outcome
 from cohesive.scenes.engine.layout import (
     BD_AX, BD_D1, BD_D2, BD_IPAR, BD_IPERP, BD_KIND, BD_L, BD_M1, BD_M2, BD_R1, BD_R2, BODY_PAIR, BODY_SPHERE,
-    MF_A, MF_EMFIX, MF_ESTAR, MF_EWALL, MF_F, MF_FWALL, MF_GAMMA, MI_EMFIX, MI_FLOAD, MI_KIND, MI_REFUSE, N_RX,
+    MF_EWALL, MF_FWALL, MI_FLOAD, N_RX,
 )
 from cohesive.scenes.engine.rigid import (
     EPS_GAP, axis_at, body_omega, closest_members, is_pair_body, members, separation, set_angular_momentum,
@@ -134,7 +133,10 @@ def merge_bodies(a, b, t, xa, xb, x0, vel, omg, rad, mass, alive, bdy, ids):
         rs[na + k] = rb[k]
         ms[na + k] = msb[k]
     ke_rigid = rigid_kinetic_energy(M, vc, cluster_inertia(xs, rs, ms, xc), L)
-    r = np.sum(rs ** 3) ** (1.0 / 3.0)
+    vol = 0.0
+    for k in range(rs.shape[0]):
+        vol += rs[k] ** 3
+    r = vol ** (1.0 / 3.0)
     w = L / (0.4 * M * r * r)
     for q in range(3):
         vel[a, q] = vc[q]
@@ -172,14 +174,13 @@ def _apply(bdy, idb, x0, vel, omg, mass, rad, slot, x, rho, J, t):
 
 
 @njit(cache=True)
-def process_body_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf, mati, ip, fp, bdy, ids):
-    """Collide slots a and b, at least one a two-sphere body, at time t (in place).
+def _body_geometry(a, b, t, x0, vel, omg, rad, mass, lo, hi, periodic, bdy, ids):
+    """The contact of slots a, b (at least one a body) at time t: that of their closest spheres.
 
-    The contact is that of their closest spheres; the provider sees those
-    spheres' R* and the contact's normal effective mass m_n = 1/(n.K.n)
-    (:mod:`cohesive.hardsphere.rigid`), which is also recorded as m*.
-    Returns as :func:`cohesive.scenes.engine.collisions.process_pair`; an
-    agglomeration merges both into one sphere (:func:`merge_bodies`).
+    Returns the COMs xa, xb [m], the unit normal n (a -> b), the lever arms
+    rho_a, rho_b [m], the relative contact-point velocity g0 [m/s], K [1/kg],
+    the touching spheres' R* [m], their surface gap [m] and the relative
+    velocity of their centres [m/s].
     """
     ia = ids[a]
     ib = ids[b]
@@ -200,41 +201,52 @@ def process_body_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic,
     wa = slot_omega(bdy, ia, omg, a, t)
     wb = slot_omega(bdy, ib, omg, b, t)
     g0 = (vel[a] + cross(wa, rho_a)) - (vel[b] + cross(wb, rho_b))
-    vn = dot(n, g0)
     K = contact_matrix(rho_a, mass[a], _inverse_inertia(bdy, ia, mass, rad, a, t),
                        rho_b, mass[b], _inverse_inertia(bdy, ib, mass, rad, b, t))
-    m_n = 1.0 / dot(n, K @ n)
-    R_eff = ra[k] * rb[l] / (ra[k] + rb[l])
-    xf = np.zeros(N_RX)
-    E = matf[MF_ESTAR]
-    gamma = matf[MF_GAMMA]
-    A = matf[MF_A]
-    inside = 1 if provider_in_range(mati[MI_KIND], ip, fp, R_eff, m_n, E, gamma, A, vn) else 0
-    if inside == 0 and mati[MI_REFUSE] != 0:
-        return vn, math.nan, math.nan, inside, -3, xf
-    e_m, J_c, J_cc, J_cr = provider_outcome(mati[MI_KIND], ip, fp, R_eff, m_n, E, gamma, A, vn)
-    if e_m != e_m:
-        return vn, e_m, J_c, inside, -2, xf
-    if mati[MI_EMFIX] != 0:
-        e_m = matf[MF_EMFIX]
-    rel = dv + cross(wa, oa[k]) - cross(wb, ob[l])  # centre velocities of the touching spheres
-    xf[0] = math.sqrt(max(0.0, dot(rel, rel) - vn * vn))
-    xf[1] = R_eff
-    xf[2] = m_n
+    rel = dv + cross(wa, oa[k]) - cross(wb, ob[l])
+    return xa, xb, n, rho_a, rho_b, g0, K, ra[k] * rb[l] / (ra[k] + rb[l]), gap, rel, ra[k] + rb[l]
+
+
+@njit(cache=True)
+def body_contact(a, b, t, x0, vel, omg, rad, mass, lo, hi, periodic, bdy, ids):
+    """Provider inputs of slots a, b (at least one a two-sphere body) touching at time t.
+
+    Returns the normal approach speed [m/s], the touching spheres' R* [m],
+    the contact's normal effective mass m_n = 1/(n.K.n) [kg] (given to the
+    provider and recorded as m*) and the tangential relative speed of the
+    touching spheres' centres [m/s].
+    """
+    xa, xb, n, rho_a, rho_b, g0, K, R_eff, gap, rel, sig = _body_geometry(
+        a, b, t, x0, vel, omg, rad, mass, lo, hi, periodic, bdy, ids)
+    vn = dot(n, g0)
+    return vn, R_eff, 1.0 / dot(n, matvec3(K, n)), math.sqrt(max(0.0, dot(rel, rel) - vn * vn))
+
+
+@njit(cache=True)
+def resolve_body_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, f, friction_load, e_m, J_c,
+                      bdy, ids):
+    """Apply the outcome (e_m [-], J_c [kg m/s]) to slots a, b (at least one a body) at time t.
+
+    The rigid-body impulse of :func:`cohesive.hardsphere.rigid.collide_bodies_kernel`
+    (friction f [-]; none for overlapping spheres, a merged sphere grown into
+    a body); an agglomeration merges both into one sphere (:func:`merge_bodies`).
+
+    Returns (dead slot or -1, kinetic-energy change of the collision [J] and of the merge [J]).
+    """
+    ia = ids[a]
+    ib = ids[b]
+    xa, xb, n, rho_a, rho_b, g0, K, R_eff, gap, rel, sig = _body_geometry(
+        a, b, t, x0, vel, omg, rad, mass, lo, hi, periodic, bdy, ids)
     ke0 = body_kinetic_energy(bdy, ia, mass, rad, vel, omg, a, t) + body_kinetic_energy(bdy, ib, mass, rad, vel, omg, b, t)
-    # overlapping spheres (a merged sphere grown into a neighbour) get no tangential impulse
-    f = matf[MF_F] if gap >= -EPS_GAP * (ra[k] + rb[l]) else 0.0
-    J, m_n, regime = collide_bodies_kernel(n, g0, K, e_m, f, J_c, mati[MI_FLOAD])
+    f_eff = f if gap >= -EPS_GAP * sig else 0.0
+    J, m_n, regime = collide_bodies_kernel(n, g0, K, e_m, f_eff, J_c, friction_load)
     if regime == AGGLOMERATED:
         ke_rigid, ke_merged = merge_bodies(a, b, t, xa, xb, x0, vel, omg, rad, mass, alive, bdy, ids)
-        xf[3] = ke_rigid - ke0
-        xf[4] = ke_merged - ke_rigid
-        return vn, e_m, J_c, inside, b, xf
+        return b, ke_rigid - ke0, ke_merged - ke_rigid
     _apply(bdy, ia, x0, vel, omg, mass, rad, a, xa, rho_a, J, t)
     _apply(bdy, ib, x0, vel, omg, mass, rad, b, xb, rho_b, -J, t)
-    xf[3] = (body_kinetic_energy(bdy, ia, mass, rad, vel, omg, a, t)
-             + body_kinetic_energy(bdy, ib, mass, rad, vel, omg, b, t) - ke0)
-    return vn, e_m, J_c, inside, -1, xf
+    ke1 = body_kinetic_energy(bdy, ia, mass, rad, vel, omg, a, t) + body_kinetic_energy(bdy, ib, mass, rad, vel, omg, b, t)
+    return -1, ke1 - ke0, 0.0
 
 
 @njit(cache=True)
