@@ -376,6 +376,10 @@ def _integrate(meth, g, beta, law, rtol, max_steps, adaptive, h, target_end, lim
             continue
         trap = _trap_verdict(trap_test, phase, trapped, adaptive, ynew[0], ynew[1],
                              ynew[0] if adaptive else fnew[NSTATE], g, E_break, w_small, x_settle)
+        if trap == _STUCK_NOW and phase == 1 and (ynew[1] > 0.0 or ynew[0] <= target_end):
+            # the step turned back (or passed the break point): it may have dipped below x_b,
+            # where E grows again, and come back with E < E_break; _recovery looks at x there
+            trap = _FREE
         if trap == _TRAPPED:
             trapped = True  # cannot separate any more; a_max is still ahead
         elif trap == _STUCK_NOW:
