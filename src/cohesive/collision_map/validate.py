@@ -143,7 +143,8 @@ def boundary_check(cm, n: int, seed: int, rtol: float = 1e-12, rtol_noise: float
     bisection with the integrator at ``rtol_noise`` (its sharpest stuck/separated decision),
     and that bisection's own noise |ln g_s(rtol) - ln g_s(rtol_noise)| there.
 
-    For beta > ~3 the decision itself is reproducible only to ~1e-7 in ln g."""
+    The rtol-1e-14 bisection is within 1.2e-12 of the true boundary (the
+    double-double reference of tests/boundary_reference.py; docs/collision_map.md §1)."""
     from cohesive.physics import jkr
 
     d = cm.header["domain"]
