@@ -18,13 +18,12 @@ from numba import njit
 
 from cohesive.hardsphere import AGGLOMERATED, collide_pair_kernel, collide_wall_kernel, kinetic_energy_kernel, merge_kernel
 from cohesive.hardsphere.agglomerate import angular_momentum_about, centre_of_mass
-from cohesive.scenes.engine.cells import min_image
 from cohesive.providers.kernel import provider_in_range, provider_outcome
 from cohesive.scenes.engine.layout import (
     MF_A, MF_EMFIX, MF_ESTAR, MF_EWALL, MF_F, MF_FWALL, MF_GAMMA, MI_EMFIX, MI_FLOAD, MI_KIND, MI_NOROT, MI_REFUSE,
     MI_RIGID, N_RF, N_RI, N_RX, RF_EM, RF_JC, RF_T, RF_VN, RF_VT, RI_AGG, RI_I, RI_INRANGE, RI_J,
 )
-from cohesive.scenes.engine.rigid import is_pair_body
+from cohesive.scenes.engine.rigid import is_pair_body, place_survivor, separation
 from cohesive.scenes.engine.rigid_collisions import body_contact, make_pair_body, process_body_wall, resolve_body_pair
 
 
@@ -113,11 +112,7 @@ def process_pair(a, b, t, x0, vel, omg, rad, mass, alive, lo, hi, periodic, matf
 @njit(cache=True)
 def sphere_separation(a, b, t, x0, vel, lo, hi, periodic):
     """(separation x_a - x_b [m], its length [m], v_a - v_b [m/s]) of spheres a, b at time t."""
-    d = np.empty(3)
-    dv = np.empty(3)
-    for k in range(3):
-        dv[k] = vel[a, k] - vel[b, k]
-        d[k] = min_image(x0[a, k] - x0[b, k], hi[k] - lo[k], periodic[k]) + dv[k] * t
+    d, dv = separation(x0, vel, a, b, t, lo, hi, periodic)
     dist = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
     return d, dist, dv
 
@@ -193,15 +188,7 @@ def merge_pair(a, b, t, xa, va, wa, xb, vb, wb, ke1, norot, x0, vel, omg, rad, m
     if norot:
         wc[:] = 0.0
     dke = kinetic_energy_kernel(mc, rc, vc, wc) - ke1
-    for k in range(3):
-        vel[a, k] = vc[k]
-        omg[a, k] = wc[k]
-        x0[a, k] = xc[k] - vc[k] * t
-        vel[b, k] = 0.0
-        omg[b, k] = 0.0
-    rad[a] = rc
-    mass[a] = mc
-    alive[b] = False
+    place_survivor(a, b, t, xc, vc, wc, rc, mc, x0, vel, omg, rad, mass, alive)
     return dke
 
 

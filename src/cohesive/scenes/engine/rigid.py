@@ -123,6 +123,21 @@ def slot_omega(bdy, idb, omg, slot, t):
 
 
 @njit(cache=True)
+def place_survivor(a, b, t, xc, vc, w, r, M, x0, vel, omg, rad, mass, alive):
+    """Slot a becomes the agglomerate at centre xc [m] (at time t), velocity vc [m/s], angular
+    velocity w [rad/s], radius r [m] and mass M [kg]; slot b is removed."""
+    for q in range(3):
+        vel[a, q] = vc[q]
+        omg[a, q] = w[q]
+        x0[a, q] = xc[q] - vc[q] * t
+        vel[b, q] = 0.0
+        omg[b, q] = 0.0
+    rad[a] = r
+    mass[a] = M
+    alive[b] = False
+
+
+@njit(cache=True)
 def separation(x0, vel, a, b, t, lo, hi, periodic):
     """COM separation x_a - x_b at time t (minimum image at the start of the step) and dv = v_a - v_b."""
     D = np.empty(3)

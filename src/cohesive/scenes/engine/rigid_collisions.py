@@ -26,7 +26,8 @@ from cohesive.scenes.engine.layout import (
     MF_EWALL, MF_FWALL, MI_FLOAD, N_RX,
 )
 from cohesive.scenes.engine.rigid import (
-    EPS_GAP, axis_at, body_omega, closest_members, is_pair_body, members, separation, set_angular_momentum,
+    EPS_GAP, axis_at, body_omega, closest_members, is_pair_body, members, place_survivor, separation,
+    set_angular_momentum,
     slot_omega, wall_gap,
 )
 
@@ -69,15 +70,8 @@ def make_pair_body(a, b, t, xa, xb, xc, vc, L, x0, vel, omg, rad, mass, alive, b
     for q in range(3):
         row[BD_AX + q] = sep[q] / d
     w = set_angular_momentum(bdy, ia, L, t)
-    for q in range(3):
-        vel[a, q] = vc[q]
-        omg[a, q] = w[q]
-        x0[a, q] = xc[q] - vc[q] * t
-        vel[b, q] = 0.0
-        omg[b, q] = 0.0
-    rad[a] = max(row[BD_D1] + row[BD_R1], row[BD_D2] + row[BD_R2])
-    mass[a] = M
-    alive[b] = False
+    place_survivor(a, b, t, xc, vc, w, max(row[BD_D1] + row[BD_R1], row[BD_D2] + row[BD_R2]), M,
+                   x0, vel, omg, rad, mass, alive)
 
 
 @njit(cache=True)
@@ -138,17 +132,9 @@ def merge_bodies(a, b, t, xa, xb, x0, vel, omg, rad, mass, alive, bdy, ids):
         vol += rs[k] ** 3
     r = vol ** (1.0 / 3.0)
     w = L / (0.4 * M * r * r)
-    for q in range(3):
-        vel[a, q] = vc[q]
-        omg[a, q] = w[q]
-        x0[a, q] = xc[q] - vc[q] * t
-        vel[b, q] = 0.0
-        omg[b, q] = 0.0
-    rad[a] = r
-    mass[a] = M
+    place_survivor(a, b, t, xc, vc, w, r, M, x0, vel, omg, rad, mass, alive)
     bdy[ia, BD_KIND] = BODY_SPHERE
     bdy[ib, BD_KIND] = BODY_SPHERE
-    alive[b] = False
     return ke_rigid, 0.5 * M * dot(vc, vc) + 0.5 * dot(w, L)
 
 
