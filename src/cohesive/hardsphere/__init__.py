@@ -7,6 +7,9 @@ wall         :func:`collide_wall` / ``collide_wall_kernel`` - sphere and flat wa
 agglomerate  :func:`agglomerate`, :func:`merge` / ``agglomerate_kernel``,
              ``merge_kernel`` - the rigid pair and the merged sphere
 contact      Coulomb tangential impulse, friction-load and regime codes
+rigid        ``collide_bodies_kernel`` - the contact of two rigid sphere bodies
+             (normal effective mass, K matrix), the free rotation of a
+             two-sphere body (docs/hardsphere.md, section 10)
 
 The derivation is in docs/hardsphere.md.
 """

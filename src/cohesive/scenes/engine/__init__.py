@@ -27,7 +27,9 @@ inside every step:
 
 Modules, by concern: :mod:`.layout` (named indices of the flat arrays and
 status codes), :mod:`.order`, :mod:`.events`, :mod:`.cells`, :mod:`.collisions`,
-:mod:`.coupling`, :mod:`.driver` (:func:`advance` in named phases) and
+:mod:`.coupling`, :mod:`.rigid` (rigid two-sphere bodies: motion, contact
+times, drag), :mod:`.rigid_collisions` (their collisions and merges),
+:mod:`.driver` (:func:`advance` in named phases) and
 :mod:`.reference` (the O(N^2) brute force).  All kernels are in the plain
 numba subset (they run with NUMBA_DISABLE_JIT=1).
 """
