@@ -32,6 +32,7 @@ import numpy as np
 from numba import njit
 
 from cohesive.hardsphere.vectors import cross, dot, norm
+from cohesive.physics.properties import reduced
 
 _TWO_FIFTHS = 0.4
 
@@ -96,7 +97,7 @@ def agglomerate_kernel(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2):
     d = norm(sep)
     e = sep / d
     I_par = _TWO_FIFTHS * (m1 * r1 * r1 + m2 * r2 * r2)
-    I_perp = I_par + m1 * m2 / (m1 + m2) * d * d
+    I_perp = I_par + reduced(m1, m2) * d * d
     L_par = dot(L, e)
     w = np.empty(3)
     for k in range(3):

@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from cohesive.physics.properties import reduced
 from cohesive.physics.validation import InputError, check_positive
 from cohesive.hardsphere import _checks
 from cohesive.hardsphere.agglomerate import agglomerate_kernel
@@ -68,7 +69,7 @@ def collide_pair_kernel(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2, e_m, f, J_c, fri
     rebound).  For exact angular-momentum conservation the spheres must touch,
     |x2 - x1| = r1 + r2.
     """
-    m_eff = m1 * m2 / (m1 + m2)
+    m_eff = reduced(m1, m2)
     sep = x2 - x1
     n = sep / norm(sep)
     G0 = v1 - v2
@@ -115,7 +116,7 @@ def check_pair_input(x1, v1, w1, r1, m1, x2, v2, w2, r2, m2, e_m, f, J_c):
             f"n.(v1 - v2) = {u!r} m/s: the pair is not approaching; allowed: n.(v1 - v2) > 0 "
             "with n = (x2 - x1)/|x2 - x1|"
         )
-    m_eff = m1 * m2 / (m1 + m2)
+    m_eff = reduced(m1, m2)
     J_min = -(1.0 - e_m) * m_eff * u
     if J_c < J_min:
         raise InputError(

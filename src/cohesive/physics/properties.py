@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from numba import njit
+
 from cohesive.physics.validation import check_poisson, check_positive
 
 
@@ -99,8 +101,10 @@ def sphere_mass(radius: float, density: float) -> float:
     return 4.0 / 3.0 * math.pi * density * radius**3
 
 
+@njit(cache=True)
 def reduced(x1: float, x2: float) -> float:
-    """x1 x2/(x1 + x2), with x2 = inf giving x1 (the wall limit)."""
+    """x1 x2/(x1 + x2), with x2 = inf giving x1 (the wall limit): R* [m] of two radii, m* [kg] of two
+    masses.  The one place for it; numba form, so that the scene engine's kernels call it too."""
     if math.isinf(x2):
         return x1
     return x1 * x2 / (x1 + x2)

@@ -18,6 +18,7 @@ from numba import njit
 
 from cohesive.hardsphere import AGGLOMERATED, collide_pair_kernel, collide_wall_kernel, kinetic_energy_kernel, merge_kernel
 from cohesive.hardsphere.agglomerate import angular_momentum_about, centre_of_mass
+from cohesive.physics.properties import reduced
 from cohesive.providers.kernel import provider_in_range, provider_outcome
 from cohesive.scenes.engine.layout import (
     MF_A, MF_EMFIX, MF_ESTAR, MF_EWALL, MF_F, MF_FWALL, MF_GAMMA, MI_EMFIX, MI_FLOAD, MI_KIND, MI_NOROT, MI_REFUSE,
@@ -124,7 +125,7 @@ def sphere_contact(a, b, t, x0, vel, rad, mass, lo, hi, periodic):
     d, dist, dv = sphere_separation(a, b, t, x0, vel, lo, hi, periodic)
     vn = -(d[0] * dv[0] + d[1] * dv[1] + d[2] * dv[2]) / dist
     vt = math.sqrt(max(0.0, dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2] - vn * vn))
-    return vn, rad[a] * rad[b] / (rad[a] + rad[b]), mass[a] * mass[b] / (mass[a] + mass[b]), vt
+    return vn, reduced(rad[a], rad[b]), reduced(mass[a], mass[b]), vt
 
 
 @njit(cache=True)

@@ -21,6 +21,7 @@ from cohesive.hardsphere.rigid import (
     sphere_inverse_inertia,
 )
 from cohesive.hardsphere.vectors import cross, dot, norm
+from cohesive.physics.properties import reduced
 from cohesive.scenes.engine.layout import (
     BD_AX, BD_D1, BD_D2, BD_IPAR, BD_IPERP, BD_KIND, BD_L, BD_M1, BD_M2, BD_R1, BD_R2, BODY_PAIR, BODY_SPHERE,
     MF_EWALL, MF_FWALL, MI_FLOAD, N_RX,
@@ -190,7 +191,7 @@ def _body_geometry(a, b, t, x0, vel, omg, rad, mass, lo, hi, periodic, bdy, ids)
     K = contact_matrix(rho_a, mass[a], _inverse_inertia(bdy, ia, mass, rad, a, t),
                        rho_b, mass[b], _inverse_inertia(bdy, ib, mass, rad, b, t))
     rel = dv + cross(wa, oa[k]) - cross(wb, ob[l])
-    return xa, xb, n, rho_a, rho_b, g0, K, ra[k] * rb[l] / (ra[k] + rb[l]), gap, rel, ra[k] + rb[l]
+    return xa, xb, n, rho_a, rho_b, g0, K, reduced(ra[k], rb[l]), gap, rel, ra[k] + rb[l]
 
 
 @njit(cache=True)
