@@ -70,3 +70,43 @@ def test_trapped_pair_records_the_true_maximum(law):
     assert r.a_max == pytest.approx(ref.a_max, rel=1e-7)
     assert r.delta_max == pytest.approx(ref.delta_max, rel=1e-6)
     assert r.J_c_comp == pytest.approx(ref.J_c_comp, rel=1e-6)
+
+
+# A trapped, overdamped pair that creeps up to the JKR equilibrium from below never reaches
+# it: its maximum compression is the equilibrium itself (a supremum; F_el = 0 at x^3 = 3g/2,
+# the zero-load JKR radius a0 = (9 pi gamma R*^2/E*)^(1/3) of jkr.equilibrium_radius), and the
+# adhesive impulse up to it diverges.  Before, the integrator stopped at a speed below w_small
+# and reported that state: a_max short by up to 7e-7 (rtol 1e-10) and J_c_comp 10-20 % apart
+# between rtols.  (g, beta) from a scan of the stuck side: creeping points (the overshooting
+# ones keep their true turning point, test_trapped_pair_records_the_true_maximum).
+CREEPING = [(1e3, 0.178), (129.0, 1.0), (30.1, 3.16), (75.5, 100.0)]
+
+
+@pytest.mark.parametrize("g, beta", CREEPING)
+@pytest.mark.parametrize("law", ["consistent", "paper"])
+def test_creeping_trapped_pair_has_the_equilibrium_as_its_maximum(g, beta, law):
+    from cohesive.physics import jkr
+
+    x_eq = (1.5 * g) ** (1.0 / 3.0)
+    for rtol in (1e-10, 1e-12):
+        r = kernels.collide_scaled(g, beta, kernels.METHOD_DEFAULT, jkr.dissipation_code(law), 0, rtol, 0.0, 200_000)
+        assert r[8] == STATUS_STUCK
+        assert r[4] == pytest.approx(x_eq, rel=1e-14)  # a_max/a_H = x_eq^2
+        assert r[5] == pytest.approx(x_eq**4 - g * x_eq, rel=1e-14)  # delta_max/delta_H at x_eq
+        assert r[1] == math.inf and r[0] == math.inf  # J_comp diverges, J = inf (stuck)
+
+
+def test_creeping_trapped_pair_in_si_units():
+    from cohesive.physics import jkr, scaling
+
+    R, m, E, gamma, A, v0 = 2.5e-3, 2.6e-4, 3.7e9, 0.37, 2e-3, 1e-6  # g = 116, beta = 7.1
+    g, beta = scaling.adhesion_parameter(R, m, E, gamma, v0), scaling.damping_parameter(R, m, E, A, v0)
+    assert g > 50 and beta > 1  # deep in the creeping part of the stuck side
+    r = collide(R, m, E, gamma, A, v0, partner=False)
+    a0 = jkr.equilibrium_radius(R, E, gamma)
+    assert r.stuck and r.a_max == pytest.approx(a0, rel=1e-12)
+    assert r.delta_max == pytest.approx(jkr.overlap(a0, R, E, gamma), rel=1e-10)
+    assert r.J_c == r.J_c_comp == r.J_c_rec == math.inf
+    # a bounded pair with J_c_comp = inf is valid: every stuck pair has J_c = J_c_rec = inf
+    out = collide_batch(*(np.array([v]) for v in (R, m, E, gamma, A, v0)))
+    assert out["status"][0] == STATUS_STUCK and out["J_c_comp"][0] == math.inf and out["J_c_rec"][0] == math.inf

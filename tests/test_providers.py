@@ -107,7 +107,7 @@ def test_stuck_contact_agglomerates(impulse):
     v0 = 1e-4  # below the sticking speed of these particles
     assert collide(*_args(v0)).stuck
     e_m, J, Jc, Jr = DirectIntegrator(impulse=impulse).outcome(*_args(v0))
-    assert J == math.inf and Jr == math.inf and math.isfinite(Jc)
+    assert J == math.inf and Jr == math.inf and Jc == 0.0  # J_c_comp = 0 when stuck, as for the map kind
     assert collide_pair(**_pair_state(v0 / 2), e_m=e_m, f=0.15, J_c=J)[4] is True
 
 

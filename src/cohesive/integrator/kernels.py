@@ -331,6 +331,27 @@ def _trap_verdict(trap_test, phase, trapped, adaptive, x_state, w, x, g, E_break
 
 
 @njit(cache=True)
+def _creep_maximum(adaptive, g, q, J_now):
+    """(q_max, J_comp) of a trapped pair in compression whose speed fell below w_small at q.
+
+    Below the equilibrium (F_el = 0 at x^3 = 3g/2) the net force drives the
+    compression on (w' > 0 once w is small), so a speed below w_small there
+    means the pair creeps up the slow manifold of an overdamped equilibrium:
+    it approaches the equilibrium monotonically and reaches it only as
+    t -> inf.  The maximum compression is then the equilibrium itself (a
+    supremum, exact), and the adhesive impulse until it diverges: J_comp =
+    inf.  Above the equilibrium the pair turns within w_small (w' < 0): its
+    maximum is q to O(w_small^2), J_comp the impulse so far.  q is x for the
+    adaptive method (state x = sqrt(a/a_H)), delta/delta_H otherwise.
+    """
+    x_eq = (1.5 * g) ** (1.0 / 3.0)
+    q_eq = x_eq if adaptive else jkr.scaled_overlap(x_eq, g)
+    if q < q_eq:
+        return q_eq, math.inf
+    return q, J_now
+
+
+@njit(cache=True)
 def _integrate(meth, g, beta, law, rtol, max_steps, adaptive, h, target_end, limits, y, f0, K, ynew, fnew, cnt):
     """Step loop of one collision from contact start: compression, trap test, recovery, break.
 
@@ -384,9 +405,8 @@ def _integrate(meth, g, beta, law, rtol, max_steps, adaptive, h, target_end, lim
             trapped = True  # cannot separate any more; a_max is still ahead
         elif trap == _STUCK_NOW:
             _copy(y, ynew)
-            if phase == 0:  # creeping into the well: the maximum within w_small
-                q_turn = ynew[0]
-                J_comp = ynew[3]
+            if phase == 0:  # creeping into the well
+                q_turn, J_comp = _creep_maximum(adaptive, g, ynew[0], ynew[3])
             status = STATUS_STUCK
             break
         if phase == 1 and (ynew[0] <= target_end or ynew[1] > 0.0 or ynew[0] <= q_cut):
@@ -489,4 +509,6 @@ def collide_kernel(R, m, E, gamma, A, v0, method, law, brk, rtol, steps_per_hert
     )
     p = m * v0
     stuck = 1.0 if st == STATUS_STUCK else 0.0
-    return (J * p, Jc * p, (J - Jc) * p, e, t * d_H / v0, xm * xm * a_H, dm * d_H, stuck, st, ns, ne, Jel * p, Jdis * p)
+    # stuck: J_c = J_c_rec = inf (also for a creeping pair, whose J_c_comp is inf too: inf - inf)
+    J_rec = math.inf if st == STATUS_STUCK else (J - Jc) * p
+    return (J * p, Jc * p, J_rec, e, t * d_H / v0, xm * xm * a_H, dm * d_H, stuck, st, ns, ne, Jel * p, Jdis * p)

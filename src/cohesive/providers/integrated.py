@@ -11,7 +11,7 @@
     J_c_rec = J_eff, for which the hard-sphere normal rebound
     e_m v0 - J_c/m* equals the soft-sphere one, e v0 (docs/model.md §7).
 
-A stuck soft-sphere contact gives J_c = J_c_rec = +inf, which the
+A stuck soft-sphere contact gives J_c = J_c_rec = +inf and J_c_comp = 0, which the
 hard-sphere operators treat as certain agglomeration / deposition.  The
 kernels return NaN in all four fields when the integrator fails.
 """
@@ -71,12 +71,14 @@ def direct_outcome(iparams, fparams, R, m, E, gamma, A, v0):
         if r0[_R_STATUS] < 0:
             return nan, nan, nan, nan
         e_m = r0[_R_E]
+    if r[_R_STATUS] == STATUS_STUCK:
+        # certain sticking (either impulse); for `consistent` m*(e_m - 0) v0 would sit
+        # exactly on the agglomeration threshold, where round-off decides.  J_c_comp = 0
+        # as for the map kind: a creeping pair's own J_c_comp is inf, and the wall
+        # operator's J_c_rec - e_m J_c_comp needs a finite one
+        return e_m, math.inf, 0.0, math.inf
     if iparams[IP_IMPULSE] == IMPULSE_PAPER:
         return e_m, r[_R_J_C], r[_R_J_C_COMP], r[_R_J_C_REC]
-    if r[_R_STATUS] == STATUS_STUCK:
-        # certain sticking; m*(e_m - 0) v0 would sit exactly on the
-        # agglomeration threshold, where round-off decides
-        return e_m, math.inf, 0.0, math.inf
     J_eff = m * (e_m - r[_R_E]) * v0
     return e_m, J_eff, 0.0, J_eff
 
