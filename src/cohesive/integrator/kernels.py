@@ -138,7 +138,7 @@ def _trap_limits(g, beta, method, brk, rtol, adaptive):
     E_break = 1.25 * jkr.scaled_elastic_energy(jkr.scaled_break_point(g, brk), g)
     w_scale = max(1.0, math.sqrt(2.0 * abs(E_break)))
     w_small = (1e-3 * math.sqrt(rtol) if adaptive else 1e-10) * w_scale
-    x_settle = (1.5 * g) ** (1.0 / 3.0) * (1.0 - math.sqrt(rtol))
+    x_settle = jkr.scaled_equilibrium(g) * (1.0 - math.sqrt(rtol))
     x_cut = 0.0
     if g == 0.0:
         x_cut = min(1e-3, (1e-3 * (rtol if adaptive else 1e-13) / max(beta, 1e-300)) ** (1.0 / 6.0))
@@ -344,7 +344,7 @@ def _creep_maximum(adaptive, g, q, J_now):
     maximum is q to O(w_small^2), J_comp the impulse so far.  q is x for the
     adaptive method (state x = sqrt(a/a_H)), delta/delta_H otherwise.
     """
-    x_eq = (1.5 * g) ** (1.0 / 3.0)
+    x_eq = jkr.scaled_equilibrium(g)
     q_eq = x_eq if adaptive else jkr.scaled_overlap(x_eq, g)
     if q < q_eq:
         return q_eq, math.inf

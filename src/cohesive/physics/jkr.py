@@ -196,6 +196,12 @@ def hysteresis_work(R_eff, E_eff, gamma):
 # scaled relations (x = sqrt(a/a_H); see module docstring)
 # --------------------------------------------------------------------------
 @njit(cache=True)
+def scaled_equilibrium(g):
+    """x_eq = (3g/2)^(1/3): the zero-load equilibrium, F_el(x_eq) = 0 (a = a0 of equilibrium_radius)."""
+    return (1.5 * g) ** (1.0 / 3.0)
+
+
+@njit(cache=True)
 def scaled_overlap(x, g):
     """delta/delta_H = x^4 - g x."""
     x2 = x * x
