@@ -43,6 +43,9 @@ def test_error_bound_on_fresh_points(cmap):
     for k in ("a_max (stuck side)", "delta_max (stuck side)"):  # the stuck side's compression outputs
         assert t.loc[k, "n"] > 300, k
         assert t.loc[k, "max_unflagged"] <= 1e-6, (k, t.loc[k, "max_unflagged"])
+    # the whole stuck side has them, beyond the creep transition's entry too (no NaN dropped: inf counts)
+    beyond = (df["status_ref"] == 1) & (df["status_map"] == 1) & (df["beta"] > cmap.header["domain"]["beta_comp"])
+    assert beyond.sum() > 100 and np.isfinite(df.loc[beyond, "err_a_max_stuck"]).all()
     # a point over its bound is either flagged (the reference's own noise) or counted against the map
     assert (t["n_flagged"].fillna(0) <= t["n_over"].fillna(0)).all()
     assert ((t["max_unflagged"] <= t["bound"]) == t["pass_unflagged"]).loc[["J_c", "e", "t_col"]].all()
@@ -70,7 +73,7 @@ def test_boundary_against_bisection(cmap):
 
 def test_index_grid_finds_the_descent_patch(cmap):
     rng = np.random.default_rng(11)
-    for tree, root in zip(cmap.data[1:], ("strip", "boundary", "zero", "comp")):
+    for tree, root in zip(cmap.data[1:], ("strip", "boundary", "zero", "comp", "trans", "over")):
         nodes, split, box, coef, grid, gbox = tree
         if not box.shape[0]:
             continue
@@ -223,6 +226,67 @@ def _user_kernel(data, R, m, E, gamma, A, v0):
 def test_kernel_called_from_numba(cmap):
     args = _ice(np.geomspace(1e-2, 1.0, 20), 0.05)
     assert _user_kernel(cmap.data, *args) == pytest.approx(cmap.evaluate(*args)["e"].sum(), rel=1e-14)
+
+
+def test_creep_transition_against_bisection(cmap):
+    """The stored creep transition is the level set ln(x_max/x_eq) = 1e-9 of the integrator's overshoot,
+    found afresh by bisection at rtol 1e-13; below it a stuck pair overshoots x_eq, above it it creeps."""
+    from cohesive.collision_map.build import S_CREEP
+    from cohesive.collision_map.sampling import creep_transition, scaled_outputs
+
+    d = cmap.header["domain"]
+    beta = np.exp(np.random.default_rng(21).uniform(math.log(d["beta_comp"]), math.log(d["beta_max"]), 8))
+    exact = creep_transition(beta, 0, 0, 1e-13, math.log(d["g_min"]) - 1.0, math.log(d["g_max"]) + 1.2, S_CREEP)
+    sharp = beta >= 2.0  # below beta ~ 2 the overshoot vanishes like d^3 and the level set is known to ~1e-7 only
+    err = np.abs(cmap.transition_ln_g(beta) - exact)
+    assert err[sharp].max(initial=0.0) <= 1e-8 and err.max() <= 1e-6, err
+    for side, dL in (("overshoots", -0.05), ("creeps", 0.05)):
+        g = np.exp(exact + dL)
+        ref = scaled_outputs(g, beta, 0, 0, 1e-12)
+        s = np.log(ref[:, 4] / (1.5 * g) ** (1 / 3))
+        stuck = ref[:, 6] == 1
+        if side == "overshoots":
+            assert (s[stuck] > S_CREEP).all() and np.isfinite(ref[stuck, 1]).all()
+        else:
+            assert stuck.all() and (np.abs(s) < 1e-12).all() and np.isinf(ref[:, 1]).all()
+
+
+def test_creeping_pairs_are_at_the_equilibrium(cmap):
+    """Above the creep transition the map's a_max, delta_max are the JKR equilibrium in closed form
+    (x_eq^3 = 3g/2, delta_eq = g x_eq/2 in delta_H), and the integrator agrees."""
+    from cohesive.collision_map.sampling import scaled_outputs
+
+    d = cmap.header["domain"]
+    rng = np.random.default_rng(22)
+    beta = np.exp(rng.uniform(math.log(d["beta_comp"]), math.log(d["beta_max"]), 60))
+    L = cmap.transition_ln_g(beta) + rng.uniform(0.01, 2.0, beta.size)
+    keep = L < math.log(d["g_max"])
+    g, beta = np.exp(L[keep]), beta[keep]
+    assert g.size > 20
+    m = cmap.scaled_batch(g, beta)
+    x_eq = (1.5 * g) ** (1 / 3)
+    assert (m["status"] == 1).all()
+    np.testing.assert_allclose(m["x_max"], x_eq, rtol=1e-14)
+    np.testing.assert_allclose(m["delta_max"], 0.5 * g * x_eq, rtol=1e-14)
+    ref = scaled_outputs(g, beta, 0, 0, 1e-12)
+    np.testing.assert_allclose(m["x_max"], ref[:, 4], rtol=1e-9)
+
+
+def test_continuity_across_the_creep_transition(cmap):
+    """x_max, delta_max do not jump where the map changes from the overshooting tree to the closed form
+    (at ln g = ln g_t - d, ln d + d = w_min): the overshoot there is ~1e-9, the tree's error at most its tolerance."""
+    d = cmap.header["domain"]
+    beta = np.exp(np.linspace(math.log(d["beta_comp"]) + 0.01, math.log(d["beta_max"]), 25))
+    from cohesive.collision_map.build import gap
+
+    edge = cmap.transition_ln_g(beta) - gap(cmap.data[0][8])
+    keep = edge < math.log(d["g_max"])
+    lo = cmap.scaled_batch(np.exp(edge[keep] - 1e-11), beta[keep])
+    hi = cmap.scaled_batch(np.exp(edge[keep] + 1e-11), beta[keep])
+    assert keep.sum() > 10 and (lo["status"] == 1).all() and (hi["status"] == 1).all()
+    # within the tree's tolerance; delta = x^4 - g x moves 10x as much as x at x_eq (d ln delta = 10 d ln x)
+    for k, bound in (("x_max", MAP_SPEC.tol_comp), ("delta_max", 10 * MAP_SPEC.tol_comp)):
+        assert np.abs(lo[k] / hi[k] - 1).max() <= bound, k
 
 
 def test_spec_guards():

@@ -12,8 +12,7 @@ from cohesive.collision_map.sampling import scaled_outputs, sticking_boundary
 from cohesive.integrator import collide_scaled
 from cohesive.physics import jkr
 
-SMALL = MapSpec(g_min=1e-3, g_max=100.0, beta_min=1e-3, beta_max=3.0, degree=8, tol=1e-6, rtol=1e-13, tol_comp=1e-6,
-                beta_max_comp=0.1)
+SMALL = MapSpec(g_min=1e-3, g_max=100.0, beta_min=1e-3, beta_max=3.0, degree=8, tol=1e-6, rtol=1e-13, tol_comp=1e-6)
 LAW, BRK = jkr.dissipation_code("consistent"), jkr.break_code("pull-off")
 pytestmark = pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs 2 numba threads")
 

@@ -129,7 +129,8 @@ def test_collision_map_figures(tmp_path, saved):
         grid[k] = 10 ** (-11 + 0.5 * np.sin(G.ravel() + B.ravel()))
     cm = SimpleNamespace(header={"domain": {"g_min": 1e-3, "g_max": 1e3, "beta_min": 1e-4, "beta_max": 30.0, "beta_end": 30.0,
                                             "beta_comp": 0.1}},
-                         boundary_ln_g=lambda beta: np.log(2.0 + beta), dissipation="consistent", break_point="pull-off")
+                         boundary_ln_g=lambda beta: np.log(2.0 + beta), transition_ln_g=lambda beta: np.log(5.0 / beta),
+                         dissipation="consistent", break_point="pull-off")
     boxes = pd.DataFrame({"study": ["paper"], "g_min": [0.1], "g_max": [10.0], "beta_min": [1e-3], "beta_max": [0.1]})
     collision_map.error_figure(cm, grid, boxes, tmp_path / "errors.png")
     rng = np.random.default_rng(2)

@@ -12,7 +12,15 @@ Three adaptive Chebyshev trees (:mod:`cohesive.collision_map.chebyshev`):
 4. the compression phase on the stuck side in (ln beta, ln g): x_max and
    delta_max, smooth across the boundary (the compression does not know the
    outcome), from the integrator, which integrates a trapped pair on to its
-   maximum compression.
+   maximum compression; up to ln beta_comp, where the creep transition
+   enters the domain;
+5. beyond ln beta_comp, the creep transition ln g_t(ln beta) (by bisection:
+   above g_t a trapped pair creeps into the JKR equilibrium, x_max = x_eq in
+   closed form) and the overshooting side below it in (ln beta, w),
+   w = ln d + d with d = ln g_t - ln g: x_max/x_eq - 1 vanishes at the
+   transition like d^p with p from ~1 (overdamped) to ~3 (beta ~ 1), which
+   is smooth in ln d, not in ln g; far from it w ~ d keeps the patches as
+   wide in ln g as those of the ``comp`` tree.
 
 The stored layout (:func:`cohesive.collision_map.index.evaluation_layout`)
 re-expands the 1-D trees on uniform patches and the 2-D trees on
@@ -25,17 +33,19 @@ import time
 from dataclasses import asdict, dataclass
 
 import numpy as np
+from scipy.special import lambertw
 
 from cohesive.collision_map.chebyshev import build_tree, eval_points
 from cohesive.collision_map.cmap import FORMAT, FORMAT_VERSION, CollisionMap
 from cohesive.collision_map.index import evaluation_layout
-from cohesive.collision_map.sampling import scaled_outputs, sticking_boundary
+from cohesive.collision_map.sampling import creep_transition, scaled_outputs, sticking_boundary
 from cohesive.physics import jkr
 
 #: names of the strip outputs (as stored: logarithms except e)
 STRIP_OUTPUTS = ("ln_J_over_g", "ln_J_comp_over_g", "e", "ln_t_col", "ln_x_max", "ln_delta_max")
 ZERO_OUTPUTS = ("ln_e_m", "ln_t_col", "ln_x_max", "ln_delta_max")
 BOUNDARY_OUTPUTS = ("ln_g_s",)
+TRANSITION_OUTPUTS = ("ln_g_t",)
 #: the stuck side's compression outputs (J_comp is not among them: for a trapped,
 #: overdamped pair creeping into the well it is the adhesive impulse up to the
 #: integrator's stop criterion, not a smooth property of the collision)
@@ -43,8 +53,18 @@ COMP_OUTPUTS = ("ln_x_max", "ln_delta_max")
 #: Chebyshev terms per direction of the stored 2-D patches and of the uniform 1-D patches
 STORE_DEGREE_2D = 7
 STORE_DEGREE_1D = 10
-#: largest number of halvings per direction of the stuck side's tree (its cost cap)
+#: largest number of halvings per direction of the stuck side's trees (their cost cap)
 COMP_DEPTH = 8
+#: the creep transition as stored: the level set ln(x_max/x_eq) = S_CREEP of a stuck
+#: pair's overshoot (sampling.creep_transition); above it the map returns x_max = x_eq,
+#: within S_CREEP (relative) of the integrator, 10 S_CREEP in delta_max
+S_CREEP = 1e-9
+#: the overshooting side's tree starts at w = ln d + d = W_MIN (d = ln g_t - ln g): closer to the
+#: curve the overshoot is below S_CREEP + 0.15 e^W_MIN (ln(x_max/x_eq) grows from the
+#: transition with slope <= 0.15 in ln g at beta = 10..100, flatter below: measured 2026-12-22)
+W_MIN = math.log(1e-9)
+#: the creep transition's entry: ln g_t(ln beta_comp) = ln g_max + ENTRY_MARGIN
+ENTRY_MARGIN = 0.2
 #: noise allowances (:func:`build_tree`): the integrator's stuck/separated
 #: decision is reproducible only to ~1e-7 in ln g for beta > 3 (overdamped
 #: exits with e ~ 1e-10), its outputs to ~1e-10 relative
@@ -86,10 +106,6 @@ class MapSpec:
     tol_comp : float
         Tolerance of the stuck side's compression outputs (0: not built,
         NaN on the stuck side).
-    beta_max_comp : float
-        Largest beta of the stuck side's tree (NaN beyond): above beta ~ 1 a
-        trapped, overdamped pair creeps into the well for many steps (8-20 ms
-        per sample at g >= 3) and the tree refines there.
     """
 
     dissipation: str = "consistent"
@@ -103,7 +119,6 @@ class MapSpec:
     tol_boundary: float = 1e-9
     rtol: float = 1e-13
     tol_comp: float = 1e-8
-    beta_max_comp: float = 0.1
 
     def __post_init__(self):
         jkr.dissipation_code(self.dissipation)
@@ -119,8 +134,6 @@ class MapSpec:
             v = getattr(self, name)
             if not (0 < v < 1e-3):
                 raise ValueError(f"{name} = {v}; allowed: 0 < {name} < 1e-3")
-        if not (self.beta_min < self.beta_max_comp <= self.beta_max):
-            raise ValueError(f"beta_max_comp = {self.beta_max_comp}; allowed: beta_min < beta_max_comp <= beta_max")
         if not (0 <= self.tol_comp < 1e-3):
             raise ValueError(f"tol_comp = {self.tol_comp}; allowed: 0 <= tol_comp < 1e-3 (0: no stuck-side tree)")
 
@@ -145,6 +158,31 @@ def _end_of_boundary(spec: MapSpec) -> float:
     for _ in range(50):
         mid = 0.5 * (lo + hi)
         if scaled_outputs([g], [math.exp(mid)], law, brk, spec.rtol)[0, 6] == 1:
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
+def _entry_of_transition(spec: MapSpec) -> float:
+    """ln beta_comp: where the creep transition enters the domain, g_t(beta_comp) = g_max e^ENTRY_MARGIN,
+    by bisection in ln beta (g_t decreases with beta); ln beta_max if no pair of the domain creeps."""
+    law, brk = spec.codes
+    g = spec.g_max * math.exp(ENTRY_MARGIN)
+    lo, hi = math.log(spec.beta_min), math.log(spec.beta_max)
+
+    def creeps(X):
+        out = scaled_outputs([g], [math.exp(X)], law, brk, spec.rtol)[0]
+        return out[6] == 1 and (out[1] == math.inf or math.log(out[4] / jkr.scaled_equilibrium(g)) < S_CREEP)
+
+    if not creeps(hi):
+        return hi
+    if creeps(lo):
+        raise BuildError(f"a trapped pair creeps at g = {g:.4g}, beta_min = {spec.beta_min}: the creep transition "
+                         "lies above the domain's beta range (lower beta_min)")
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        if creeps(mid):
             hi = mid
         else:
             lo = mid
@@ -218,14 +256,21 @@ def build(spec: MapSpec, log=print) -> dict:
                       noise=NOISE)
     t3 = time.perf_counter()
     log(f"g = 0 line: {zero['box'].shape[0]} patches, {t3 - t2:.1f} s")
-    X_comp = math.log(spec.beta_max_comp)
-    comp = _comp_tree(spec, bnd, X0, X_comp, X_end, L0, L1) if spec.tol_comp > 0 else None
+    comp = trans = over = None
+    X_comp, W1 = X0, W_MIN + 1.0
+    if spec.tol_comp > 0:
+        X_comp = _entry_of_transition(spec)
+        comp = _comp_tree(spec, bnd, X0, X_comp, X_end, L0, L1)
+        log(f"stuck side to beta_comp = {math.exp(X_comp):.4g}: {_tree_log(comp)}, {time.perf_counter() - t3:.1f} s")
     t4 = time.perf_counter()
-    if comp is not None:
-        log(f"stuck side: {comp['box'].shape[0]} patches, {comp['n_samples']} collisions, "
-            f"{comp['unresolved']} unresolved, {comp['noise_limited']} noise-limited, {t4 - t3:.1f} s")
-    meta = np.array([L0, L1, X0, X1, X_end, u_max, BAND, X_comp if comp is not None else X0])
-    built = {"strip": strip, "boundary": bnd, "zero": zero, "comp": comp}
+    if spec.tol_comp > 0 and X_comp < X1:
+        trans, over, W1, t_trans = _beyond_comp(spec, bnd, X_comp, X1, X_end, L0)
+        log(f"creep transition: {trans['box'].shape[0]} patches ({trans['noise_limited']} noise-limited), "
+            f"{trans['n_samples']} bisections, {t_trans:.1f} s; overshooting side: {_tree_log(over)}, "
+            f"{time.perf_counter() - t4 - t_trans:.1f} s")
+    t4 = time.perf_counter()
+    meta = np.array([L0, L1, X0, X1, X_end, u_max, BAND, X_comp, W_MIN, W1])
+    built = {"strip": strip, "boundary": bnd, "zero": zero, "comp": comp, "trans": trans, "over": over}
     stored = evaluation_layout(built, meta, STORE_DEGREE_1D, STORE_DEGREE_2D)
     t5 = time.perf_counter()
     sizes = ", ".join(f"{k} {v['coef'].shape[0]} patches" for k, v in stored.items())
@@ -244,8 +289,8 @@ def _stats(spec: MapSpec, built: dict, stored: dict, seconds: float) -> dict:
         "stored_max_change": {k: v.get("max_change") for k, v in stored.items()},
         "unresolved_patches": {k: built[k]["unresolved"] for k in names},
         "noise_limited_patches": {k: built[k]["noise_limited"] for k in names},
-        "integrator_samples": sum(built[k]["n_samples"] for k in names if k != "boundary"),
-        "bisections": built["boundary"]["n_samples"],
+        "integrator_samples": sum(built[k]["n_samples"] for k in names if k not in ("boundary", "trans")),
+        "bisections": sum(built[k]["n_samples"] for k in names if k in ("boundary", "trans")),
         "spec": asdict(spec),
     }
 
@@ -261,11 +306,7 @@ def _comp_tree(spec: MapSpec, bnd: dict, X0, X1, X_end, L0, L1) -> dict:
 
     def comp_f(X, L):
         out = scaled_outputs(np.exp(L), np.exp(X), law, brk, spec.rtol)
-        bad = ~np.isin(out[:, 6], (0, 1))
-        if bad.any():
-            i = int(np.flatnonzero(bad)[0])
-            raise BuildError(f"stuck side: the integrator failed (status {int(out[i, 6])}) at g = {math.exp(L[i])!r}, "
-                             f"beta = {math.exp(X[i])!r}")
+        _check_trapped(out, "stuck side", np.exp(L), np.exp(X))
         return np.column_stack([np.log(out[:, 4]), np.log(out[:, 5])])
 
     def keep(boxes):
@@ -275,6 +316,78 @@ def _comp_tree(spec: MapSpec, bnd: dict, X0, X1, X_end, L0, L1) -> dict:
 
     return build_tree(comp_f, (X0, X1, L0, L1), spec.degree, spec.degree, [spec.tol_comp] * len(COMP_OUTPUTS),
                       keep=keep, max_depth=(COMP_DEPTH, COMP_DEPTH), min_width=(1e-3, 1e-3), noise=NOISE)
+
+
+def _tree_log(t: dict) -> str:
+    return (f"{t['box'].shape[0]} patches, {t['n_samples']} collisions, {t['unresolved']} unresolved, "
+            f"{t['noise_limited']} noise-limited")
+
+
+def _beyond_comp(spec: MapSpec, bnd: dict, X_comp, X1, X_end, L0) -> tuple:
+    """The creep transition ln g_t over [X_comp, X1] and the overshooting side's compression outputs
+    (:data:`COMP_OUTPUTS`) over (ln beta, w) in [X_comp, X1] x [W_MIN, W1], w = ln d + d, d = ln g_t - ln g.
+
+    Returns (trans, over, W1, seconds spent on trans).  Patches of ``over`` that lie wholly on the
+    separated side or below g_min are never built; the others may straddle
+    the sticking boundary (the compression outputs are smooth across it).
+    """
+    law, brk = spec.codes
+    L_hi = math.log(spec.g_max) + ENTRY_MARGIN + 1.0  # creeps (ln g_t <= ln g_max + ENTRY_MARGIN here)
+
+    known_X, known_L = [], []
+
+    def trans_f(X, _Y):
+        # a pair below the domain separates or overshoots; after the first level the bracket is the
+        # curve interpolated from the samples so far -+ 0.05 (checked; the full one where it fails)
+        guess = None
+        if known_X:
+            order = np.argsort(np.concatenate(known_X))
+            guess = np.interp(X, np.concatenate(known_X)[order], np.concatenate(known_L)[order])
+        L = creep_transition(np.exp(X), law, brk, min(spec.rtol, 1e-13), L0 - 1.0, L_hi, S_CREEP, guess=guess)
+        known_X.append(np.asarray(X, float))
+        known_L.append(L)
+        return L[:, None]
+
+    t0 = time.perf_counter()
+    trans = build_tree(trans_f, (X_comp, X1, 0.0, 0.0), 2 * spec.degree, 1, [spec.tol_boundary], max_depth=(8, 0),
+                       noise=NOISE_BOUNDARY)
+    t_trans = time.perf_counter() - t0
+
+    def L_t(X):
+        return _tree_eval_1d(trans, np.ravel(X)).reshape(np.shape(X))
+
+    d1 = float(L_t(np.array([X_comp]))[0]) - L0 + 0.1  # L_t decreases: the widest gap at X_comp
+    W1 = math.log(d1) + d1
+
+    def over_f(X, W):
+        L = L_t(X) - gap(W)
+        out = scaled_outputs(np.exp(L), np.exp(X), law, brk, spec.rtol)
+        _check_trapped(out, "overshooting side", np.exp(L), np.exp(X))
+        return np.column_stack([np.log(out[:, 4]), np.log(out[:, 5])])
+
+    def keep(boxes):
+        # the patch's largest ln g (at its w0) reaches the domain's stuck side at one of nine X across it
+        xs = boxes[:, :1] + (boxes[:, 1:2] - boxes[:, :1]) * np.linspace(0.0, 1.0, 9)
+        lower = np.full(xs.shape, L0)
+        inside = xs < X_end
+        lower[inside] = np.maximum(L0, _tree_eval_1d(bnd, xs[inside]) - BAND)
+        return (L_t(xs) - gap(boxes[:, 2:3]) >= lower - 0.05).any(axis=1)
+
+    over = build_tree(over_f, (X_comp, X1, W_MIN, W1), spec.degree, spec.degree, [spec.tol_comp] * len(COMP_OUTPUTS),
+                      keep=keep, max_depth=(COMP_DEPTH, COMP_DEPTH), min_width=(1e-3, 1e-3), noise=NOISE)
+    return trans, over, W1, t_trans
+
+
+def gap(w):
+    """d = ln g_t - ln g of the ``over`` tree's coordinate w = ln d + d (d = W(e^w), Lambert's W)."""
+    return lambertw(np.exp(np.asarray(w, dtype=float))).real
+
+
+def _check_trapped(out, where, g, beta):
+    bad = ~np.isin(out[:, 6], (0, 1))
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise BuildError(f"{where}: the integrator failed (status {int(out[i, 6])}) at g = {g[i]!r}, beta = {beta[i]!r}")
 
 
 def make_header(spec: MapSpec, built: dict) -> dict:
@@ -299,22 +412,31 @@ def make_header(spec: MapSpec, built: dict) -> dict:
             "beta": "A v0/delta_H [-], A [s]",
             "X": "ln beta",
             "u": "sqrt(ln g_s(beta) - band - ln g), separated side only (stuck for ln g >= ln g_s - band)",
+            "w": "ln d + d, d = ln g_t(beta) - ln g: the stuck side beyond beta_comp below the creep transition g_t",
             "x_max": "sqrt(a_max/a_H)",
+            "x_eq": "(3 g/2)^(1/3), the JKR zero-load equilibrium (delta_eq/delta_H = g x_eq/2)",
             "impulse unit": "m* v0 [kg m/s]",
         },
-        "meta": ["ln_g_min", "ln_g_max", "ln_beta_min", "ln_beta_max", "ln_beta_end", "u_max", "band", "ln_beta_comp"],
+        "meta": ["ln_g_min", "ln_g_max", "ln_beta_min", "ln_beta_max", "ln_beta_end", "u_max", "band", "ln_beta_comp",
+                 "w_min", "w_max"],
         "trees": {
             "boundary": {"coordinates": ["X"], "outputs": list(BOUNDARY_OUTPUTS), "range": [meta[2], meta[4]]},
             "strip": {"coordinates": ["X", "u"], "outputs": list(STRIP_OUTPUTS), "range": [meta[2], meta[4], 0.0, meta[5]]},
             "zero": {"coordinates": ["X"], "outputs": list(ZERO_OUTPUTS), "range": [meta[2], meta[3]]},
             "comp": {"coordinates": ["X", "L"], "outputs": list(COMP_OUTPUTS), "range": [meta[2], meta[7], meta[0], meta[1]],
-                     "note": "stuck side for X <= ln beta_comp only (patches wholly on the separated side are empty; "
-                             "NaN beyond ln beta_comp); L = ln g"},
+                     "note": "stuck side for X <= ln beta_comp (patches wholly on the separated side are empty); L = ln g"},
+            "trans": {"coordinates": ["X"], "outputs": list(TRANSITION_OUTPUTS), "range": [meta[7], meta[3]],
+                      "note": "the creep transition ln g_t for X > ln beta_comp: a stuck pair with ln g > ln g_t - "
+                              "exp(w_min) creeps, x_max = x_eq"},
+            "over": {"coordinates": ["X", "w"], "outputs": list(COMP_OUTPUTS), "range": [meta[7], meta[3], meta[8], meta[9]],
+                     "note": "stuck side for X > ln beta_comp below the creep transition (w >= w_min; patches wholly "
+                             "on the separated side or below g_min are empty)"},
         },
         "index_grid": "{tree}_grid[cx, cy] = node to descend from, cx = floor((x - gbox[0]) gbox[1]) clamped to the grid, "
                       "cy likewise with gbox[2], gbox[3] (0 for 1-D trees); descending from node 0 gives the same patch",
         "stuck_outputs": "J_c = J_c_rec = t_col = inf, e = 0; a_max, delta_max from the comp tree for "
-                         "beta <= beta_comp (NaN beyond); J_c_comp not represented (NaN)",
+                         "beta <= beta_comp, beyond it from the over tree or, creeping, x_max = x_eq; J_c_comp not "
+                         "represented (NaN)",
         "fallback_rtol": 1e-10,
         "build": built["stats"],
     }

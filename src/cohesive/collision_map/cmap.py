@@ -4,7 +4,7 @@ check and fall-back to the integrator.
 File format (docs/collision_map.md): an uncompressed ``.npz`` (a zip of
 ``.npy`` arrays, readable with numpy alone or from C/Fortran with any unzip
 and the 10-line ``.npy`` header) holding ``header`` (a JSON string) and the
-arrays ``meta``, ``{strip,boundary,zero,comp}_{nodes,split,box,coef,grid,gbox}``.
+arrays ``meta``, ``{strip,boundary,zero,comp,trans,over}_{nodes,split,box,coef,grid,gbox}``.
 """
 from __future__ import annotations
 
@@ -26,8 +26,8 @@ from cohesive.physics import scaling
 from cohesive.physics.validation import InputError, check_array
 
 FORMAT = "cohesive-collision-map"
-FORMAT_VERSION = 2
-TREES = ("strip", "boundary", "zero", "comp")
+FORMAT_VERSION = 3
+TREES = ("strip", "boundary", "zero", "comp", "trans", "over")
 TREE_ARRAYS = ("nodes", "split", "box", "coef", "grid", "gbox")
 #: keys of :meth:`CollisionMap.evaluate` (those of ``collide_batch`` plus J_eff and fallback)
 EVAL_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max", "stuck", "status", "J_eff",
@@ -41,20 +41,22 @@ class MapFileError(ValueError):
 
 
 @njit(cache=True)
-def pack(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4, c5):
-    """The ``data`` tuple from its 25 arrays (numba's parallel loops cannot take
+def pack(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4, c5,
+         t0, t1, t2, t3, t4, t5, o0, o1, o2, o3, o4, o5):
+    """The ``data`` tuple from its 37 arrays (numba's parallel loops cannot take
     tuples as arguments: pass :meth:`CollisionMap.flat` and pack inside the loop)."""
     return (meta, (s0, s1, s2, s3, s4, s5), (b0, b1, b2, b3, b4, b5), (z0, z1, z2, z3, z4, z5),
-            (c0, c1, c2, c3, c4, c5))
+            (c0, c1, c2, c3, c4, c5), (t0, t1, t2, t3, t4, t5), (o0, o1, o2, o3, o4, o5))
 
 
 @njit(parallel=True, cache=True)
 def _eval_kernel(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4,
-                 c5, R, m, E, gamma, A, v0, out, stuck, status):
+                 c5, t0, t1, t2, t3, t4, t5, o0, o1, o2, o3, o4, o5, R, m, E, gamma, A, v0, out, stuck, status):
     """:meth:`CollisionMap.evaluate`'s work: out[0:8] the first eight outputs of map_collide
     (EVAL_KEYS order), out[8] J_eff, ``stuck`` (bool) and ``status`` (int64) per point."""
     for i in prange(R.shape[0]):
-        data = pack(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4, c5)
+        data = pack(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4, c5,
+                    t0, t1, t2, t3, t4, t5, o0, o1, o2, o3, o4, o5)
         r = map_collide(data, R[i], m[i], E[i], gamma[i], A[i], v0[i])
         for j in range(8):
             out[j, i] = r[j]
@@ -66,19 +68,21 @@ def _eval_kernel(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z
 
 @njit(parallel=True, cache=True)
 def _scaled_kernel(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4,
-                   c5, g, beta, out):
+                   c5, t0, t1, t2, t3, t4, t5, o0, o1, o2, o3, o4, o5, g, beta, out):
     for i in prange(g.shape[0]):
-        data = pack(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4, c5)
+        data = pack(meta, s0, s1, s2, s3, s4, s5, b0, b1, b2, b3, b4, b5, z0, z1, z2, z3, z4, z5, c0, c1, c2, c3, c4, c5,
+                    t0, t1, t2, t3, t4, t5, o0, o1, o2, o3, o4, o5)
         r = map_scaled(data, g[i], beta[i])
         for j in range(8):
             out[i, j] = r[j]
 
 
 @njit(parallel=True, cache=True)
-def _boundary_kernel(meta, b0, b1, b2, b3, beta, out):
+def _line_kernel(lo, hi, b0, b1, b2, b3, beta, out):
+    """Output 0 of a 1-D tree at ln beta (NaN outside [lo, hi] or where the tree has no patch)."""
     for i in prange(beta.shape[0]):
         X = np.log(beta[i])
-        if X < meta[2] or X > meta[4]:
+        if not (lo <= X <= hi) or b2.shape[0] == 0:
             out[i] = np.nan
         else:
             out[i] = eval_tree(b0, b1, b2, b3, 0, X, 0.0)
@@ -120,7 +124,7 @@ class CollisionMap:
         Self-description (domain, variables, law, version, build and
         validation summaries).
     arrays : dict of numpy.ndarray
-        ``meta`` and the three trees.
+        ``meta`` and the arrays of the trees :data:`TREES`.
     outside : {"integrator", "warn", "refuse"}
         What :meth:`evaluate` does with points outside the domain: run the
         integrator (default), return NaN with a warning, or raise.
@@ -191,8 +195,8 @@ class CollisionMap:
 
     @property
     def flat(self) -> tuple:
-        """The 25 arrays of :attr:`data` in order (for numba parallel loops: rebuild with :func:`pack`)."""
-        return (self._data[0],) + self._data[1] + self._data[2] + self._data[3] + self._data[4]
+        """The 37 arrays of :attr:`data` in order (for numba parallel loops: rebuild with :func:`pack`)."""
+        return (self._data[0],) + sum(self._data[1:], ())
 
     @property
     def dissipation(self) -> str:
@@ -286,7 +290,17 @@ class CollisionMap:
         """ln g_s(beta), the sticking boundary (NaN outside its beta range; beyond it every pair sticks)."""
         beta = np.ascontiguousarray(np.atleast_1d(np.asarray(beta, dtype=float)).ravel())
         out = np.empty(beta.size)
-        _boundary_kernel(self._data[0], *self._data[2][:4], beta, out)
+        meta = self._data[0]
+        _line_kernel(meta[2], meta[4], *self._data[2][:4], beta, out)
+        return out
+
+    def transition_ln_g(self, beta) -> np.ndarray:
+        """ln g_t(beta), the creep transition of the stuck side (the level set ln(x_max/x_eq) = 1e-9;
+        NaN below beta_comp, where it lies above g_max, and when the map has none)."""
+        beta = np.ascontiguousarray(np.atleast_1d(np.asarray(beta, dtype=float)).ravel())
+        out = np.empty(beta.size)
+        meta = self._data[0]
+        _line_kernel(meta[7], meta[3], *self._data[5][:4], beta, out)
         return out
 
     def summary(self) -> str:

@@ -152,7 +152,8 @@ def evaluation_layout(trees: dict, meta, n_line: int, n_patch: int = 0) -> dict:
     Parameters
     ----------
     trees : dict
-        Built trees ``strip``, ``boundary``, ``zero`` and ``comp`` (the last may be None).
+        Built trees ``strip``, ``boundary``, ``zero``, ``comp``, ``trans`` and ``over``
+        (the last three may be None: then empty trees, every point outside them).
     meta : array_like
         The map's meta vector (:mod:`cohesive.collision_map.kernel`).
     n_line : int
@@ -170,19 +171,21 @@ def evaluation_layout(trees: dict, meta, n_line: int, n_patch: int = 0) -> dict:
         (and ``k``, ``max_change`` for the 1-D trees).
     """
     L0, L1, X0, X1, X_end, u_max = (float(v) for v in meta[:6])
-    X_comp = float(meta[7])
+    X_comp, W0, W1 = (float(v) for v in meta[7:10])
     out = {}
-    for name, (a, b) in (("boundary", (X0, X_end)), ("zero", (X0, X1))):
-        line = uniform_line(trees[name], a, b, n_line, LINE_TOL)
-        line["grid"], line["gbox"] = index_grid(line, (a, b, 0.0, 0.0), (2 ** line["k"], 1))
+    for name, (a, b) in (("boundary", (X0, X_end)), ("zero", (X0, X1)), ("trans", (X_comp, X1))):
+        if trees.get(name) is None:
+            line = _empty_tree(1, n_line, 1)
+            line["grid"], line["gbox"] = index_grid(line, (a, a + 1.0, 0.0, 0.0), (1, 1))
+        else:
+            line = uniform_line(trees[name], a, b, n_line, LINE_TOL)
+            line["grid"], line["gbox"] = index_grid(line, (a, b, 0.0, 0.0), (2 ** line["k"], 1))
         out[name] = line
-    roots = {"strip": (X0, X_end, 0.0, u_max), "comp": (X0, X_comp if X_comp > X0 else X0 + 1.0, L0, L1)}
+    roots = {"strip": (X0, X_end, 0.0, u_max), "comp": (X0, X_comp if X_comp > X0 else X0 + 1.0, L0, L1),
+             "over": (X_comp, X1 if X1 > X_comp else X_comp + 1.0, W0, W1)}
     for name, root in roots.items():
         t = trees.get(name)
-        if t is None:  # no tree: an empty one (every point outside it)
-            t = {"nodes": np.array([[-1, -1, -1]], dtype=np.int64), "split": np.zeros(1), "box": np.zeros((0, 4)),
-                 "coef": np.zeros((0, 2, 1, 1))}
-        t = dict(t)
+        t = dict(_empty_tree(2, 1, 1) if t is None else t)
         if n_patch and t["coef"].shape[0] and n_patch < t["coef"].shape[2]:
             low = reexpand_2d(t, n_patch, PATCH_TOL)
             # noise-limited patches need many small ones: keep the built tree if the layout grows > 8x
@@ -191,6 +194,12 @@ def evaluation_layout(trees: dict, meta, n_line: int, n_patch: int = 0) -> dict:
         t["grid"], t["gbox"] = index_grid(t, root, GRID_2D)
         out[name] = t
     return out
+
+
+def _empty_tree(n_out: int, nx: int, ny: int) -> dict:
+    """A tree without patches (every point outside it), in the stored layout's array kinds."""
+    return {"nodes": np.array([[-1, -1, -1]], dtype=np.int64), "split": np.zeros(1), "box": np.zeros((0, 4)),
+            "coef": np.zeros((0, n_out, nx, ny))}
 
 
 def _tmat(t, n):

@@ -1,10 +1,10 @@
 """Evaluation kernels of a collision map (numba; callable from other kernels).
 
 ``data`` is the tuple :attr:`cohesive.collision_map.CollisionMap.data`:
-``(meta, strip, boundary, zero, comp)`` with ``meta`` = float64
+``(meta, strip, boundary, zero, comp, trans, over)`` with ``meta`` = float64
 [ln g_min, ln g_max, ln beta_min, ln beta_max, ln beta_end, u_max, band,
-ln beta_comp] and each
-of ``strip``, ``boundary``, ``zero``, ``comp`` a tree ``(nodes, split, box, coef,
+ln beta_comp, w_min, w_max] and each
+of ``strip``, ``boundary``, ``zero``, ``comp``, ``trans``, ``over`` a tree ``(nodes, split, box, coef,
 grid, gbox)`` (:mod:`cohesive.collision_map.chebyshev`, the index grid of
 :mod:`cohesive.collision_map.index`):
 
@@ -17,7 +17,12 @@ grid, gbox)`` (:mod:`cohesive.collision_map.chebyshev`, the index grid of
   ln delta_max (e_m(beta) is the e of this line);
 * ``comp``: the compression phase over the stuck side in (ln beta, ln g)
   for ln beta <= ln beta_comp, outputs ln x_max, ln delta_max (smooth across the boundary: the
-  compression does not know the outcome).
+  compression does not know the outcome);
+* ``trans``: ln g_t(ln beta), the creep transition, on [ln beta_comp, ln beta_max]:
+  a stuck pair with ln g >= ln g_t - exp(w_min) creeps into the JKR
+  equilibrium, x_max = x_eq = (3g/2)^(1/3) and delta_max = g x_eq/2 exactly;
+* ``over``: the overshooting stuck side below it in (ln beta, w),
+  w = ln d + d >= w_min with d = ln g_t - ln g, outputs ln x_max, ln delta_max.
 
 Units as in :func:`cohesive.integrator.collide_scaled`: impulses in m* v0,
 time in delta_H/v0, x_max = sqrt(a_max/a_H), delta_max in delta_H.
@@ -38,6 +43,9 @@ STATUS_STUCK = 1.0
 #: 4 pi and 15/16 of g and delta_H (:mod:`cohesive.physics.scaling`, :mod:`cohesive.physics.hertz`)
 _FOUR_PI = 4.0 * math.pi
 _HERTZ = 15.0 / 16.0
+#: ln(3/2) and ln(1/2) of the JKR equilibrium x_eq^3 = 3g/2, delta_eq/delta_H = x_eq^4 - g x_eq = g x_eq/2
+_LN_THREE_HALVES = math.log(1.5)
+_LN_HALF = math.log(0.5)
 
 
 @njit(cache=True)
@@ -71,6 +79,29 @@ def _tree_values(tree, x, y, k0, k1, out):
 
 
 @njit(cache=True, inline="always")
+def _stuck_compression(meta, comp, trans, over, X, L, v):
+    """ln x_max, ln delta_max of a stuck pair into v[5], v[6]; False where the map has none.
+
+    Up to ln beta_comp the ``comp`` tree in (X, L); beyond it the creep
+    transition decides: within ~exp(w_min) of ln g_t or above it the pair
+    creeps into the equilibrium (closed form), below it ``over`` in
+    (X, w = ln d + d), d = ln g_t - ln g.
+    """
+    if X <= meta[7]:
+        return _tree_values(comp, X, L, 0, 2, v[5:])
+    if not _tree_values(trans, X, 0.0, 0, 1, v[5:]):
+        return False
+    d = v[5] - L  # ln g_t - ln g
+    if d > 0.0:
+        w = math.log(d) + d
+        if w >= meta[8]:
+            return _tree_values(over, X, w, 0, 2, v[5:])
+    v[5] = (_LN_THREE_HALVES + L) / 3.0  # ln x_eq
+    v[6] = _LN_HALF + L + v[5]  # ln delta_eq = ln(g x_eq / 2)
+    return True
+
+
+@njit(cache=True, inline="always")
 def map_log(data, X, g_zero, L, v, n_strip=6):
     """The map at X = ln beta and L = ln g in stored (logarithmic) form.
 
@@ -91,15 +122,16 @@ def map_log(data, X, g_zero, L, v, n_strip=6):
         v[1:7] = ln(J/g), ln(J_comp/g), e, ln t_col, ln x_max, ln delta_max
         (separated; g = 0: J = J_comp = 0 as ln = -inf, e = e_m); stuck:
         ln x_max, ln delta_max in v[5], v[6] from the compression tree (NaN
-        outside it), v[1] = v[4] = inf, v[3] = 0, v[2] = NaN (J_comp is not
-        represented on the stuck side).
+        outside it; beyond ln beta_comp from ``over`` or the equilibrium),
+        v[1] = v[4] = inf, v[3] = 0, v[2] = NaN (J_comp is not represented on
+        the stuck side).
 
     Returns
     -------
     float
         The status: 0 separated, 1 stuck, -10 outside (v undefined).
     """
-    meta, strip, bnd, zero, comp = borrowed(data)
+    meta, strip, bnd, zero, comp, trans, over = borrowed(data)
     if not _in_domain_log(meta, X, g_zero, L):
         return STATUS_OUTSIDE
     if g_zero:
@@ -119,7 +151,7 @@ def map_log(data, X, g_zero, L, v, n_strip=6):
         v[2] = math.nan  # J_comp: not represented on the stuck side
         v[3] = 0.0
         v[4] = math.inf
-        if n_strip < 6 or X > meta[7] or not _tree_values(comp, X, L, 0, 2, v[5:]):
+        if n_strip < 6 or not _stuck_compression(meta, comp, trans, over, X, L, v):
             v[5] = math.nan
             v[6] = math.nan
         return STATUS_STUCK
@@ -138,8 +170,8 @@ def map_scaled(data, g, beta):
         (status, J, J_comp, e, t_col, x_max, delta_max, e_m), all float: status
         0 separated, 1 stuck, -10 outside the domain (then every other value is
         NaN).  A stuck pair has J = t_col = inf, e = 0, J_comp = NaN and
-        x_max, delta_max from the compression tree (NaN where the map has
-        none: docs/collision_map.md).
+        x_max, delta_max from the stuck side's trees or the equilibrium
+        (docs/collision_map.md).
     """
     nan = math.nan
     if not (beta > 0.0 and math.isfinite(beta) and g >= 0.0 and math.isfinite(g)):

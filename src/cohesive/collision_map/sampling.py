@@ -1,5 +1,5 @@
 """The integrator as the map's oracle: scaled collisions in parallel, and the
-sticking boundary by bisection.
+sticking boundary and the creep transition by bisection.
 
 Only the public kernel :func:`cohesive.integrator.collide_scaled` is used:
 for a fixed dissipation law and break point every scaled output is a
@@ -27,6 +27,7 @@ from numba.extending import intrinsic
 from numba.np.arrayobj import make_array
 
 from cohesive.integrator import collide_scaled
+from cohesive.physics import jkr
 
 #: columns of :func:`scaled_outputs`
 SCALED_COLUMNS = ("J", "J_comp", "e", "t_col", "x_max", "delta_max", "status")
@@ -94,25 +95,71 @@ def scaled_outputs(g, beta, law: int, brk: int, rtol: float) -> np.ndarray:
     return out
 
 
+@njit(inline="always")
+def _upper_side(g, beta, law, brk, rtol, level):
+    """True on the bisection's upper side: stuck (``level`` < 0), or stuck and overshooting the
+    JKR equilibrium x_eq by less than ``level`` in ln x_max - ln x_eq (creeping: 0, J_comp = inf)."""
+    r = collide_scaled(g, beta, _METHOD_DEFAULT, law, brk, rtol, 2000.0, _MAX_STEPS)
+    if level < 0.0:
+        return r[8] == 1
+    return r[8] == 1 and (r[1] == math.inf or math.log(r[4] / jkr.scaled_equilibrium(g)) < level)
+
+
 @njit(parallel=True, cache=True)
-def _bisect_kernel(beta, lo0, hi0, law, brk, rtol, iters, order, workers, counter, out):
+def _bisect_kernel(beta, lo0, hi0, law, brk, rtol, iters, level, order, workers, counter, out):
     for _w in prange(workers):
         while True:
             i = _next_point(counter, order)
             if i < 0:
                 break
-            lo = lo0
-            hi = hi0
+            lo = lo0[i]
+            hi = hi0[i]
             for _it in range(iters):
                 mid = 0.5 * (lo + hi)
-                st = collide_scaled(math.exp(mid), beta[i], _METHOD_DEFAULT, law, brk, rtol, 2000.0, _MAX_STEPS)[8]
-                if st == 1:
+                if _upper_side(math.exp(mid), beta[i], law, brk, rtol, level):
                     hi = mid
                 else:
                     lo = mid
                 if hi - lo <= 1e-15 * max(1.0, abs(mid)):
                     break
             out[i] = 0.5 * (lo + hi)
+
+
+def _upper(beta, ln_g, law, brk, rtol, level):
+    """:func:`_upper_side` at every (beta, exp(ln_g)), vectorised."""
+    g = np.exp(ln_g)
+    out = scaled_outputs(g, beta, law, brk, rtol)
+    with np.errstate(divide="ignore"):
+        small = (out[:, 1] == math.inf) | (np.log(out[:, 4] / ((1.5 * g) ** (1.0 / 3.0))) < level)
+    return (out[:, 6] == 1) & (small if level >= 0 else True)
+
+
+def _bisect(beta, law, brk, rtol, ln_g_lo, ln_g_hi, level: float, what: str, guess=None, width=0.0,
+            resolution=1e-15) -> np.ndarray:
+    """ln g of the change to the upper side (:func:`_upper_side`) at every beta, bracket checked.
+
+    With ``guess`` (ln g per beta), the bracket is guess -+ width where both
+    ends check out and [ln_g_lo, ln_g_hi] elsewhere; the bisection stops at
+    ``resolution`` (relative, at least 1) in ln g.
+    """
+    beta = np.ascontiguousarray(np.asarray(beta, dtype=float).ravel())
+    lo, hi = np.full(beta.size, float(ln_g_lo)), np.full(beta.size, float(ln_g_hi))
+    if guess is not None:
+        glo = np.clip(np.asarray(guess, float) - width, ln_g_lo, ln_g_hi)
+        ghi = np.clip(np.asarray(guess, float) + width, ln_g_lo, ln_g_hi)
+        ok = ~_upper(beta, glo, law, brk, rtol, level) & _upper(beta, ghi, law, brk, rtol, level)
+        lo[ok], hi[ok] = glo[ok], ghi[ok]
+    wide = lo == ln_g_lo
+    if wide.any():
+        bad = _upper(beta[wide], lo[wide], law, brk, rtol, level) | ~_upper(beta[wide], hi[wide], law, brk, rtol, level)
+        if bad.any():
+            raise ValueError(f"{what} not bracketed by g in [{math.exp(ln_g_lo):.3g}, {math.exp(ln_g_hi):.3g}] "
+                             f"at beta = {beta[wide][bad][:5].tolist()}")
+    iters = int(math.ceil(math.log2(max(float((hi - lo).max()), 1e-300) / resolution))) + 2
+    out = np.empty(beta.size)
+    _bisect_kernel(beta, lo, hi, law, brk, rtol, min(max(iters, 1), 80), level, cost_order(beta, np.zeros(beta.size)),
+                   _workers(beta.size), np.zeros(1, np.int64), out)
+    return out
 
 
 def sticking_boundary(beta, law: int, brk: int, rtol: float, ln_g_lo: float = math.log(1e-14),
@@ -123,16 +170,28 @@ def sticking_boundary(beta, law: int, brk: int, rtol: float, ln_g_lo: float = ma
     bracket is checked).  The bisection runs to 1e-15 in ln g, i.e. to the
     resolution of the integrator's own stuck/separated decision.
     """
-    beta = np.ascontiguousarray(np.asarray(beta, dtype=float).ravel())
-    lo = scaled_outputs(np.full(beta.size, math.exp(ln_g_lo)), beta, law, brk, rtol)[:, 6]
-    hi = scaled_outputs(np.full(beta.size, math.exp(ln_g_hi)), beta, law, brk, rtol)[:, 6]
-    if (lo != 0).any() or (hi != 1).any():
-        bad = beta[(lo != 0) | (hi != 1)]
-        raise ValueError(
-            f"sticking boundary not bracketed by g in [{math.exp(ln_g_lo):.3g}, {math.exp(ln_g_hi):.3g}] "
-            f"at beta = {bad[:5].tolist()}"
-        )
-    out = np.empty(beta.size)
-    _bisect_kernel(beta, ln_g_lo, ln_g_hi, law, brk, rtol, 80, cost_order(beta, np.zeros(beta.size)), _workers(beta.size),
-                   np.zeros(1, np.int64), out)
-    return out
+    return _bisect(beta, law, brk, rtol, ln_g_lo, ln_g_hi, -1.0, "sticking boundary")
+
+
+def creep_transition(beta, law: int, brk: int, rtol: float, ln_g_lo: float, ln_g_hi: float,
+                     level: float, guess=None, width: float = 0.05) -> np.ndarray:
+    """ln g_t(beta): where a trapped pair's overshoot of the JKR equilibrium falls to ``level``.
+
+    A stuck pair below the creep transition turns at a true maximum beyond
+    x_eq = (3g/2)^(1/3); above it, it creeps up to x_eq from below and
+    reaches it only as t -> inf (x_max = x_eq, J_comp = inf: docs/integrator.md,
+    sticking).  Where the equilibrium is near critical damping the overshoot
+    vanishes so flatly (like d^3 and steeper in d = ln g_t - ln g) that the
+    integrator's overshoot/creep decision wanders by ~1e-4 in ln g; the
+    level set ln(x_max/x_eq) = ``level`` (> 0, small) is a smooth curve, as
+    sharp as the integrator's x_max, and as close to the transition as the
+    overshoot allows.  By bisection in ln g to 1e-15; every beta must
+    overshoot by more at exp(ln_g_lo) (or separate) and by less at
+    exp(ln_g_hi) (checked).  ``guess`` (ln g per beta, e.g. interpolated
+    from earlier samples) narrows the bracket to guess -+ ``width`` where
+    that brackets (checked); the bisection stops at 1e-12 in ln g, a
+    thousandth of the map's tolerance on the curve.
+    """
+    if not level > 0:
+        raise ValueError(f"level = {level!r}; allowed: > 0")
+    return _bisect(beta, law, brk, rtol, ln_g_lo, ln_g_hi, level, "creep transition", guess, width, 1e-12)

@@ -74,8 +74,11 @@ def compare(cm, points: pd.DataFrame, rtol: float = 1e-12, rtol_noise: float = 1
         df["err_delta_max"] = rel(mp["delta_max"], ref[:, 5])
         df["err_e_m"] = np.abs(mp["e_m"] / ref0[:, 2] - 1.0)
         stuck = (df["status_ref"] == 1) & (df["status_map"] == 1)
-        df["err_a_max_stuck"] = np.where(stuck, np.abs(mp["x_max"] ** 2 / ref[:, 4] ** 2 - 1.0), np.nan)
-        df["err_delta_max_stuck"] = np.where(stuck, np.abs(mp["delta_max"] / ref[:, 5] - 1.0), np.nan)
+        # a stuck pair the map has no a_max for is an infinite error, never a dropped point
+        df["err_a_max_stuck"] = np.where(stuck, np.nan_to_num(np.abs(mp["x_max"] ** 2 / ref[:, 4] ** 2 - 1.0),
+                                                              nan=np.inf), np.nan)
+        df["err_delta_max_stuck"] = np.where(stuck, np.nan_to_num(np.abs(mp["delta_max"] / ref[:, 5] - 1.0),
+                                                                  nan=np.inf), np.nan)
         df["err_J_eff"] = np.where(both, np.abs((mp["e_m"] - mp["e"]) - (ref0[:, 2] - ref[:, 2])), np.nan)
     df["e_ref"] = ref[:, 2]
     over = np.zeros(len(df), bool)
@@ -160,7 +163,7 @@ def _row(df, label, k, sel):
     """One output's row: error statistics, the bound, the reference's noise and the flagged points."""
     err = df[f"err_{k}"].to_numpy(float)[sel]
     flag = df[f"flag_{k}"].to_numpy(bool)[sel]
-    ok = np.isfinite(err)
+    ok = ~np.isnan(err)  # an infinite error (no map value where the reference has one) counts
     err, flag = err[ok], flag[ok]
     noise = df[f"noise_{k}"].to_numpy(float)[sel]
     bound = BOUNDS[k.replace("_stuck", "")]

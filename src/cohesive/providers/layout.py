@@ -44,14 +44,14 @@ CL_HEADER = 2 * N_CL
 
 # kind map (the collision map, cohesive.collision_map): iparams = [the integrator's
 # iparams of the fall-back outside the map's domain (N_IP_INTEGRATOR, IP_IMPULSE
-# included), the length of meta, per tree (strip, boundary, zero, comp; the order of
+# included), the length of meta, per tree (strip, boundary, zero, comp, trans, over; the order of
 # CollisionMap.data) its shape (n_nodes, n_patches, n_out, nx, ny, grid_x, grid_y),
 # then per tree its nodes (n_nodes x 3) and index grid (grid_x x grid_y), row-major];
 # fparams = [the integrator's fparams (N_FP_INTEGRATOR), meta, then per tree split,
 # box (n_patches x 4), coef (n_patches x n_out x nx x ny), gbox (4), row-major]
 IP_MAP_NMETA = N_IP_INTEGRATOR
 IP_MAP_TREES = N_IP_INTEGRATOR + 1
-N_MAP_TREES = 4
+N_MAP_TREES = 6
 N_MAP_SHAPE = 7
 MAP_HEADER = IP_MAP_TREES + N_MAP_TREES * N_MAP_SHAPE
 FP_MAP_META = N_FP_INTEGRATOR

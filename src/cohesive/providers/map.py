@@ -140,7 +140,9 @@ def _map_data(iparams, fparams):
     bnd, io, fo = _tree(iparams, fparams, 1, io, fo)
     zero, io, fo = _tree(iparams, fparams, 2, io, fo)
     comp, io, fo = _tree(iparams, fparams, 3, io, fo)
-    return (meta, strip, bnd, zero, comp)
+    trans, io, fo = _tree(iparams, fparams, 4, io, fo)
+    over, io, fo = _tree(iparams, fparams, 5, io, fo)
+    return (meta, strip, bnd, zero, comp, trans, over)
 
 
 @njit(cache=True)

@@ -28,6 +28,9 @@ def error_figure(cm, grid: pd.DataFrame, boxes: pd.DataFrame, png) -> None:
     dom = cm.header["domain"]
     beta = np.logspace(math.log10(dom["beta_min"]), math.log10(dom["beta_end"]), 400)
     ax.plot(np.log10(beta), cm.boundary_ln_g(beta) / math.log(10), "r-", lw=1.5, label="sticking boundary $g_s(\\beta)$")
+    bt = np.logspace(math.log10(dom.get("beta_comp", dom["beta_max"])), math.log10(dom["beta_max"]), 200)
+    ax.plot(np.log10(bt), cm.transition_ln_g(bt) / math.log(10), "m--", lw=1.2,
+            label="creep transition $g_t(\\beta)$ (stuck side)")
     for k, r in enumerate(boxes.itertuples()):
         ax.add_patch(Rectangle((math.log10(r.beta_min), math.log10(r.g_min)), math.log10(r.beta_max / r.beta_min),
                                math.log10(r.g_max / r.g_min), fill=False, ec=f"C{k + 1}", lw=1.2, label=f"study {r.study}"))
@@ -38,7 +41,7 @@ def error_figure(cm, grid: pd.DataFrame, boxes: pd.DataFrame, png) -> None:
     sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(sm, ax=ax, label="largest error per bin (J_c, t_col, a_max, delta_max rel.; e abs.)")
     b_comp = cm.header["domain"].get("beta_comp")
-    stuck = f"a_max, delta_max for beta <= {b_comp:.3g}" if b_comp else "flag only"
+    stuck = (f"a_max, delta_max (creep transition from beta = {b_comp:.3g})" if b_comp else "flag only")
     ax.set_title(f"collision map {cm.dissipation}/{cm.break_point}: error vs the integrator (rtol 1e-12)\n"
                  f"stuck side (above the boundary): {stuck}", fontsize=8)
     ax.legend(fontsize=7, loc="lower left")
