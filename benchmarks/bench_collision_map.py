@@ -3,7 +3,10 @@
 Times are process CPU time of one thread (best of N, interleaved).
 Workload: random collisions log-uniform over the map's domain in (g, beta)
 (dimensional inputs of the paper's ice pair, gamma and v0 solved for each
-(g, beta)).  Times, best of ``--repeats``, interleaved:
+(g, beta)), or over a smaller box with ``--box`` (e.g. a study's box: the
+collisions of one application touch a few patches, whose coefficients then
+stay in the cache, where random points over the whole domain each fetch
+another patch's from memory).  Times, best of ``--repeats``, interleaved:
 
 * ``map``: :meth:`CollisionMap.evaluate` (vectorised, one thread), the
   numba kernel ``map_collide`` in a plain loop called from another kernel
@@ -13,6 +16,7 @@ Workload: random collisions log-uniform over the map's domain in (g, beta)
   for e_m, as a design row needs) at the default rtol = 1e-10.
 
     python benchmarks/bench_collision_map.py results/collision_map/consistent_pull-off.npz [--n 20000]
+        [--box G_MIN G_MAX BETA_MIN BETA_MAX]
 """
 import argparse
 import math
@@ -73,13 +77,19 @@ def main(argv=None):
     ap.add_argument("--n-integrator", type=int, default=2000)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--box", type=float, nargs=4, metavar=("G_MIN", "G_MAX", "BETA_MIN", "BETA_MAX"),
+                    help="sample log-uniform in this box instead of the whole domain (inside it)")
     a = ap.parse_args(argv)
     numba.set_num_threads(1)
     cm = CollisionMap.load(a.map, outside="refuse")
     d = cm.header["domain"]
+    g_lo, g_hi, b_lo, b_hi = a.box if a.box else (d["g_min"], d["g_max"], d["beta_min"], d["beta_max"])
+    if not (d["g_min"] <= g_lo < g_hi <= d["g_max"] and d["beta_min"] <= b_lo < b_hi <= d["beta_max"]):
+        ap.error(f"--box {a.box} must lie inside the map's domain g in [{d['g_min']}, {d['g_max']}], "
+                 f"beta in [{d['beta_min']}, {d['beta_max']}]")
     rng = np.random.default_rng(a.seed)
-    g = np.exp(rng.uniform(math.log(d["g_min"]), math.log(d["g_max"]), a.n))
-    beta = np.exp(rng.uniform(math.log(d["beta_min"]), math.log(d["beta_max"]), a.n))
+    g = np.exp(rng.uniform(math.log(g_lo), math.log(g_hi), a.n))
+    beta = np.exp(rng.uniform(math.log(b_lo), math.log(b_hi), a.n))
     args = inputs_for(g, beta)
     sub = tuple(x[: a.n_integrator] for x in args)
     cm.evaluate(*sub, threads=1)
@@ -93,7 +103,8 @@ def main(argv=None):
         t_imp = min(t_imp, best(lambda: _loop_impulse(cm.data, *args), 1) / a.n)
         t_int = min(t_int, best(lambda: collide_batch(*sub, threads=1), 1) / a.n_integrator)
     stuck = cm.evaluate(*args, threads=1)["stuck"].mean()
-    print(f"collision map {a.map}: {a.n} random collisions over the domain ({100 * stuck:.0f} % stuck)")
+    where = f"the box g in [{g_lo:g}, {g_hi:g}], beta in [{b_lo:g}, {b_hi:g}]" if a.box else "the domain"
+    print(f"collision map {a.map}: {a.n} random collisions over {where} ({100 * stuck:.0f} % stuck)")
     print("| path | µs / collision | speed-up vs integrator row |")
     print("|---|---:|---:|")
     print(f"| map, numba kernel map_collide in a loop | {1e6 * t_kernel:.3f} | {t_int / t_kernel:.0f} |")

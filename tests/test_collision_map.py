@@ -251,6 +251,26 @@ def test_creep_transition_against_bisection(cmap):
             assert stuck.all() and (np.abs(s) < 1e-12).all() and np.isinf(ref[:, 1]).all()
 
 
+def test_overshooting_stuck_side_against_solve_ivp(cmap):
+    """Beyond beta_comp the stuck side's a_max, delta_max against an independent reference: scipy's
+    solve_ivp on the dimensional equations (cohesive.integrator.reference), not the integrator."""
+    from cohesive.integrator.reference import collide_reference
+
+    g = np.array([1.0, 3.0, 0.5, 0.2])
+    beta = np.array([0.5, 0.4, 1.0, 1.5])
+    assert (beta > cmap.header["domain"]["beta_comp"]).all()
+    m = cmap.scaled_batch(g, beta)
+    assert (m["status"] == 1).all()
+    R, mass, E, v0 = 0.0025, 2.6179938779914945e-4, 3.7333333333333335e9, 0.1
+    d = (15.0 * mass * v0 * v0 / (16.0 * E * math.sqrt(R))) ** 0.4
+    for k in range(g.size):
+        gamma = g[k] ** 2 * E * d**1.5 / (4.0 * math.pi * math.sqrt(R))
+        ref = collide_reference(R, mass, E, gamma, beta[k] * d / v0, v0, rtol=1e-12)
+        assert ref.stuck
+        assert m["x_max"][k] ** 2 * math.sqrt(R * d) == pytest.approx(ref.a_max, rel=1e-6), (g[k], beta[k])
+        assert m["delta_max"][k] * d == pytest.approx(ref.delta_max, rel=1e-6), (g[k], beta[k])
+
+
 def test_creeping_pairs_are_at_the_equilibrium(cmap):
     """Above the creep transition the map's a_max, delta_max are the JKR equilibrium in closed form
     (x_eq^3 = 3g/2, delta_eq = g x_eq/2 in delta_H), and the integrator agrees."""
