@@ -35,7 +35,8 @@ from cohesive.scenes.engine.layout import (
 
 #: relative surface gap (of r_k + r_l) at which a contact is declared
 EPS_GAP = 1e-10
-#: conservative-advancement steps per prediction before giving up (the contact is then taken at once)
+#: conservative-advancement steps per prediction before giving up (no contact is predicted then: the
+#: pair is predicted afresh at the next step, from its new positions; give-ups are not counted)
 MAX_ADVANCE = 1_000_000
 
 
