@@ -96,8 +96,9 @@ def _stuck_compression(meta, comp, trans, over, X, L, v):
         w = math.log(d) + d
         if w >= meta[8]:
             return _tree_values(over, X, w, 0, 2, v[5:])
+    # jkr.scaled_equilibrium and jkr.scaled_overlap at x_eq, in logarithms (no powers in this kernel)
     v[5] = (_LN_THREE_HALVES + L) / 3.0  # ln x_eq
-    v[6] = _LN_HALF + L + v[5]  # ln delta_eq = ln(g x_eq / 2)
+    v[6] = _LN_HALF + L + v[5]  # ln delta_eq = ln(x_eq^4 - g x_eq) = ln(g x_eq / 2)
     return True
 
 

@@ -130,7 +130,7 @@ def _upper(beta, ln_g, law, brk, rtol, level):
     g = np.exp(ln_g)
     out = scaled_outputs(g, beta, law, brk, rtol)
     with np.errstate(divide="ignore"):
-        small = (out[:, 1] == math.inf) | (np.log(out[:, 4] / ((1.5 * g) ** (1.0 / 3.0))) < level)
+        small = (out[:, 1] == math.inf) | (np.log(out[:, 4] / jkr.scaled_equilibrium(g)) < level)
     return (out[:, 6] == 1) & (small if level >= 0 else True)
 
 
