@@ -356,7 +356,8 @@ def _beyond_comp(spec: MapSpec, bnd: dict, X_comp, X1, X_end, L0) -> tuple:
     def L_t(X):
         return _tree_eval_1d(trans, np.ravel(X)).reshape(np.shape(X))
 
-    d1 = float(L_t(np.array([X_comp]))[0]) - L0 + 0.1  # L_t decreases: the widest gap at X_comp
+    # the widest gap above g_min (at X_comp where L_t decreases; taken on a grid, not assumed)
+    d1 = float(L_t(np.linspace(X_comp, X1, 513)).max()) - L0 + 0.1
     W1 = math.log(d1) + d1
 
     def over_f(X, W):
