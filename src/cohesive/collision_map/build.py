@@ -38,7 +38,7 @@ from scipy.special import lambertw
 from cohesive.collision_map.chebyshev import build_tree, eval_points
 from cohesive.collision_map.cmap import FORMAT, FORMAT_VERSION, CollisionMap
 from cohesive.collision_map.index import evaluation_layout
-from cohesive.collision_map.sampling import creep_transition, scaled_outputs, sticking_boundary
+from cohesive.collision_map.sampling import creep_transition, scaled_outputs, sticking_boundary, upper_side
 from cohesive.physics import jkr
 
 #: names of the strip outputs (as stored: logarithms except e)
@@ -147,46 +147,44 @@ def _tree_eval_1d(tree, x):
     return eval_points(tree, x)[:, 0]
 
 
+def _first_beta(spec: MapSpec, g: float, level: float) -> float:
+    """ln beta from which a pair at g is on the upper side of :func:`sampling.upper_side` (stuck for
+    ``level`` < 0, overshooting by less than ``level`` otherwise), by bisection in ln beta on the
+    domain's beta range (the side changes once there); ln beta_max if it never is."""
+    law, brk = spec.codes
+    lo, hi = math.log(spec.beta_min), math.log(spec.beta_max)
+
+    def upper(X):
+        return bool(upper_side([math.exp(X)], g, law, brk, spec.rtol, level)[0])
+
+    if not upper(hi):
+        return hi
+    if upper(lo):
+        return lo
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        if upper(mid):
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
 def _end_of_boundary(spec: MapSpec) -> float:
     """ln beta at which g = g_min e^-0.2 starts to stick (beyond it the whole
     domain sticks), by bisection in ln beta; ln beta_max if it never does."""
-    law, brk = spec.codes
-    g = spec.g_min * math.exp(-0.2)
-    lo, hi = math.log(spec.beta_min), math.log(spec.beta_max)
-    if scaled_outputs([g], [math.exp(hi)], law, brk, spec.rtol)[0, 6] != 1:
-        return hi
-    for _ in range(50):
-        mid = 0.5 * (lo + hi)
-        if scaled_outputs([g], [math.exp(mid)], law, brk, spec.rtol)[0, 6] == 1:
-            hi = mid
-        else:
-            lo = mid
-    return hi
+    return _first_beta(spec, spec.g_min * math.exp(-0.2), -1.0)
 
 
 def _entry_of_transition(spec: MapSpec) -> float:
-    """ln beta_comp: where the creep transition enters the domain, g_t(beta_comp) = g_max e^ENTRY_MARGIN,
-    by bisection in ln beta (g_t decreases with beta); ln beta_max if no pair of the domain creeps."""
-    law, brk = spec.codes
+    """ln beta_comp: where the creep transition enters the domain, g_t(beta_comp) = g_max e^ENTRY_MARGIN
+    (g_t decreases with beta); ln beta_max if no pair of the domain creeps."""
     g = spec.g_max * math.exp(ENTRY_MARGIN)
-    lo, hi = math.log(spec.beta_min), math.log(spec.beta_max)
-
-    def creeps(X):
-        out = scaled_outputs([g], [math.exp(X)], law, brk, spec.rtol)[0]
-        return out[6] == 1 and (out[1] == math.inf or math.log(out[4] / jkr.scaled_equilibrium(g)) < S_CREEP)
-
-    if not creeps(hi):
-        return hi
-    if creeps(lo):
+    X = _first_beta(spec, g, S_CREEP)
+    if X == math.log(spec.beta_min):
         raise BuildError(f"a trapped pair creeps at g = {g:.4g}, beta_min = {spec.beta_min}: the creep transition "
                          "lies above the domain's beta range (lower beta_min)")
-    for _ in range(50):
-        mid = 0.5 * (lo + hi)
-        if creeps(mid):
-            hi = mid
-        else:
-            lo = mid
-    return hi
+    return X
 
 
 def _check(out, where, g, beta):

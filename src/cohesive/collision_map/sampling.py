@@ -125,9 +125,11 @@ def _bisect_kernel(beta, lo0, hi0, law, brk, rtol, iters, level, order, workers,
             out[i] = 0.5 * (lo + hi)
 
 
-def _upper(beta, ln_g, law, brk, rtol, level):
-    """:func:`_upper_side` at every (beta, exp(ln_g)), vectorised."""
-    g = np.exp(ln_g)
+def upper_side(beta, g, law: int, brk: int, rtol: float, level: float) -> np.ndarray:
+    """The bisections' criterion (:func:`_upper_side`) at every (beta, g), vectorised: stuck
+    (``level`` < 0), or stuck and overshooting x_eq by less than ``level`` in ln x_max - ln x_eq."""
+    beta = np.atleast_1d(np.asarray(beta, dtype=float))
+    g = np.ascontiguousarray(np.broadcast_to(np.asarray(g, dtype=float), beta.shape))
     out = scaled_outputs(g, beta, law, brk, rtol)
     with np.errstate(divide="ignore"):
         small = (out[:, 1] == math.inf) | (np.log(out[:, 4] / jkr.scaled_equilibrium(g)) < level)
@@ -147,11 +149,11 @@ def _bisect(beta, law, brk, rtol, ln_g_lo, ln_g_hi, level: float, what: str, gue
     if guess is not None:
         glo = np.clip(np.asarray(guess, float) - width, ln_g_lo, ln_g_hi)
         ghi = np.clip(np.asarray(guess, float) + width, ln_g_lo, ln_g_hi)
-        ok = ~_upper(beta, glo, law, brk, rtol, level) & _upper(beta, ghi, law, brk, rtol, level)
+        ok = ~upper_side(beta, np.exp(glo), law, brk, rtol, level) & upper_side(beta, np.exp(ghi), law, brk, rtol, level)
         lo[ok], hi[ok] = glo[ok], ghi[ok]
     wide = lo == ln_g_lo
     if wide.any():
-        bad = _upper(beta[wide], lo[wide], law, brk, rtol, level) | ~_upper(beta[wide], hi[wide], law, brk, rtol, level)
+        bad = upper_side(beta[wide], np.exp(lo[wide]), law, brk, rtol, level) | ~upper_side(beta[wide], np.exp(hi[wide]), law, brk, rtol, level)
         if bad.any():
             raise ValueError(f"{what} not bracketed by g in [{math.exp(ln_g_lo):.3g}, {math.exp(ln_g_hi):.3g}] "
                              f"at beta = {beta[wide][bad][:5].tolist()}")
