@@ -6,7 +6,11 @@ Workload: random collisions log-uniform over the map's domain in (g, beta)
 (g, beta)), or over a smaller box with ``--box`` (e.g. a study's box: the
 collisions of one application touch a few patches, whose coefficients then
 stay in the cache, where random points over the whole domain each fetch
-another patch's from memory).  Times, best of ``--repeats``, interleaved:
+another patch's from memory).  Times, best of ``--repeats``, interleaved;
+each map path is timed right after an untimed run of itself over the same
+points (the map's arrays in the cache, as for a simulation that calls it
+every step), and the extra time of the first call after the integrator's
+run (the map's arrays back from memory, once per call) is printed apart:
 
 * ``map``: :meth:`CollisionMap.evaluate` (vectorised, one thread), the
   numba kernel ``map_collide`` in a plain loop called from another kernel
@@ -96,12 +100,19 @@ def main(argv=None):
     _loop(cm.data, *sub)
     _loop_impulse(cm.data, *sub)
     collide_batch(*(x[:10] for x in sub), threads=1)
-    t_map = t_kernel = t_imp = t_int = math.inf
+    t_map = t_kernel = t_imp = t_int = t_cold = math.inf
+    paths = {"map": lambda: cm.evaluate(*args, threads=1), "kernel": lambda: _loop(cm.data, *args),
+             "imp": lambda: _loop_impulse(cm.data, *args)}
     for _ in range(a.repeats):  # interleaved: the machine's load hits all four alike
-        t_map = min(t_map, best(lambda: cm.evaluate(*args, threads=1), 1) / a.n)
-        t_kernel = min(t_kernel, best(lambda: _loop(cm.data, *args), 1) / a.n)
-        t_imp = min(t_imp, best(lambda: _loop_impulse(cm.data, *args), 1) / a.n)
         t_int = min(t_int, best(lambda: collide_batch(*sub, threads=1), 1) / a.n_integrator)
+        # the first map call after the integrator's run finds the map's arrays evicted from the caches
+        t_cold = min(t_cold, best(paths["map"], 1))
+        warm = {}
+        for k, f in paths.items():  # each path timed right after an untimed run of itself: the map in the cache
+            f()
+            warm[k] = best(f, 1) / a.n
+        t_map, t_kernel, t_imp = min(t_map, warm["map"]), min(t_kernel, warm["kernel"]), min(t_imp, warm["imp"])
+    refill = t_cold - t_map * a.n
     stuck = cm.evaluate(*args, threads=1)["stuck"].mean()
     where = f"the box g in [{g_lo:g}, {g_hi:g}], beta in [{b_lo:g}, {b_hi:g}]" if a.box else "the domain"
     print(f"collision map {a.map}: {a.n} random collisions over {where} ({100 * stuck:.0f} % stuck)")
@@ -111,6 +122,10 @@ def main(argv=None):
     print(f"| map, numba kernel map_impulse in a loop | {1e6 * t_imp:.3f} | {t_int / t_imp:.0f} |")
     print(f"| map, CollisionMap.evaluate | {1e6 * t_map:.3f} | {t_int / t_map:.0f} |")
     print(f"| integrator, collide_batch row (rtol 1e-10, with e_m partner) | {1e6 * t_int:.2f} | 1 |")
+    size = sum(x.nbytes for x in cm.flat) / 2**20
+    print(f"The first CollisionMap.evaluate after the integrator's run took {1e3 * refill:.2f} ms longer than a warm one "
+          f"(the map's {size:.1f} MB back from memory: once per call, {1e9 * refill / a.n:.0f} ns per collision "
+          f"of these {a.n})")
 
 
 if __name__ == "__main__":

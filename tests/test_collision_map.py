@@ -11,7 +11,10 @@ from numba import njit
 
 from cohesive.collision_map import CollisionMap, MapFileError, MapSpec, make, map_collide, map_impulse
 from cohesive.collision_map import validate as V
-from cohesive.collision_map.chebyshev import eval_output, find_leaf, find_patch
+from cohesive.collision_map.chebyshev import (FIXED_2D, build_tree, eval_output, find_leaf, find_patch, line_values,
+                                              patch_values)
+from cohesive.collision_map.cmap import LINE_TREES, TREES
+from cohesive.collision_map.index import pad_2d
 from cohesive.integrator import collide_batch
 from cohesive.physics.validation import InputError
 
@@ -132,6 +135,56 @@ def _leaf_box(nodes, box, i, d, s, side):
         i = nodes[i, 2] if (side < 0) == (nodes[i, 0] == d) else nodes[i, 1]
     p = nodes[i, 1]
     return None if p < 0 else (p, box[p])
+
+
+def test_patch_sums_against_the_reference_form(cmap):
+    """The kernels' fixed-size sums (7 x 7 and 10 terms) against the Clenshaw
+    reference form, to rounding (the outputs are logarithms and e, of order 1-30);
+    every tree of the fixture is stored in those sizes (its comp and over trees,
+    built with degree 10 at tol_comp = 1e-7, are re-expanded to a tenth of it)."""
+    rng = np.random.default_rng(7)
+    for t, (nodes, split, box, coef, grid, gbox) in zip(TREES, cmap.data[1:]):
+        assert coef.shape[2:] == ((10, 1) if t in LINE_TREES else (FIXED_2D, FIXED_2D)), (t, coef.shape)
+        out = np.zeros(8)
+        for p in rng.integers(0, box.shape[0], 40):
+            x = rng.uniform(box[p, 0], box[p, 1])
+            y = rng.uniform(box[p, 2], box[p, 3]) if coef.shape[3] > 1 else 0.0
+            if coef.shape[3] > 1:
+                patch_values(coef, box, p, x, y, 0, coef.shape[1], out)
+            else:
+                line_values(coef, box, p, x, 0, coef.shape[1], out)
+            ref = [eval_output(coef, box, p, k, x, y) for k in range(coef.shape[1])]
+            assert np.allclose(out[:coef.shape[1]], ref, rtol=0, atol=1e-13), (t, p)
+
+
+def test_a_tree_built_with_fewer_terms_is_padded_to_the_same_series():
+    tree = build_tree(lambda X, Y: np.column_stack([np.exp(X) * np.sin(Y), np.cos(X * Y)]), (0.0, 1.0, 0.0, 2.0), 5, 5,
+                      [1e-6, 1e-6])
+    padded = pad_2d(tree, FIXED_2D)
+    assert padded["coef"].shape[1:] == (2, FIXED_2D, FIXED_2D)
+    rng = np.random.default_rng(3)
+    out = np.zeros(8)
+    for p in range(tree["box"].shape[0]):
+        b = tree["box"][p]
+        x, y = rng.uniform(b[0], b[1]), rng.uniform(b[2], b[3])
+        patch_values(padded["coef"], padded["box"], p, x, y, 0, 2, out)
+        for k in range(2):
+            assert out[k] == pytest.approx(eval_output(tree["coef"], tree["box"], p, k, x, y), rel=1e-14, abs=1e-15)
+
+
+def test_load_refuses_a_layout_the_kernels_cannot_read(cmap, tmp_path):
+    path = tmp_path / "m.npz"
+    _save_raw(path, cmap.header, dict(cmap.arrays, zero_coef=cmap.arrays["zero_coef"][:, :, :8]))
+    with pytest.raises(MapFileError, match=r"m\.npz.*zero: 1-D patches of 8 x 1 terms"):
+        CollisionMap.load(path)
+    with pytest.raises(MapFileError, match="strip: shapes"):
+        CollisionMap(header=cmap.header, arrays=dict(cmap.arrays, strip_box=cmap.arrays["strip_box"][:3]))
+
+
+def _save_raw(path, header, arrays):
+    """Write arrays as a map file without the class's checks (a damaged or foreign file)."""
+    with open(path, "wb") as fh:
+        np.savez(fh, header=np.array(json.dumps(header, sort_keys=True)), **arrays)
 
 
 def test_kernels_call_beta_zero_outside(cmap):

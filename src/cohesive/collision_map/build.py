@@ -35,7 +35,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy.special import lambertw
 
-from cohesive.collision_map.chebyshev import build_tree, eval_points
+from cohesive.collision_map.chebyshev import FIXED_1D, FIXED_2D, build_tree, eval_points
 from cohesive.collision_map.cmap import FORMAT, FORMAT_VERSION, CollisionMap
 from cohesive.collision_map.index import evaluation_layout
 from cohesive.collision_map.sampling import creep_transition, scaled_outputs, sticking_boundary, upper_side
@@ -51,8 +51,9 @@ TRANSITION_OUTPUTS = ("ln_g_t",)
 #: integrator's stop criterion, not a smooth property of the collision)
 COMP_OUTPUTS = ("ln_x_max", "ln_delta_max")
 #: Chebyshev terms per direction of the stored 2-D patches and of the uniform 1-D patches
-STORE_DEGREE_2D = 7
-STORE_DEGREE_1D = 10
+#: (the only sizes the evaluation kernels take)
+STORE_DEGREE_2D = FIXED_2D
+STORE_DEGREE_1D = FIXED_1D
 #: largest number of halvings per direction of the stuck side's trees (their cost cap)
 COMP_DEPTH = 8
 #: the creep transition as stored: the level set ln(x_max/x_eq) = S_CREEP of a stuck
@@ -269,7 +270,11 @@ def build(spec: MapSpec, log=print) -> dict:
     t4 = time.perf_counter()
     meta = np.array([L0, L1, X0, X1, X_end, u_max, BAND, X_comp, W_MIN, W1])
     built = {"strip": strip, "boundary": bnd, "zero": zero, "comp": comp, "trans": trans, "over": over}
-    stored = evaluation_layout(built, meta, STORE_DEGREE_1D, STORE_DEGREE_2D)
+    tols = {"strip": spec.tol, "comp": spec.tol_comp, "over": spec.tol_comp}
+    try:
+        stored = evaluation_layout(built, meta, STORE_DEGREE_1D, STORE_DEGREE_2D, tols)
+    except ValueError as err:
+        raise BuildError(f"stored layout: {err}") from None
     t5 = time.perf_counter()
     sizes = ", ".join(f"{k} {v['coef'].shape[0]} patches" for k, v in stored.items())
     log(f"stored layout: {sizes}, {t5 - t4:.1f} s")

@@ -216,8 +216,11 @@ def build_tree(func, box, nx, ny, tol, *, keep=None, max_depth=(24, 24), min_wid
 #: compiler vectorises the sums) and fused multiply-adds; no assumption about
 #: NaN or infinity (the callers test for them)
 FASTMATH = {"reassoc", "contract"}
-#: largest number of Chebyshev terms per direction the stack buffers hold
-MAX_TERMS = 32
+#: the stored layout's Chebyshev terms per direction of a 2-D patch and of a
+#: 1-D patch: the evaluation kernels take them as compile-time constants, and
+#: no other size (a map file with another is refused when loaded)
+FIXED_2D = 7
+FIXED_1D = 10
 
 
 @intrinsic
@@ -334,37 +337,53 @@ def find_leaf(nodes, split, grid, gbox, x, y):
     return descend(nodes, split, grid[cx, cy], x, y)
 
 
+@njit(cache=True, inline="always")
+def _local(box, p, d, v):
+    """The local coordinate in [-1, 1] of v along direction d (0: x, 1: y) of patch p."""
+    a = box[p, 2 * d]
+    b = box[p, 2 * d + 1]
+    return (2.0 * v - a - b) / (b - a)
+
+
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def patch_values(coef, box, p, x, y, k0, k1, out):
     """Outputs k0..k1-1 of 2-D patch p at (x, y) into out[0:k1-k0].
 
-    The products T_i(xi) T_j(eta) are formed once per point, in the order of
-    the coefficients, and every output is one contiguous dot product with
-    them (vectorised by the compiler).  The Chebyshev recurrences carry their
-    last two values in registers: indexing ``t[i - 1]``, ``t[i - 2]`` made
-    numba emit negative-index wrap-around selects that serialised the loop
-    (the whole call was ~1.4x slower, measured).  ``error_model="numpy"``:
-    no ZeroDivisionError branch for the box widths (never zero).
+    For patches of FIXED_2D x FIXED_2D terms only (the stored layout,
+    :func:`cohesive.collision_map.index.evaluation_layout`; checked when a map
+    is loaded), with every loop bound a compile-time constant: per output,
+    the rows of the coefficient block are summed with weights T_i(xi) into
+    FIXED_2D accumulators (r_j = sum_i c_ij T_i(xi)), then r . T(eta); the
+    compiler unrolls the loops and keeps the recurrences in registers.
+
+    Measured 2026-12-22 (one 7 x 7 patch hot in L1): one output 23 ns, six
+    62 ns, against 46 and 77 ns for the previous form for any size (the
+    products T_i T_j formed once into a buffer, one dot product per output:
+    its scalar stores stall the dot product's vector loads).  A branch to
+    that form for other sizes, in this function, cost 15 ns per call here
+    and in the callers ~12 s more compile time: hence one size.
+    ``error_model="numpy"``: no ZeroDivisionError branch for the box widths
+    (never zero).
     """
-    nx = coef.shape[2]
-    ny = coef.shape[3]
+    n = FIXED_2D
     n_out = coef.shape[1]
-    w = scratch(1024)  # MAX_TERMS**2 products
-    tx = scratch(32)  # MAX_TERMS
-    ty = scratch(32)
-    xi = (2.0 * x - box[p, 0] - box[p, 1]) / (box[p, 1] - box[p, 0])
-    eta = (2.0 * y - box[p, 2] - box[p, 3]) / (box[p, 3] - box[p, 2])
-    _recurrence(xi, nx, tx)
-    _recurrence(eta, ny, ty)
-    for i in range(nx):
-        for j in range(ny):
-            w[i * ny + j] = tx[i] * ty[j]
-    nn = nx * ny
+    tx = scratch(FIXED_2D)
+    ty = scratch(FIXED_2D)
+    r = scratch(FIXED_2D)
+    _recurrence(_local(box, p, 0, x), n, tx)
+    _recurrence(_local(box, p, 1, y), n, ty)
     for k in range(k0, k1):
-        c = sub_view(coef, p * n_out + k, nn)
+        c = sub_view(coef, p * n_out + k, n * n)
+        t0 = tx[0]
+        for j in range(n):
+            r[j] = t0 * c[j]
+        for i in range(1, n):
+            ti = tx[i]
+            for j in range(n):
+                r[j] += ti * c[i * n + j]
         acc = 0.0
-        for t in range(nn):
-            acc += c[t] * w[t]
+        for j in range(n):
+            acc += r[j] * ty[j]
         out[k - k0] = acc
 
 
@@ -384,19 +403,25 @@ def _recurrence(t, n, out):
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def line_values(coef, box, p, x, k0, k1, out):
-    """Outputs k0..k1-1 of 1-D patch p at x into out[0:k1-k0] (Clenshaw; the outputs' recurrences are independent)."""
-    n = coef.shape[2]
+    """Outputs k0..k1-1 of 1-D patch p at x into out[0:k1-k0].
+
+    For patches of FIXED_1D terms only (the stored layout, checked when a
+    map is loaded): T_0..T_{n-1} once, then one dot product per output.
+    Clenshaw per output (the previous form) is a chain of n dependent
+    multiply-adds for every output, the shared T_i one chain for all of
+    them (one output: 20 vs 24 ns, the four of the g = 0 line: 20 vs 52 ns;
+    one patch hot in L1, measured 2026-12-22).
+    """
+    n = FIXED_1D
     n_out = coef.shape[1]
-    t = (2.0 * x - box[p, 0] - box[p, 1]) / (box[p, 1] - box[p, 0])
+    t = scratch(FIXED_1D)
+    _recurrence(_local(box, p, 0, x), n, t)
     for k in range(k0, k1):
         c = sub_view(coef, p * n_out + k, n)
-        b1 = 0.0
-        b2 = 0.0
-        for i in range(n - 1, 0, -1):
-            b0 = c[i] + 2.0 * t * b1 - b2
-            b2 = b1
-            b1 = b0
-        out[k - k0] = c[0] + t * b1 - b2
+        acc = 0.0
+        for i in range(n):
+            acc += c[i] * t[i]
+        out[k - k0] = acc
 
 
 @njit(cache=True)

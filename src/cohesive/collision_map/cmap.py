@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit, prange
 
 from cohesive.atomic import atomic_write
-from cohesive.collision_map.chebyshev import eval_tree
+from cohesive.collision_map.chebyshev import FIXED_1D, FIXED_2D, eval_tree
 from cohesive.collision_map.kernel import STATUS_OUTSIDE, in_domain_scaled, map_collide, map_scaled
 from cohesive.integrator.outputs import INPUT_KEYS, INPUT_KINDS
 from cohesive.physics import scaling
@@ -28,6 +28,8 @@ from cohesive.physics.validation import InputError, check_array
 FORMAT = "cohesive-collision-map"
 FORMAT_VERSION = 3
 TREES = ("strip", "boundary", "zero", "comp", "trans", "over")
+#: the trees over ln beta alone (the others are 2-D)
+LINE_TREES = ("boundary", "zero", "trans")
 TREE_ARRAYS = ("nodes", "split", "box", "coef", "grid", "gbox")
 #: keys of :meth:`CollisionMap.evaluate` (those of ``collide_batch`` plus J_eff and fallback)
 EVAL_KEYS = ("J_c", "J_c_comp", "J_c_rec", "e", "e_m", "t_col", "a_max", "delta_max", "stuck", "status", "J_eff",
@@ -96,12 +98,19 @@ def _domain_kernel(meta, g, beta, out):
 
 @njit(cache=True)
 def _inputs_valid(R, m, E, gamma, A, v0):
-    """True when every input is finite and in range (INPUT_KINDS: R*, m*, E*, v0 > 0; gamma, A >= 0), in one pass."""
+    """True when every input is finite and in range (INPUT_KINDS: R*, m*, E*, v0 > 0; gamma, A >= 0), in one pass.
+
+    Counts the valid rows with bitwise ``&`` and no early exit (a NaN compares
+    false, hence invalid), which the compiler vectorises: 1.7 ns per row
+    against 4.5 ns for the loop that returns at the first bad row (measured
+    2026-12-22; a bad row is the exception, and then check_array names it).
+    """
+    inf = math.inf
+    good = 0
     for i in range(R.shape[0]):
-        if not (0.0 < R[i] < math.inf and 0.0 < m[i] < math.inf and 0.0 < E[i] < math.inf and 0.0 < v0[i] < math.inf
-                and 0.0 <= gamma[i] < math.inf and 0.0 <= A[i] < math.inf):
-            return False
-    return True
+        good += ((0.0 < R[i]) & (R[i] < inf) & (0.0 < m[i]) & (m[i] < inf) & (0.0 < E[i]) & (E[i] < inf)
+                 & (0.0 < v0[i]) & (v0[i] < inf) & (0.0 <= gamma[i]) & (gamma[i] < inf) & (0.0 <= A[i]) & (A[i] < inf))
+    return good == R.shape[0]
 
 
 def _inputs(R_eff, m_eff, E_eff, gamma, A, v0):
@@ -112,6 +121,31 @@ def _inputs(R_eff, m_eff, E_eff, gamma, A, v0):
         for name, kind, arr in zip(INPUT_KEYS, INPUT_KINDS, cols):
             check_array(name, arr, kind)
     return cols
+
+
+def layout_errors(arrays: dict) -> list:
+    """What in a map's arrays the kernels cannot evaluate (empty: nothing).
+
+    The kernels index without bounds checks, so the shapes are checked once
+    here: ``meta`` of 10, per tree ``nodes`` [n, 3], ``split`` [n], ``box``
+    [P, 4], ``coef`` [P, K, nx, ny], ``grid`` 2-D, ``gbox`` [4]; the patches of
+    the 1-D trees (``boundary``, ``zero``, ``trans``) of FIXED_1D terms, of the
+    2-D trees of FIXED_2D x FIXED_2D (the stored layout, the only sizes the
+    kernels take).
+    """
+    bad = []
+    if np.shape(arrays["meta"]) != (10,):
+        bad.append(f"meta has shape {np.shape(arrays['meta'])}, not (10,)")
+    for t in TREES:
+        nodes, split, box, coef, grid, gbox = (np.shape(arrays[f"{t}_{k}"]) for k in TREE_ARRAYS)
+        if len(nodes) != 2 or nodes[1] != 3 or split != nodes[:1] or len(box) != 2 or box[1] != 4 \
+                or len(coef) != 4 or coef[0] != box[0] or len(grid) != 2 or gbox != (4,):
+            bad.append(f"{t}: shapes nodes {nodes}, split {split}, box {box}, coef {coef}, grid {grid}, gbox {gbox}")
+        elif coef[0] and t in LINE_TREES and coef[2:] != (FIXED_1D, 1):
+            bad.append(f"{t}: 1-D patches of {coef[2]} x {coef[3]} terms, not {FIXED_1D} x 1")
+        elif coef[0] and t not in LINE_TREES and coef[2:] != (FIXED_2D, FIXED_2D):
+            bad.append(f"{t}: 2-D patches of {coef[2]} x {coef[3]} terms, not {FIXED_2D} x {FIXED_2D}")
+    return bad
 
 
 @dataclass
@@ -142,6 +176,9 @@ class CollisionMap:
         if self.outside not in OUTSIDE_POLICIES:
             raise InputError(f"outside = {self.outside!r} is unknown; allowed: {OUTSIDE_POLICIES}")
         a = self.arrays
+        bad = layout_errors(a)
+        if bad:
+            raise MapFileError(f"arrays the evaluation kernels cannot read: {'; '.join(bad)}")
         self._data = (np.ascontiguousarray(a["meta"], dtype=float),) + tuple(
             tuple(np.ascontiguousarray(a[f"{t}_{k}"], dtype=np.int64 if k in ("nodes", "grid") else float)
                   for k in TREE_ARRAYS) for t in TREES
@@ -185,7 +222,10 @@ class CollisionMap:
         missing = [k for k in ["meta"] + [f"{t}_{a}" for t in TREES for a in TREE_ARRAYS] if k not in arrays]
         if missing:
             raise MapFileError(f"{str(path)!r} lacks arrays {missing}")
-        return cls(header=header, arrays=arrays, outside=outside)
+        try:
+            return cls(header=header, arrays=arrays, outside=outside)
+        except MapFileError as err:
+            raise MapFileError(f"{str(path)!r}: {err}") from None
 
     # ---------------------------------------------------------- properties
     @property

@@ -138,16 +138,15 @@ GRID_2D = (64, 64)
 LINE_TOL = 1e-11
 
 
-#: largest |change| of a 2-D output on re-expansion (:func:`reexpand_2d`): a
-#: tenth of the build tolerance 1e-8 (relative in the logarithmic outputs, absolute
-#: in e) and below a hundredth of the validated errors
-PATCH_TOL = 1e-9
-#: largest growth of a 2-D tree's patch count by re-expansion (beyond: the built tree is kept)
-MAX_GROWTH = 8
+#: largest |change| of a 2-D output on re-expansion (:func:`reexpand_2d`), as a
+#: fraction of the tree's build tolerance: a tenth (1e-9 for the default 1e-8,
+#: relative in the logarithmic outputs, absolute in e; below a hundredth of the
+#: validated errors)
+PATCH_TOL_FRACTION = 0.1
 
 
-def evaluation_layout(trees: dict, meta, n_line: int, n_patch: int = 0) -> dict:
-    """The trees as stored: 1-D trees on uniform patches, every tree with its index grid.
+def evaluation_layout(trees: dict, meta, n_line: int, n_patch: int, tols: dict) -> dict:
+    """The trees as stored: 1-D trees on uniform patches, 2-D trees on n_patch x n_patch terms, index grids.
 
     Parameters
     ----------
@@ -159,16 +158,25 @@ def evaluation_layout(trees: dict, meta, n_line: int, n_patch: int = 0) -> dict:
     n_line : int
         Chebyshev terms per uniform 1-D patch.
     n_patch : int
-        Chebyshev terms per direction of the re-expanded 2-D patches
-        (:func:`reexpand_2d`; 0: keep the built patches).  A tree whose
-        re-expansion fails or needs more than :data:`MAX_GROWTH` times its
-        patches keeps its build degree.
+        Chebyshev terms per direction of the stored 2-D patches (the
+        evaluation kernels take no other size): a tree built with more is
+        re-expanded (:func:`reexpand_2d`, to ``PATCH_TOL_FRACTION`` x its
+        tolerance), one built with fewer padded with zero coefficients (the
+        same series).
+    tols : dict
+        Build tolerance of each 2-D tree (``strip``, ``comp``, ``over``).
 
     Returns
     -------
     dict
         Tree name -> dict with ``nodes``, ``split``, ``box``, ``coef``, ``grid``, ``gbox``
         (and ``k``, ``max_change`` for the 1-D trees).
+
+    Raises
+    ------
+    ValueError
+        A built patch that no division into at most 8 x 8 sub-patches
+        reproduces (then the map cannot be stored; the message says what to change).
     """
     L0, L1, X0, X1, X_end, u_max = (float(v) for v in meta[:6])
     X_comp, W0, W1 = (float(v) for v in meta[7:10])
@@ -185,15 +193,29 @@ def evaluation_layout(trees: dict, meta, n_line: int, n_patch: int = 0) -> dict:
              "over": (X_comp, X1 if X1 > X_comp else X_comp + 1.0, W0, W1)}
     for name, root in roots.items():
         t = trees.get(name)
-        t = dict(_empty_tree(2, 1, 1) if t is None else t)
-        if n_patch and t["coef"].shape[0] and n_patch < t["coef"].shape[2]:
-            low = reexpand_2d(t, n_patch, PATCH_TOL)
-            # noise-limited patches need many small ones: keep the built tree if the layout grows > 8x
-            if not low["kept"] and low["coef"].shape[0] <= MAX_GROWTH * t["coef"].shape[0]:
-                t = low
+        t = dict(_empty_tree(2, n_patch, n_patch) if t is None else t)
+        m = t["coef"].shape[2]
+        if t["coef"].shape[0] and m > n_patch:
+            tol = PATCH_TOL_FRACTION * tols[name]
+            t = reexpand_2d(t, n_patch, tol)
+            if t["kept"]:
+                raise ValueError(f"{name} tree: {t['kept']} built patches of {m} x {m} terms cannot be re-expanded on "
+                                 f"at most 8 x 8 sub-patches of {n_patch} x {n_patch} terms to {tol:g}; build with "
+                                 f"degree <= {n_patch} or a larger tolerance")
+        elif t["coef"].shape[0] and m < n_patch:
+            t = pad_2d(t, n_patch)
         t["grid"], t["gbox"] = index_grid(t, root, GRID_2D)
         out[name] = t
     return out
+
+
+def pad_2d(tree: dict, n: int) -> dict:
+    """A 2-D tree of fewer terms with its coefficients padded to n x n by zeros (the same series)."""
+    C = tree["coef"]
+    P, K, mx, my = C.shape
+    coef = np.zeros((P, K, n, n))
+    coef[:, :, :mx, :my] = C
+    return dict(tree, coef=coef, max_change=[0.0] * K)
 
 
 def _empty_tree(n_out: int, nx: int, ny: int) -> dict:
