@@ -32,6 +32,7 @@ from numba import njit
 
 from cohesive.collision_map import CollisionMap, map_collide, map_impulse
 from cohesive.integrator import collide_batch
+from cohesive.physics import scaling
 
 
 @njit(cache=True)
@@ -56,9 +57,8 @@ def inputs_for(g, beta, R=0.0025, m=2.6179938779914945e-4, E=3.7333333333333335e
     """Dimensional inputs with the given (g, beta): v0 from g^2 = 4 pi gamma R^(1/2)/(E delta_H^(3/2)) at gamma
     fixed would couple them; instead fix v0 = 0.1 m/s (delta_H fixed) and solve gamma and A."""
     v0 = 0.1
-    d = (15.0 * m * v0 * v0 / (16.0 * E * math.sqrt(R))) ** 0.4
-    gamma = g * g * E * d**1.5 / (4.0 * math.pi * math.sqrt(R))
-    A = beta * d / v0
+    gamma = scaling.surface_energy(R, m, E, g, v0)
+    A = scaling.damping_time(R, m, E, beta, v0)
     n = g.size
     return (np.full(n, R), np.full(n, m), np.full(n, E), gamma, A, np.full(n, v0))
 

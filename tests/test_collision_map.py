@@ -16,6 +16,7 @@ from cohesive.collision_map.chebyshev import (FIXED_2D, build_tree, eval_output,
 from cohesive.collision_map.cmap import LINE_TREES, TREES
 from cohesive.collision_map.index import pad_2d
 from cohesive.integrator import collide_batch
+from cohesive.physics import hertz, scaling
 from cohesive.physics.validation import InputError
 
 #: a reduced domain (test time); the default pipeline validates the full one
@@ -315,10 +316,11 @@ def test_overshooting_stuck_side_against_solve_ivp(cmap):
     m = cmap.scaled_batch(g, beta)
     assert (m["status"] == 1).all()
     R, mass, E, v0 = 0.0025, 2.6179938779914945e-4, 3.7333333333333335e9, 0.1
-    d = (15.0 * mass * v0 * v0 / (16.0 * E * math.sqrt(R))) ** 0.4
+    d = float(hertz.max_overlap(R, mass, E, v0))
+    gamma = scaling.surface_energy(R, mass, E, g, v0)
+    A = scaling.damping_time(R, mass, E, beta, v0)
     for k in range(g.size):
-        gamma = g[k] ** 2 * E * d**1.5 / (4.0 * math.pi * math.sqrt(R))
-        ref = collide_reference(R, mass, E, gamma, beta[k] * d / v0, v0, rtol=1e-12)
+        ref = collide_reference(R, mass, E, float(gamma[k]), float(A[k]), v0, rtol=1e-12)
         assert ref.stuck
         assert m["x_max"][k] ** 2 * math.sqrt(R * d) == pytest.approx(ref.a_max, rel=1e-6), (g[k], beta[k])
         assert m["delta_max"][k] * d == pytest.approx(ref.delta_max, rel=1e-6), (g[k], beta[k])

@@ -73,6 +73,17 @@ def test_scaled_relations_match_dimensional(law):
     assert jkr.scaled_contact_onset(g) ** 2 * sc.radius == pytest.approx(jkr.contact_onset_radius(R, E, GAMMA), rel=1e-13)
 
 
+def test_surface_energy_and_damping_time_invert_g_and_beta():
+    """The inverses of the adhesion and damping parameters, from particles of 10 nm to 1 m."""
+    for R_eff, m_eff, v0 in ((5e-9, 1e-21, 1e-3), (0.0025, 2.6e-4, 0.1), (0.5, 500.0, 3.0)):
+        g = np.geomspace(1e-6, 1e3, 7)
+        beta = np.geomspace(1e-8, 1e2, 7)
+        gamma = scaling.surface_energy(R_eff, m_eff, E, g, v0)
+        A = scaling.damping_time(R_eff, m_eff, E, beta, v0)
+        assert scaling.adhesion_parameter(R_eff, m_eff, E, gamma, v0) == pytest.approx(g, rel=1e-14)
+        assert scaling.damping_parameter(R_eff, m_eff, E, A, v0) == pytest.approx(beta, rel=1e-14)
+
+
 def test_scaled_energy_is_antiderivative():
     from scipy.integrate import quad
 

@@ -78,6 +78,19 @@ def damping_parameter(R_eff, m_eff, E_eff, A, v0):
 
 
 @formula
+def surface_energy(R_eff, m_eff, E_eff, g, v0):
+    """gamma [J/m^2] per surface whose adhesion parameter is g (the inverse of :func:`adhesion_parameter`):
+    gamma = g^2 E* delta_H^(3/2)/(4 pi sqrt(R*))."""
+    return g * g * E_eff * hertz.max_overlap(R_eff, m_eff, E_eff, v0) ** 1.5 / (4.0 * np.pi * np.sqrt(R_eff))
+
+
+@formula
+def damping_time(R_eff, m_eff, E_eff, beta, v0):
+    """A [s] whose damping parameter is beta (the inverse of :func:`damping_parameter`): A = beta delta_H/v0."""
+    return beta * hertz.max_overlap(R_eff, m_eff, E_eff, v0) / v0
+
+
+@formula
 def viscoelastic_kappa(R_eff, m_eff, E_eff, A, v0):
     """kappa = (3/2) A ((4/3) E* sqrt(R*)/m*)^(2/5) v0^(1/5) [-], the small parameter of
     the viscoelastic restitution series (docs/model.md §5); kappa = (3/2)(5/4)^(2/5) beta."""
